@@ -1,0 +1,3 @@
+# graph/ must build without libtorch, MuJoCo or OMPL.
+dgrl_library(graph)
+target_link_libraries(dgrl_graph PUBLIC dgrl::core PRIVATE nlohmann_json::nlohmann_json)

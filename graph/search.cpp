@@ -1,0 +1,154 @@
+#include "graph/search.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <vector>
+
+namespace dgrl {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct OpenEntry {
+  double f;  // g + h
+  double g;
+  int node;
+};
+
+// Min-heap on f; among equal f the larger g first, which is the deeper node and so nearer the
+// goal; this makes A* settle fewer nodes on ties.
+struct OpenOrder {
+  bool operator()(const OpenEntry& a, const OpenEntry& b) const {
+    if (a.f != b.f) return a.f > b.f;
+    return a.g < b.g;
+  }
+};
+
+double goal_distance(const GoalGraph& g, int n, int to) {
+  const std::vector<double>& a = g.node(n).mean_goal;
+  const std::vector<double>& b = g.node(to).mean_goal;
+  double s = 0;
+  for (size_t i = 0; i < a.size(); ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
+  return std::sqrt(s);
+}
+
+// A* over usable edges; scale 0 is plain Dijkstra. Binary heap with lazy deletion: a node may
+// sit in the heap several times and only its first pop (the settled one) is expanded. With a
+// consistent heuristic that first pop carries the optimal g.
+PlanResult best_first(const GoalGraph& g, int from, int to, double scale) {
+  PlanResult r;
+  const int n = g.num_nodes();
+  if (from < 0 || from >= n) {
+    r.status = SearchStatus::kUnknownStart;
+    return r;
+  }
+  if (to < 0 || to >= n) {
+    r.status = SearchStatus::kUnknownGoal;
+    return r;
+  }
+  // NaN or negative scales would break admissibility; treat them as "no heuristic".
+  if (!(scale > 0) || !std::isfinite(scale)) scale = 0;
+  auto h = [&](int v) { return scale > 0 ? scale * goal_distance(g, v, to) : 0.0; };
+
+  std::vector<double> dist(n, kInf);
+  std::vector<int> parent(n, -1);
+  std::vector<char> closed(n, 0);
+  std::priority_queue<OpenEntry, std::vector<OpenEntry>, OpenOrder> open;
+  dist[from] = 0;
+  open.push({h(from), 0.0, from});
+  while (!open.empty()) {
+    OpenEntry top = open.top();
+    open.pop();
+    const int u = top.node;
+    if (closed[u]) continue;  // stale duplicate
+    closed[u] = 1;
+    ++r.expanded;
+    if (u == to) break;
+    for (int e : g.out_edges(u)) {
+      if (!g.usable(e)) continue;
+      const GraphEdge& edge = g.edge(e);
+      const int v = edge.to;
+      if (closed[v]) continue;
+      const double nd = dist[u] + edge.cost;
+      if (nd < dist[v]) {
+        dist[v] = nd;
+        parent[v] = u;
+        open.push({nd + h(v), nd, v});
+      }
+    }
+  }
+  if (!closed[to]) {
+    r.status = SearchStatus::kUnreachable;
+    return r;
+  }
+  r.status = SearchStatus::kFound;
+  r.cost = dist[to];
+  for (int v = to; v != -1; v = parent[v]) r.path.push_back(v);
+  std::reverse(r.path.begin(), r.path.end());
+  return r;
+}
+
+}  // namespace
+
+const char* to_string(SearchStatus s) {
+  switch (s) {
+    case SearchStatus::kFound:
+      return "found";
+    case SearchStatus::kUnreachable:
+      return "unreachable";
+    case SearchStatus::kUnknownStart:
+      return "unknown_start";
+    case SearchStatus::kUnknownGoal:
+      return "unknown_goal";
+  }
+  return "unknown";
+}
+
+PlanResult dijkstra(const GoalGraph& g, int from, int to) { return best_first(g, from, to, 0); }
+
+PlanResult astar(const GoalGraph& g, int from, int to) {
+  // Skip the O(E) scale computation when the query is rejected anyway.
+  if (from < 0 || from >= g.num_nodes() || to < 0 || to >= g.num_nodes()) {
+    return best_first(g, from, to, 0);
+  }
+  return best_first(g, from, to, g.heuristic_scale());
+}
+
+PlanResult astar(const GoalGraph& g, int from, int to, double heuristic_scale) {
+  return best_first(g, from, to, heuristic_scale);
+}
+
+std::vector<double> costs_to(const GoalGraph& g, int to) {
+  const int n = g.num_nodes();
+  if (to < 0 || to >= n) return {};
+  // Reverse adjacency over usable edges, built per call: the graph stores only out-edges.
+  std::vector<std::vector<int>> in(n);
+  for (int e = 0; e < g.num_edges(); ++e) {
+    if (g.usable(e)) in[g.edge(e).to].push_back(e);
+  }
+  std::vector<double> dist(n, kInf);
+  std::vector<char> closed(n, 0);
+  std::priority_queue<OpenEntry, std::vector<OpenEntry>, OpenOrder> open;
+  dist[to] = 0;
+  open.push({0.0, 0.0, to});
+  while (!open.empty()) {
+    const int u = open.top().node;
+    open.pop();
+    if (closed[u]) continue;
+    closed[u] = 1;
+    for (int e : in[u]) {
+      const GraphEdge& edge = g.edge(e);
+      const int v = edge.from;
+      const double nd = dist[u] + edge.cost;
+      if (nd < dist[v]) {
+        dist[v] = nd;
+        open.push({nd, nd, v});
+      }
+    }
+  }
+  return dist;
+}
+
+}  // namespace dgrl

@@ -1,0 +1,6 @@
+# The only folder that includes <torch/torch.h>; its headers expose no torch types except
+# learning/nets.h, which is included only by learning/*.cpp. A precompiled header keeps each
+# TU's compile time down (torch.h alone costs ~20 s per TU).
+dgrl_library(learning)
+target_link_libraries(dgrl_learning PUBLIC dgrl::core PRIVATE dgrl_torch)
+target_precompile_headers(dgrl_learning PRIVATE <torch/torch.h>)

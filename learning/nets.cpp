@@ -1,0 +1,40 @@
+#include "learning/nets.h"
+
+namespace dgrl {
+
+torch::nn::Sequential make_mlp(int in, const std::vector<int>& hidden, int out) {
+  torch::nn::Sequential seq;
+  int prev = in;
+  for (int h : hidden) {
+    seq->push_back(torch::nn::Linear(prev, h));
+    seq->push_back(torch::nn::ReLU());
+    prev = h;
+  }
+  seq->push_back(torch::nn::Linear(prev, out));
+  return seq;
+}
+
+void soft_update(torch::nn::Module& target, const torch::nn::Module& source, double tau) {
+  torch::NoGradGuard no_grad;
+  auto t = target.parameters();
+  auto s = source.parameters();
+  for (size_t i = 0; i < t.size(); ++i) t[i].mul_(1.0 - tau).add_(s[i], tau);
+}
+
+void hard_update(torch::nn::Module& target, const torch::nn::Module& source) {
+  torch::NoGradGuard no_grad;
+  auto t = target.parameters();
+  auto s = source.parameters();
+  for (size_t i = 0; i < t.size(); ++i) t[i].copy_(s[i]);
+}
+
+torch::Tensor to_tensor(const std::vector<float>& v, int rows, int cols) {
+  return torch::from_blob(const_cast<float*>(v.data()), {rows, cols}, torch::kFloat32).clone();
+}
+
+torch::Tensor to_tensor(const double* v, int rows, int cols) {
+  return torch::from_blob(const_cast<double*>(v), {rows, cols}, torch::kFloat64)
+      .to(torch::kFloat32);
+}
+
+}  // namespace dgrl

@@ -1,0 +1,180 @@
+#include "learning/replay_buffer.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include "core/error.h"
+
+namespace dgrl {
+
+HerStrategy parse_her_strategy(const std::string& s) {
+  if (s == "future") return HerStrategy::kFuture;
+  if (s == "final") return HerStrategy::kFinal;
+  if (s == "episode") return HerStrategy::kEpisode;
+  if (s == "none") return HerStrategy::kNone;
+  throw Error("replay.her_strategy: unknown value '" + s +
+              "' (expected one of {future, final, episode, none})");
+}
+
+ReplayBuffer::ReplayBuffer(const EnvSpec& spec, const ReplaySettings& settings)
+    : spec_(spec), settings_(settings), strategy_(parse_her_strategy(settings.her_strategy)) {
+  T_ = spec.max_episode_steps;
+  if (T_ <= 0) throw Error("replay: env spec has no time limit (max_episode_steps <= 0)");
+  slots_ = std::max<long long>(1, settings.capacity / T_);
+  size_t rows = static_cast<size_t>(slots_) * (T_ + 1);
+  obs_.assign(rows * spec.obs_dim, 0.0);
+  ag_.assign(rows * spec.goal_dim, 0.0);
+  act_.assign(static_cast<size_t>(slots_) * T_ * spec.act_dim, 0.0);
+  dg_.assign(static_cast<size_t>(slots_) * spec.goal_dim, 0.0);
+  lengths_.assign(slots_, 0);
+}
+
+void ReplayBuffer::add(const EpisodeRecord& ep) {
+  const int T = ep.steps;
+  if (T <= 0 || T > T_) throw Error("replay: episode of " + std::to_string(T) + " steps");
+  const int od = spec_.obs_dim, gd = spec_.goal_dim, ad = spec_.act_dim;
+  long long slot = added_ % slots_;
+  if (added_ >= slots_) transitions_ -= lengths_[slot];
+  size_t row = static_cast<size_t>(slot) * (T_ + 1);
+  std::memcpy(&obs_[row * od], ep.obs.data(), sizeof(double) * (T + 1) * od);
+  std::memcpy(&ag_[row * gd], ep.achieved.data(), sizeof(double) * (T + 1) * gd);
+  std::memcpy(&act_[static_cast<size_t>(slot) * T_ * ad], ep.actions.data(),
+              sizeof(double) * T * ad);
+  std::memcpy(&dg_[static_cast<size_t>(slot) * gd], ep.desired.data(), sizeof(double) * gd);
+  lengths_[slot] = T;
+  transitions_ += T;
+  ++added_;
+}
+
+const double* ReplayBuffer::episode_achieved(int i) const {
+  return &ag_[static_cast<size_t>(i) * (T_ + 1) * spec_.goal_dim];
+}
+
+void ReplayBuffer::sample(int n, Rng& rng, Batch* out) const {
+  if (transitions_ == 0) throw Error("replay: sample from an empty buffer");
+  const int od = spec_.obs_dim, gd = spec_.goal_dim, ad = spec_.act_dim;
+  const long long stored = num_episodes();
+  out->n = n;
+  out->obs.resize(static_cast<size_t>(n) * od);
+  out->next_obs.resize(static_cast<size_t>(n) * od);
+  out->goal.resize(static_cast<size_t>(n) * gd);
+  out->action.resize(static_cast<size_t>(n) * ad);
+  out->reward.resize(n);
+  std::vector<double> goal(gd);
+  for (int i = 0; i < n; ++i) {
+    // Uniform over transitions: uniform slot and step, rejecting steps past the episode's end.
+    long long slot;
+    int t;
+    do {
+      slot = static_cast<long long>(rng.index(stored));
+      t = static_cast<int>(rng.index(T_));
+    } while (t >= lengths_[slot]);
+    const int len = lengths_[slot];
+    size_t row = static_cast<size_t>(slot) * (T_ + 1);
+    const double* ag = &ag_[row * gd];
+    // goal: the episode's own, or an achieved goal of the same episode (HER)
+    const double* g = &dg_[static_cast<size_t>(slot) * gd];
+    if (strategy_ != HerStrategy::kNone && rng.uniform() < settings_.her_ratio) {
+      int tg = len;
+      if (strategy_ == HerStrategy::kFuture)
+        tg = t + 1 + static_cast<int>(rng.index(len - t));
+      else if (strategy_ == HerStrategy::kEpisode)
+        tg = static_cast<int>(rng.index(len + 1));
+      g = ag + static_cast<size_t>(tg) * gd;
+    }
+    for (int k = 0; k < od; ++k) {
+      double inv = 1.0 / spec_.obs_scale[k];
+      out->obs[i * od + k] = static_cast<float>((obs_[(row + t) * od + k] - spec_.obs_offset[k]) * inv);
+      out->next_obs[i * od + k] =
+          static_cast<float>((obs_[(row + t + 1) * od + k] - spec_.obs_offset[k]) * inv);
+    }
+    for (int k = 0; k < gd; ++k) out->goal[i * gd + k] = static_cast<float>(g[k]);
+    const double* a = &act_[(static_cast<size_t>(slot) * T_ + t) * ad];
+    for (int k = 0; k < ad; ++k) out->action[i * ad + k] = static_cast<float>(a[k]);
+    out->reward[i] = static_cast<float>(goal_reward(spec_, ag + static_cast<size_t>(t + 1) * gd, g));
+  }
+}
+
+void ReplayBuffer::sample_achieved(int n, Rng& rng, std::vector<float>* out) const {
+  if (transitions_ == 0) throw Error("replay: sample from an empty buffer");
+  const int gd = spec_.goal_dim;
+  const long long stored = num_episodes();
+  out->resize(static_cast<size_t>(n) * gd);
+  for (int i = 0; i < n; ++i) {
+    long long slot;
+    int t;
+    do {
+      slot = static_cast<long long>(rng.index(stored));
+      t = static_cast<int>(rng.index(T_ + 1));
+    } while (t > lengths_[slot]);
+    const double* ag = &ag_[(static_cast<size_t>(slot) * (T_ + 1) + t) * gd];
+    for (int k = 0; k < gd; ++k) (*out)[i * gd + k] = static_cast<float>(ag[k]);
+  }
+}
+
+namespace {
+template <typename T>
+void put(std::string* s, const T& v) {
+  s->append(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+struct Reader {
+  const std::string& s;
+  size_t pos;
+  const std::string& source;
+  template <typename T>
+  T get() {
+    if (pos + sizeof(T) > s.size()) throw Error(source + ": replay section is truncated");
+    T v;
+    std::memcpy(&v, s.data() + pos, sizeof(T));
+    pos += sizeof(T);
+    return v;
+  }
+};
+}  // namespace
+
+std::string ReplayBuffer::serialize() const {
+  // Only the filled slots carry data (the ring fills from slot 0), so a young run's checkpoint is
+  // small. Sizes are written so that a buffer of another shape is rejected on load.
+  std::string s;
+  const uint64_t filled = static_cast<uint64_t>(num_episodes());
+  put(&s, static_cast<uint64_t>(slots_));
+  put(&s, static_cast<uint64_t>(T_));
+  put(&s, filled);
+  put(&s, added_);
+  put(&s, transitions_);
+  auto put_prefix = [&](const auto& v, size_t per_slot) {
+    s.append(reinterpret_cast<const char*>(v.data()), sizeof(v[0]) * per_slot * filled);
+  };
+  const size_t rows = T_ + 1;
+  put_prefix(obs_, rows * spec_.obs_dim);
+  put_prefix(ag_, rows * spec_.goal_dim);
+  put_prefix(act_, static_cast<size_t>(T_) * spec_.act_dim);
+  put_prefix(dg_, spec_.goal_dim);
+  put_prefix(lengths_, 1);
+  return s;
+}
+
+void ReplayBuffer::deserialize(const std::string& bytes, const std::string& source) {
+  Reader r{bytes, 0, source};
+  uint64_t slots = r.get<uint64_t>(), T = r.get<uint64_t>(), filled = r.get<uint64_t>();
+  if (slots != static_cast<uint64_t>(slots_) || T != static_cast<uint64_t>(T_) || filled > slots)
+    throw Error(source + ": replay buffer shape differs from the config (capacity or episode "
+                "length changed?)");
+  added_ = r.get<long long>();
+  transitions_ = r.get<long long>();
+  auto get_prefix = [&](auto& v, size_t per_slot) {
+    size_t n = sizeof(v[0]) * per_slot * filled;
+    if (r.pos + n > bytes.size()) throw Error(source + ": replay section is truncated");
+    std::memcpy(v.data(), bytes.data() + r.pos, n);
+    r.pos += n;
+  };
+  const size_t rows = T_ + 1;
+  get_prefix(obs_, rows * spec_.obs_dim);
+  get_prefix(ag_, rows * spec_.goal_dim);
+  get_prefix(act_, static_cast<size_t>(T_) * spec_.act_dim);
+  get_prefix(dg_, spec_.goal_dim);
+  get_prefix(lengths_, 1);
+  if (r.pos != bytes.size()) throw Error(source + ": replay section has trailing bytes");
+}
+
+}  // namespace dgrl

@@ -1,0 +1,70 @@
+#pragma once
+// Episode replay with HER relabelling (Andrychowicz et al. 2017), stored in flat arrays: one
+// block of (max_steps + 1) rows per episode slot, no per-transition heap objects.
+// Episodes never bootstrap-terminate (the standard HER choice): reaching a goal gives reward 0,
+// and the agent keeps acting; the value target is r + gamma * Q(s', pi(s')).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/goal_env.h"
+#include "core/rng.h"
+#include "learning/settings.h"
+
+namespace dgrl {
+
+enum class HerStrategy { kNone, kFuture, kFinal, kEpisode };
+HerStrategy parse_her_strategy(const std::string& s);  // throws dgrl::Error on unknown names
+
+// One finished episode as the rollout wrote it.
+struct EpisodeRecord {
+  int steps = 0;               // T actions
+  std::vector<double> obs;     // (T + 1) x obs_dim
+  std::vector<double> achieved;  // (T + 1) x goal_dim
+  std::vector<double> actions;   // T x act_dim
+  std::vector<double> desired;   // goal_dim: the episode's goal
+  void clear() { steps = 0; obs.clear(); achieved.clear(); actions.clear(); }
+};
+
+// A sampled batch, float32 row-major, ready to become tensors.
+struct Batch {
+  int n = 0;
+  std::vector<float> obs, next_obs;  // n x obs_dim, normalized with the EnvSpec
+  std::vector<float> goal;           // n x goal_dim, world units (the learner encodes it)
+  std::vector<float> action;         // n x act_dim
+  std::vector<float> reward;         // n
+};
+
+class ReplayBuffer {
+ public:
+  ReplayBuffer(const EnvSpec& spec, const ReplaySettings& settings);
+
+  void add(const EpisodeRecord& ep);
+  // n transitions uniformly over stored transitions, goals relabelled per the settings
+  void sample(int n, Rng& rng, Batch* out) const;
+  // every stored achieved goal of episode slot i, (steps + 1) x goal_dim
+  int num_episodes() const { return static_cast<int>(std::min<long long>(added_, slots_)); }
+  int episode_steps(int i) const { return lengths_[i]; }
+  const double* episode_achieved(int i) const;
+  long long transitions() const { return transitions_; }
+  long long episodes_added() const { return added_; }
+  // uniformly sampled stored achieved goals (n x goal_dim)
+  void sample_achieved(int n, Rng& rng, std::vector<float>* out) const;
+
+  // exact binary image, for checkpoints
+  std::string serialize() const;
+  void deserialize(const std::string& bytes, const std::string& source);
+
+ private:
+  EnvSpec spec_;
+  ReplaySettings settings_;
+  HerStrategy strategy_;
+  int T_;            // max_episode_steps
+  long long slots_;  // episode slots
+  std::vector<double> obs_, ag_, act_, dg_;
+  std::vector<int> lengths_;
+  long long added_ = 0;
+  long long transitions_ = 0;  // transitions currently stored
+};
+
+}  // namespace dgrl

@@ -1,0 +1,2 @@
+dgrl_library(planning)
+target_link_libraries(dgrl_planning PUBLIC dgrl::core dgrl::graph)

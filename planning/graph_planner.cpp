@@ -1,0 +1,98 @@
+#include "planning/graph_planner.h"
+
+#include <chrono>
+
+#include "core/error.h"
+
+namespace dgrl {
+
+GraphPlanner::GraphPlanner(const GoalGraph& graph, PlannerSettings settings)
+    : graph_(graph), settings_(std::move(settings)) {
+  if (settings_.search != "astar" && settings_.search != "dijkstra")
+    throw Error("planner.search: unknown value '" + settings_.search +
+                "' (expected one of {astar, dijkstra})");
+}
+
+void GraphPlanner::reset(const CodeTuple& goal_code, const double* goal) {
+  path_.clear();
+  prefix_cost_.clear();
+  progress_ = 0;
+  since_progress_ = 0;
+  planned_this_episode_ = false;
+  goal_node_ = -1;
+  if (graph_.num_nodes() < settings_.min_nodes) return;
+  goal_node_ = graph_.find(goal_code);
+  if (goal_node_ < 0) goal_node_ = graph_.nearest_node(goal);
+}
+
+void GraphPlanner::plan(int from) {
+  auto t0 = std::chrono::steady_clock::now();
+  PlanResult r = settings_.search == "astar" ? astar(graph_, from, goal_node_)
+                                             : dijkstra(graph_, from, goal_node_);
+  stats_.search_seconds +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ++stats_.searches;
+  if (planned_this_episode_) ++stats_.replans;
+  planned_this_episode_ = true;
+  stats_.expanded += r.expanded;
+  path_.clear();
+  prefix_cost_.clear();
+  progress_ = 0;
+  since_progress_ = 0;
+  if (!r) {
+    ++stats_.failures;
+    return;
+  }
+  path_ = r.path;
+  prefix_cost_.assign(path_.size(), 0.0);
+  for (size_t i = 1; i < path_.size(); ++i) {
+    int e = graph_.find_edge(path_[i - 1], path_[i]);
+    prefix_cost_[i] = prefix_cost_[i - 1] + graph_.edge(e).cost;
+  }
+}
+
+PlannerDecision GraphPlanner::step(const CodeTuple& current, const double* achieved) {
+  PlannerDecision d;
+  if (goal_node_ < 0) return d;  // graph too small: chase the goal
+  int cur = graph_.find(current);
+  if (cur < 0) cur = graph_.nearest_node(achieved);
+  if (cur == goal_node_) return d;
+
+  // Where is the agent on the current path? Only forward positions count as progress.
+  int pos = -1;
+  for (int i = static_cast<int>(path_.size()) - 1; i >= progress_ && i >= 0; --i)
+    if (path_[i] == cur) {
+      pos = i;
+      break;
+    }
+  if (pos > progress_) {
+    progress_ = pos;
+    since_progress_ = 0;
+  } else {
+    ++since_progress_;
+  }
+  // Between two path nodes the agent may pass through codes that are not on the path; it keeps
+  // chasing the same target then, and only a lack of progress triggers a replan.
+  // After a failed search the agent chases the goal for stuck_steps before the next try.
+  const bool due = !planned_this_episode_ || since_progress_ > settings_.stuck_steps;
+  if (path_.empty() && !due) return d;
+  if (due) {
+    plan(cur);
+    d.replanned = true;
+    d.status = path_.empty() ? SearchStatus::kUnreachable : SearchStatus::kFound;
+    if (path_.empty()) return d;  // no path: chase the goal
+  } else {
+    d.status = SearchStatus::kFound;
+  }
+  // farthest node within the horizon, at least one step ahead
+  int k = progress_ + 1;
+  while (k + 1 < static_cast<int>(path_.size()) &&
+         prefix_cost_[k + 1] - prefix_cost_[progress_] <= settings_.horizon)
+    ++k;
+  if (k >= static_cast<int>(path_.size()) - 1) return d;  // the goal node is within reach
+  d.use_goal = false;
+  d.node = path_[k];
+  return d;
+}
+
+}  // namespace dgrl

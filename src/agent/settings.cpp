@@ -1,0 +1,102 @@
+#include "agent/settings.h"
+
+#include "core/error.h"
+
+namespace dgrl {
+
+ConfigSchema make_schema(RunConfig* c) {
+  ConfigSchema s;
+  s.add("env", &c->env, "task name (see `dgrl envs`)");
+  s.add("maze_file", &c->maze_file, "override the task's maze file (empty: the task's own)");
+  s.add("seed", &c->seed, "one seed for env, sampling, networks and planner", 0, 1LL << 62);
+  s.add("high_level", &c->high_level, "high level over the same low level", {"graph", "none"});
+
+  TrainSettings& t = c->train;
+  s.add("total_steps", &t.total_steps, "environment steps of the whole run", 1, 1LL << 40);
+  s.add("train.warmup_steps", &t.warmup_steps, "random-action steps before learning", 0, 1LL << 40);
+  s.add("train.explore_noise", &t.explore_noise, "std of Gaussian action noise", 0, 10);
+  s.add("train.random_eps", &t.random_eps, "probability of a uniform random action", 0, 1);
+  s.add("train.updates_per_step", &t.updates_per_step, "gradient updates per env step", 0, 64);
+  s.add("train.end_on_success", &t.end_on_success, "training episodes end at the goal");
+  s.add("train.eval_interval", &t.eval_interval, "env steps between evaluations", 1, 1LL << 40);
+  s.add("train.eval_episodes", &t.eval_episodes, "episodes per periodic evaluation", 1, 100000);
+  s.add("train.final_eval_episodes", &t.final_eval_episodes, "episodes of the final evaluation",
+        1, 100000);
+  s.add("train.checkpoint_interval", &t.checkpoint_interval, "env steps between checkpoints", 1,
+        1LL << 40);
+  s.add("train.keep_checkpoints", &t.keep_checkpoints, "newest checkpoints kept", 1, 1000);
+  s.add("train.graph_interval", &t.graph_interval, "env steps between goal-graph rebuilds", 1,
+        1LL << 40);
+
+  LowLevelSettings& l = c->low;
+  s.add("low.bottleneck", &l.bottleneck, "condition the low level on z_q (DGRL) instead of the goal");
+  s.add("low.train_quantizer", &l.train_quantizer, "train the goal encoder + VQ (always on with "
+        "the bottleneck or the graph high level)");
+  TD3Settings& d = l.td3;
+  s.add("low.td3.hidden", &d.hidden, "actor and critic hidden sizes");
+  s.add("low.td3.actor_lr", &d.actor_lr, "actor Adam learning rate", 1e-7, 1);
+  s.add("low.td3.critic_lr", &d.critic_lr, "critic Adam learning rate", 1e-7, 1);
+  s.add("low.td3.gamma", &d.gamma, "discount", 0, 0.9999);
+  s.add("low.td3.tau", &d.tau, "target network Polyak factor", 0, 1);
+  s.add("low.td3.batch_size", &d.batch_size, "transitions per update", 1, 1 << 16);
+  s.add("low.td3.policy_delay", &d.policy_delay, "critic updates per actor update", 1, 100);
+  s.add("low.td3.target_noise", &d.target_noise, "target smoothing noise std", 0, 10);
+  s.add("low.td3.target_noise_clip", &d.target_noise_clip, "target smoothing noise clip", 0, 10);
+  s.add("low.td3.action_l2", &d.action_l2, "actor action-magnitude penalty", 0, 100);
+  s.add("low.td3.clip_target", &d.clip_target, "clip TD targets to [-1/(1-gamma), 0] (sparse)");
+  VQSettings& v = l.vq;
+  s.add("low.vq.groups", &v.groups, "G: code groups", 1, 64);
+  s.add("low.vq.codes", &v.codes, "L: codes per group", 2, 4096);
+  s.add("low.vq.group_dim", &v.group_dim, "size of each group's segment and codeword", 1, 256);
+  s.add("low.vq.decay", &v.decay, "EMA decay of the codebooks", 0, 0.99999);
+  s.add("low.vq.epsilon", &v.epsilon, "Laplace smoothing of EMA counts", 1e-12, 1);
+  s.add("low.vq.commitment", &v.commitment, "beta of the commitment loss", 0, 100);
+  s.add("low.vq.hidden", &v.hidden, "encoder and decoder hidden sizes");
+  s.add("low.vq.lr", &v.lr, "encoder/decoder Adam learning rate", 1e-7, 1);
+  s.add("low.vq.dead_threshold", &v.dead_threshold, "EMA count below which a code is dead", 0, 1e6);
+  s.add("low.vq.restart_interval", &v.restart_interval, "updates between dead-code restarts (0: "
+        "never)", 0, 1 << 30);
+  s.add("low.vq.critic_grad", &v.critic_grad, "also train the encoder through the critic loss");
+
+  ReplaySettings& r = c->replay;
+  s.add("replay.capacity", &r.capacity, "transitions kept", 1000, 1LL << 34);
+  s.add("replay.her_strategy", &r.her_strategy, "HER goal relabelling",
+        {"future", "final", "episode", "none"});
+  s.add("replay.her_ratio", &r.her_ratio, "probability of relabelling a sampled goal", 0, 1);
+
+  GraphSettings& g = c->graph;
+  s.add("graph.window", &g.window, "max step gap that makes an edge between codes", 1, 10000);
+  s.add("graph.edge_cost", &g.edge_cost, "edge cost used by search",
+        {"mean_steps", "min_steps", "unit"});
+  s.add("graph.min_edge_count", &g.min_edge_count, "observations an edge needs to be searched", 1,
+        1 << 30);
+
+  PlannerSettings& p = c->planner;
+  s.add("planner.search", &p.search, "graph search algorithm", {"astar", "dijkstra"});
+  s.add("planner.horizon", &p.horizon, "path cost (steps) the next subgoal may lie ahead", 0, 1e6);
+  s.add("planner.stuck_steps", &p.stuck_steps, "steps without progress before a replan", 1, 1 << 20);
+  s.add("planner.min_nodes", &p.min_nodes, "graph nodes needed before the planner is used", 1,
+        1 << 30);
+  return s;
+}
+
+void validate(const RunConfig& c, const std::string& src) {
+  if (c.low.td3.hidden.empty()) throw Error(src + ": low.td3.hidden: must list at least one size");
+  if (c.train.final_eval_episodes <= 0) throw Error(src + ": train.final_eval_episodes: must be > 0");
+}
+
+RunConfig load_config(const std::string& path, const std::vector<std::string>& overrides) {
+  RunConfig cfg;
+  ConfigSchema s = make_schema(&cfg);
+  if (!path.empty()) s.load_yaml_file(path);
+  s.apply_overrides(overrides);
+  validate(cfg, path.empty() ? "command line" : path);
+  return cfg;
+}
+
+std::string config_to_yaml(const RunConfig& cfg) {
+  RunConfig copy = cfg;
+  return make_schema(&copy).to_yaml();
+}
+
+}  // namespace dgrl

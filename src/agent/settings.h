@@ -1,0 +1,50 @@
+#pragma once
+// The whole run configuration: every settings struct the agent wires together, with their
+// defaults, and the schema that binds them to YAML keys (see configs/*.yaml and
+// `dgrl train --help-config`).
+#include <string>
+
+#include "core/config.h"
+#include "graph/goal_graph.h"
+#include "learning/low_level.h"
+#include "planning/graph_planner.h"
+
+namespace dgrl {
+
+struct TrainSettings {
+  long long total_steps = 100000;    // environment steps of the whole run
+  long long warmup_steps = 2000;     // uniform random actions, no updates, before learning starts
+  double explore_noise = 0.2;        // std of Gaussian action noise while training
+  double random_eps = 0.1;           // probability of a uniform random action while training
+  double updates_per_step = 1.0;     // gradient updates per environment step
+  bool end_on_success = true;        // training episodes end when the goal is reached
+  long long eval_interval = 5000;    // environment steps between evaluations (one metrics row each)
+  int eval_episodes = 10;            // episodes per periodic evaluation
+  int final_eval_episodes = 50;      // episodes of the final evaluation
+  long long checkpoint_interval = 10000;  // environment steps between checkpoints
+  int keep_checkpoints = 2;          // newest checkpoints kept; older ones are deleted
+  long long graph_interval = 2000;   // environment steps between goal-graph rebuilds from replay
+};
+
+struct RunConfig {
+  std::string env = "pointmaze-u";   // task name (see `dgrl envs`)
+  std::string maze_file;             // override the task's maze file (empty: the task's own)
+  long long seed = 0;                // drives env, sampling, networks and planner
+  std::string high_level = "graph";  // graph | none
+  TrainSettings train;
+  LowLevelSettings low;
+  ReplaySettings replay;
+  GraphSettings graph;
+  PlannerSettings planner;
+};
+
+// Binds every field of `cfg` to its dotted key, with ranges.
+ConfigSchema make_schema(RunConfig* cfg);
+// Loads a YAML file plus key=value overrides into a RunConfig (defaults for absent keys) and
+// checks cross-field constraints; throws dgrl::Error naming the file and key.
+RunConfig load_config(const std::string& path, const std::vector<std::string>& overrides);
+// The resolved config as YAML (what the run directory keeps).
+std::string config_to_yaml(const RunConfig& cfg);
+void validate(const RunConfig& cfg, const std::string& source);
+
+}  // namespace dgrl

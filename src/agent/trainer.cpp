@@ -1,0 +1,451 @@
+#include "agent/trainer.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "agent/checkpoint.h"
+#include "agent/high_level.h"
+#include "core/error.h"
+#include "core/fs.h"
+#include "envs/registry.h"
+
+namespace dgrl {
+
+const std::vector<std::string> kMetricColumns = {
+    "step",           "episodes",         "rollout/success_rate", "eval/success_rate",
+    "eval/mean_steps", "eval/final_distance", "train/critic_loss", "train/actor_loss",
+    "train/q_mean",   "vq/commit",        "vq/recon",             "vq/used_codes",
+    "vq/perplexity",  "graph/nodes",      "graph/edges",          "graph/components",
+    "plan/replans_per_episode", "time/elapsed_s", "time/steps_per_s", "time/env_s",
+    "time/update_s",  "time/plan_s",      "time/graph_s",         "time/eval_s"};
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::string config_hash(const RunConfig& cfg) {
+  // total_steps may change on resume (to extend a run); everything else must match
+  RunConfig c = cfg;
+  c.train.total_steps = 0;
+  return std::to_string(fnv1a64(config_to_yaml(c)));
+}
+
+std::string fmt(double v) {
+  std::ostringstream os;
+  os << std::setprecision(10) << v;
+  return os.str();
+}
+
+std::unique_ptr<GoalEnv> build_env(const RunConfig& cfg) {
+  EnvOptions o;
+  o.maze_file = cfg.maze_file;
+  return make_env(cfg.env, o);
+}
+
+LowLevelSettings effective_low(const RunConfig& cfg) {
+  LowLevelSettings l = cfg.low;
+  // the graph needs codes, so the quantizer is trained whenever the planner may be used
+  if (cfg.high_level == "graph") l.train_quantizer = true;
+  return l;
+}
+
+bool stderr_is_tty() { return ::isatty(STDERR_FILENO) == 1; }
+
+}  // namespace
+
+std::string EvalResult::to_json() const {
+  nlohmann::json j = {{"env", env},
+                      {"high_level", high_level},
+                      {"protocol", protocol},
+                      {"episodes", episodes},
+                      {"success_rate", success_rate},
+                      {"mean_steps", mean_steps},
+                      {"mean_final_distance", mean_final_distance},
+                      {"replans_per_episode", replans_per_episode},
+                      {"search_ms_per_decision", search_ms_per_decision}};
+  return j.dump(2);
+}
+
+Trainer::Trainer(const RunConfig& cfg, const std::string& run_dir, bool fresh)
+    : cfg_(cfg),
+      dir_(run_dir),
+      graph_(2, cfg.graph),
+      explore_rng_(derive_seed(cfg.seed, "explore")),
+      sample_rng_(derive_seed(cfg.seed, "sampling")) {
+  env_ = build_env(cfg_);
+  const EnvSpec& spec = env_->spec();
+  graph_ = GoalGraph(spec.goal_dim, cfg_.graph);
+  replay_ = std::make_unique<ReplayBuffer>(spec, cfg_.replay);
+  agent_ = std::make_unique<LowLevelAgent>(spec, effective_low(cfg_), cfg_.seed);
+  // validate the planner settings now rather than at the first episode
+  GraphPlanner check(graph_, cfg_.planner);
+  (void)check;
+  env_->reset(derive_seed(cfg_.seed, "env"), ResetMode::kTrain);
+  next_eval_ = cfg_.train.eval_interval;
+  next_ckpt_ = cfg_.train.checkpoint_interval;
+  next_graph_ = std::max(cfg_.train.graph_interval, cfg_.train.warmup_steps);
+  if (!fresh) return;
+  if (file_exists(dir_ + "/checkpoints/latest") || file_exists(dir_ + "/metrics.csv"))
+    throw Error(dir_ + ": already holds a run (use `dgrl train --resume " + dir_ +
+                "` to continue it, or choose another --out)");
+  make_dirs(dir_ + "/checkpoints");
+  write_file_atomic(dir_ + "/config.yaml", config_to_yaml(cfg_));
+  std::string header;
+  for (size_t i = 0; i < kMetricColumns.size(); ++i) header += (i ? "," : "") + kMetricColumns[i];
+  write_file_atomic(dir_ + "/metrics.csv", header + "\n");
+}
+
+Trainer::Trainer(const RunConfig& cfg, const std::string& run_dir) : Trainer(cfg, run_dir, true) {}
+Trainer::~Trainer() = default;
+
+std::unique_ptr<Trainer> Trainer::open(const std::string& run_dir) {
+  std::string cfg_path = run_dir + "/config.yaml";
+  if (!file_exists(cfg_path))
+    throw Error(run_dir + ": not a run directory (no config.yaml; create one with `dgrl train`)");
+  RunConfig cfg = load_config(cfg_path, {});
+  std::unique_ptr<Trainer> t(new Trainer(cfg, run_dir, false));
+  t->load_latest();
+  return t;
+}
+
+std::unique_ptr<Trainer> Trainer::resume(const std::string& run_dir, long long total_steps) {
+  auto t = open(run_dir);
+  if (total_steps > 0 && total_steps != t->cfg_.train.total_steps) {
+    t->cfg_.train.total_steps = total_steps;
+    write_file_atomic(run_dir + "/config.yaml", config_to_yaml(t->cfg_));
+  }
+  // drop metric rows written after the checkpoint, so the resumed run appends exactly once
+  std::string csv = read_file(run_dir + "/metrics.csv");
+  std::istringstream in(csv);
+  std::string line, kept;
+  bool first = true;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    if (!first) {
+      long long s = std::atoll(line.substr(0, line.find(',')).c_str());
+      if (s > t->step_) continue;
+    }
+    first = false;
+    kept += line + "\n";
+  }
+  write_file_atomic(run_dir + "/metrics.csv", kept);
+  return t;
+}
+
+void Trainer::load_latest() {
+  std::string latest = dir_ + "/checkpoints/latest";
+  if (!file_exists(latest))
+    throw Error(dir_ + ": no checkpoint yet (checkpoints/latest is missing); start the run again");
+  std::string name = read_file(latest);
+  while (!name.empty() && (name.back() == '\n' || name.back() == ' ')) name.pop_back();
+  std::string path = dir_ + "/checkpoints/" + name;
+  Checkpoint ck = read_checkpoint(path);
+  if (ck.config_hash != config_hash(cfg_))
+    throw Error(path + ": checkpoint was written with another config than " + dir_ +
+                "/config.yaml (was config.yaml edited?)");
+  for (const char* s : {"learner", "replay", "graph", "state"})
+    if (!ck.sections.count(s))
+      throw Error(path + ": checkpoint has no '" + std::string(s) + "' section");
+  agent_->load(ck.sections["learner"], path);
+  replay_->deserialize(ck.sections["replay"], path);
+  graph_ = GoalGraph::from_json(ck.sections["graph"], path);
+  nlohmann::json st;
+  try {
+    st = nlohmann::json::parse(ck.sections["state"]);
+    step_ = st.at("step");
+    episodes_ = st.at("episodes");
+    update_credit_ = st.at("update_credit");
+    next_eval_ = st.at("next_eval");
+    next_ckpt_ = st.at("next_ckpt");
+    next_graph_ = st.at("next_graph");
+    roll_episodes_ = st.at("roll_episodes");
+    roll_successes_ = st.at("roll_successes");
+    explore_rng_.set_state(st.at("explore_rng"));
+    sample_rng_.set_state(st.at("sample_rng"));
+    env_->set_rng_state(st.at("env_rng"));
+    const auto& u = st.at("last_update");
+    last_update_.critic_loss = u.at(0);
+    last_update_.actor_loss = u.at(1);
+    last_update_.q_mean = u.at(2);
+    last_update_.vq_commit = u.at(3);
+    last_update_.vq_recon = u.at(4);
+    const auto& tm = st.at("time");
+    t_env_ = tm.at(0);
+    t_update_ = tm.at(1);
+    t_plan_ = tm.at(2);
+    t_graph_ = tm.at(3);
+    t_eval_ = tm.at(4);
+    t_total_ = tm.at(5);
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(path + ": checkpoint state section is corrupted (" + std::string(e.what()) + ")");
+  }
+}
+
+void Trainer::checkpoint() {
+  nlohmann::json st = {{"step", step_},
+                       {"episodes", episodes_},
+                       {"update_credit", update_credit_},
+                       {"next_eval", next_eval_},
+                       {"next_ckpt", next_ckpt_},
+                       {"next_graph", next_graph_},
+                       {"roll_episodes", roll_episodes_},
+                       {"roll_successes", roll_successes_},
+                       {"explore_rng", explore_rng_.state()},
+                       {"sample_rng", sample_rng_.state()},
+                       {"env_rng", env_->rng_state()},
+                       {"last_update",
+                        {last_update_.critic_loss, last_update_.actor_loss, last_update_.q_mean,
+                         last_update_.vq_commit, last_update_.vq_recon}},
+                       {"time", {t_env_, t_update_, t_plan_, t_graph_, t_eval_, t_total_}}};
+  Checkpoint ck;
+  ck.step = step_;
+  ck.config_hash = config_hash(cfg_);
+  ck.sections["learner"] = agent_->save();
+  ck.sections["replay"] = replay_->serialize();
+  ck.sections["graph"] = graph_.to_json();
+  ck.sections["state"] = st.dump();
+  char name[64];
+  std::snprintf(name, sizeof(name), "ckpt_%012lld.bin", step_);
+  std::string cdir = dir_ + "/checkpoints";
+  write_checkpoint(cdir + "/" + name, ck);
+  write_file_atomic(cdir + "/latest", std::string(name) + "\n");
+  write_file_atomic(dir_ + "/graph.json", ck.sections["graph"]);
+  // rotate: keep the newest keep_checkpoints files (names sort by step)
+  std::vector<std::string> all;
+  for (const auto& e : std::filesystem::directory_iterator(cdir)) {
+    std::string f = e.path().filename().string();
+    if (f.rfind("ckpt_", 0) == 0 && f.size() > 4 && f.substr(f.size() - 4) == ".bin")
+      all.push_back(f);
+  }
+  std::sort(all.begin(), all.end());
+  for (size_t i = 0; i + cfg_.train.keep_checkpoints < all.size(); ++i)
+    std::filesystem::remove(cdir + "/" + all[i]);
+}
+
+void Trainer::rebuild_graph() {
+  const int gd = env_->spec().goal_dim;
+  graph_.clear();
+  std::vector<CodeTuple> codes;
+  for (int i = 0; i < replay_->num_episodes(); ++i) {
+    int T = replay_->episode_steps(i);
+    const double* ag = replay_->episode_achieved(i);
+    agent_->encode_batch(ag, T + 1, &codes);
+    graph_.observe_episode(codes, ag);
+  }
+  (void)gd;
+}
+
+EvalResult Trainer::evaluate(const std::string& high_level, int episodes) {
+  auto env = build_env(cfg_);
+  auto hl = make_high_level(high_level, graph_, *agent_, cfg_.planner);
+  EvalResult r;
+  r.env = cfg_.env;
+  r.high_level = high_level;
+  r.protocol = env->spec().protocol;
+  r.episodes = episodes;
+  const uint64_t base = derive_seed(cfg_.seed, "eval");
+  const int ad = env->spec().act_dim;
+  Vec action(ad);
+  int successes = 0;
+  long long total_steps = 0;
+  double total_dist = 0;
+  for (int ep = 0; ep < episodes; ++ep) {
+    GoalObs obs = env->reset(base + ep, ResetMode::kEval);
+    hl->reset(obs);
+    StepResult res;
+    int t = 0;
+    bool success = false;
+    double dist = 0;
+    while (true) {
+      Subgoal sg = hl->subgoal(obs);
+      agent_->act(obs.observation.data(), sg, action.data());
+      res = env->step(action);
+      ++t;
+      obs = res.obs;
+      dist = res.info.distance;
+      if (res.info.is_success) success = true;
+      if (res.terminated || res.truncated) break;
+    }
+    successes += success;
+    total_steps += t;
+    total_dist += dist;
+  }
+  r.success_rate = static_cast<double>(successes) / episodes;
+  r.mean_steps = static_cast<double>(total_steps) / episodes;
+  r.mean_final_distance = total_dist / episodes;
+  if (const PlannerStats* ps = hl->stats()) {
+    r.replans_per_episode = static_cast<double>(ps->replans) / episodes;
+    r.search_ms_per_decision = ps->searches ? 1e3 * ps->search_seconds / ps->searches : 0;
+  }
+  return r;
+}
+
+void Trainer::eval_and_log() {
+  auto t0 = Clock::now();
+  EvalResult r = evaluate(cfg_.high_level, cfg_.train.eval_episodes);
+  t_eval_ += since(t0);
+  VQStats vs = agent_->vq_stats();
+  int used = 0;
+  double perp = 0;
+  for (size_t g = 0; g < vs.used_codes.size(); ++g) {
+    used += vs.used_codes[g];
+    perp += vs.perplexity[g] / vs.used_codes.size();
+  }
+  double roll = roll_episodes_ ? static_cast<double>(roll_successes_) / roll_episodes_ : 0;
+  std::vector<double> row = {static_cast<double>(step_),
+                             static_cast<double>(episodes_),
+                             roll,
+                             r.success_rate,
+                             r.mean_steps,
+                             r.mean_final_distance,
+                             last_update_.critic_loss,
+                             last_update_.actor_loss,
+                             last_update_.q_mean,
+                             last_update_.vq_commit,
+                             last_update_.vq_recon,
+                             static_cast<double>(used),
+                             perp,
+                             static_cast<double>(graph_.num_nodes()),
+                             static_cast<double>(graph_.num_edges()),
+                             static_cast<double>(graph_.connected_components()),
+                             r.replans_per_episode,
+                             t_total_,
+                             t_total_ > 0 ? step_ / t_total_ : 0,
+                             t_env_,
+                             t_update_,
+                             t_plan_,
+                             t_graph_,
+                             t_eval_};
+  std::string line;
+  for (size_t i = 0; i < row.size(); ++i) line += (i ? "," : "") + fmt(row[i]);
+  append_line(dir_ + "/metrics.csv", line);
+  roll_episodes_ = roll_successes_ = 0;
+
+  double rate = t_total_ > 0 ? step_ / t_total_ : 0;
+  double eta = rate > 0 ? (cfg_.train.total_steps - step_) / rate : 0;
+  std::fprintf(stderr,
+               "%s[%s] step %lld/%lld  %.0f steps/s  eval success %.2f  rollout %.2f  graph %d "
+               "nodes  ETA %.0fs%s",
+               stderr_is_tty() ? "\r\033[K" : "", cfg_.env.c_str(), step_,
+               cfg_.train.total_steps, rate, r.success_rate, roll, graph_.num_nodes(), eta,
+               stderr_is_tty() ? "" : "\n");
+  std::fflush(stderr);
+}
+
+void Trainer::write_final(const EvalResult& r) {
+  write_file_atomic(dir_ + "/final_eval.json", r.to_json() + "\n");
+}
+
+RunSummary Trainer::run(long long stop_after_steps) {
+  const TrainSettings& ts = cfg_.train;
+  const EnvSpec& spec = env_->spec();
+  const int ad = spec.act_dim, od = spec.obs_dim, gd = spec.goal_dim;
+  auto hl = make_high_level(cfg_.high_level, graph_, *agent_, cfg_.planner);
+  const long long started_at = step_;
+  EpisodeRecord ep;
+  Vec action(ad);
+  Batch batch;
+  auto run_t0 = Clock::now();
+  double total_at_start = t_total_;
+
+  while (step_ < ts.total_steps) {
+    // one training episode
+    GoalObs obs = env_->reset(ResetMode::kTrain);
+    hl->reset(obs);
+    ep.clear();
+    ep.desired = obs.desired_goal;
+    ep.obs.insert(ep.obs.end(), obs.observation.begin(), obs.observation.end());
+    ep.achieved.insert(ep.achieved.end(), obs.achieved_goal.begin(), obs.achieved_goal.end());
+    bool success = false;
+    while (true) {
+      if (step_ < ts.warmup_steps) {
+        for (auto& a : action) a = explore_rng_.uniform(-1.0, 1.0);
+      } else {
+        auto tp = Clock::now();
+        Subgoal sg = hl->subgoal(obs);
+        t_plan_ += since(tp);
+        agent_->act(obs.observation.data(), sg, action.data());
+        if (explore_rng_.uniform() < ts.random_eps) {
+          for (auto& a : action) a = explore_rng_.uniform(-1.0, 1.0);
+        } else {
+          for (auto& a : action)
+            a = std::clamp(a + ts.explore_noise * explore_rng_.normal(), -1.0, 1.0);
+        }
+      }
+      auto te = Clock::now();
+      StepResult res = env_->step(action);
+      t_env_ += since(te);
+      ++step_;
+      obs = res.obs;
+      ep.actions.insert(ep.actions.end(), action.begin(), action.end());
+      ep.obs.insert(ep.obs.end(), obs.observation.begin(), obs.observation.end());
+      ep.achieved.insert(ep.achieved.end(), obs.achieved_goal.begin(), obs.achieved_goal.end());
+      ++ep.steps;
+      success = success || res.info.is_success;
+
+      if (step_ >= ts.warmup_steps && replay_->transitions() > 0) {
+        update_credit_ += ts.updates_per_step;
+        auto tu = Clock::now();
+        while (update_credit_ >= 1.0) {
+          replay_->sample(cfg_.low.td3.batch_size, sample_rng_, &batch);
+          last_update_ = agent_->update(batch, sample_rng_);
+          update_credit_ -= 1.0;
+        }
+        t_update_ += since(tu);
+      }
+      if ((res.terminated && ts.end_on_success) || res.truncated || step_ >= ts.total_steps) break;
+    }
+    (void)od;
+    (void)gd;
+    replay_->add(ep);
+    ++episodes_;
+    ++roll_episodes_;
+    roll_successes_ += success;
+    t_total_ = total_at_start + since(run_t0);
+
+    // periodic work happens between episodes, so a checkpoint never splits an episode
+    if (step_ >= next_graph_) {
+      auto tg = Clock::now();
+      rebuild_graph();
+      t_graph_ += since(tg);
+      while (next_graph_ <= step_) next_graph_ += ts.graph_interval;
+    }
+    if (step_ >= next_eval_) {
+      eval_and_log();
+      while (next_eval_ <= step_) next_eval_ += ts.eval_interval;
+    }
+    t_total_ = total_at_start + since(run_t0);
+    bool stop_now = stop_after_steps > 0 && step_ - started_at >= stop_after_steps;
+    if (step_ >= next_ckpt_ || step_ >= ts.total_steps || stop_now) {
+      while (next_ckpt_ <= step_) next_ckpt_ += ts.checkpoint_interval;
+      checkpoint();
+    }
+    if (stop_now && step_ < ts.total_steps) {
+      RunSummary s;
+      s.steps = step_;
+      s.wall_seconds = t_total_;
+      return s;
+    }
+  }
+  if (stderr_is_tty()) std::fprintf(stderr, "\n");
+  RunSummary s;
+  s.steps = step_;
+  s.final_eval = evaluate(cfg_.high_level, ts.final_eval_episodes);
+  t_total_ = total_at_start + since(run_t0);
+  s.wall_seconds = t_total_;
+  write_final(s.final_eval);
+  return s;
+}
+
+}  // namespace dgrl

@@ -1,0 +1,97 @@
+#pragma once
+// The composition root: wires env, replay, low-level learner, goal graph and high-level
+// controller, runs the training loop, evaluates with the documented protocol, and keeps the run
+// directory:
+//   RUN_DIR/config.yaml            resolved config (every key, with its doc)
+//   RUN_DIR/metrics.csv            one row per evaluation (see kMetricColumns)
+//   RUN_DIR/graph.json             the goal graph at the latest checkpoint
+//   RUN_DIR/checkpoints/ckpt_<step>.bin, RUN_DIR/checkpoints/latest
+//   RUN_DIR/final_eval.json        the final evaluation (written when the run completes)
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "agent/settings.h"
+#include "core/goal_env.h"
+#include "graph/goal_graph.h"
+#include "learning/low_level.h"
+#include "learning/replay_buffer.h"
+
+namespace dgrl {
+
+// Evaluation protocol: `episodes` episodes from the env's evaluation start/goal (ResetMode::kEval;
+// episode i is reset with seed derive_seed(seed, "eval") + i), deterministic low-level actions,
+// each episode ending at success or at the time limit. success_rate = successful episodes /
+// episodes; mean_steps = mean episode length over all episodes.
+struct EvalResult {
+  std::string env, high_level, protocol;
+  int episodes = 0;
+  double success_rate = 0;
+  double mean_steps = 0;
+  double mean_final_distance = 0;
+  double replans_per_episode = 0;
+  double search_ms_per_decision = 0;  // mean wall time of one graph search
+  std::string to_json() const;
+};
+
+struct RunSummary {
+  long long steps = 0;
+  double wall_seconds = 0;
+  EvalResult final_eval;
+};
+
+class Trainer {
+ public:
+  // A new run in run_dir (created; must not already hold a run).
+  Trainer(const RunConfig& cfg, const std::string& run_dir);
+  // Continue the run in run_dir from its latest checkpoint. total_steps, if > 0, replaces the
+  // saved total (to extend a finished run).
+  static std::unique_ptr<Trainer> resume(const std::string& run_dir, long long total_steps = 0);
+  // Load a run's latest state for evaluation or inspection (no training).
+  static std::unique_ptr<Trainer> open(const std::string& run_dir);
+  ~Trainer();
+
+  // Trains until total_steps, writing metrics, checkpoints and the final evaluation.
+  // stop_after_steps > 0 makes it return (after a checkpoint) once that many steps were done in
+  // this call, which tests use to simulate an interruption.
+  RunSummary run(long long stop_after_steps = 0);
+  EvalResult evaluate(const std::string& high_level, int episodes);
+
+  const RunConfig& config() const { return cfg_; }
+  const GoalGraph& graph() const { return graph_; }
+  const LowLevelAgent& agent() const { return *agent_; }
+  const GoalEnv& env() const { return *env_; }
+  long long steps() const { return step_; }
+  // Rebuilds the goal graph from every achieved goal in replay with the current encoder.
+  void rebuild_graph();
+
+ private:
+  Trainer(const RunConfig& cfg, const std::string& run_dir, bool fresh);
+  void checkpoint();
+  void load_latest();
+  void eval_and_log();
+  void write_final(const EvalResult& r);
+
+  RunConfig cfg_;
+  std::string dir_;
+  std::unique_ptr<GoalEnv> env_;
+  std::unique_ptr<ReplayBuffer> replay_;
+  std::unique_ptr<LowLevelAgent> agent_;
+  GoalGraph graph_;
+  Rng explore_rng_, sample_rng_;
+
+  long long step_ = 0, episodes_ = 0;
+  double update_credit_ = 0;
+  long long next_eval_ = 0, next_ckpt_ = 0, next_graph_ = 0;
+  // rollout statistics since the last metrics row
+  long long roll_episodes_ = 0, roll_successes_ = 0;
+  UpdateStats last_update_;
+  // wall time split, seconds, since the run started (restored on resume)
+  double t_env_ = 0, t_update_ = 0, t_plan_ = 0, t_graph_ = 0, t_eval_ = 0, t_total_ = 0;
+};
+
+// Column names of metrics.csv, in order.
+extern const std::vector<std::string> kMetricColumns;
+
+}  // namespace dgrl

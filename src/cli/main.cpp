@@ -1,0 +1,265 @@
+// dgrl: the command-line front end. Every dgrl::Error (bad config, bad file, bad argument)
+// becomes one line on stderr and exit code 2.
+#include <ATen/Parallel.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "agent/settings.h"
+#include "agent/trainer.h"
+#include "core/error.h"
+#include "core/fs.h"
+#include "envs/registry.h"
+#include "graph/search.h"
+#include "learning/low_level.h"
+
+using namespace dgrl;
+
+namespace {
+
+// One thread for libtorch and OpenBLAS per process: on 2 cores, intra-op threads only
+// oversubscribe (see docs/ARCHITECTURE.md); parallelism is across runs.
+void pin_threads() {
+  setenv("OPENBLAS_NUM_THREADS", "1", 0);
+  setenv("OMP_NUM_THREADS", "1", 0);
+  at::set_num_threads(1);
+}
+
+int cmd_train(const std::string& config, const std::vector<std::string>& overrides,
+              const std::string& out, const std::string& resume, bool help_config) {
+  if (help_config) {
+    RunConfig cfg;
+    std::cout << make_schema(&cfg).describe();
+    return 0;
+  }
+  std::unique_ptr<Trainer> trainer;
+  if (!resume.empty()) {
+    long long total = 0;
+    for (const auto& o : overrides) {
+      if (o.rfind("total_steps=", 0) != 0)
+        throw Error("command line: only total_steps=N may be given with --resume (got '" + o +
+                    "'); the run's config.yaml holds the rest");
+      RunConfig tmp;
+      make_schema(&tmp).set("total_steps", o.substr(12), "command line");
+      total = tmp.train.total_steps;
+    }
+    trainer = Trainer::resume(resume, total);
+    std::fprintf(stderr, "resuming %s at step %lld\n", resume.c_str(), trainer->steps());
+  } else {
+    if (config.empty()) throw Error("command line: dgrl train needs CONFIG.yaml (or --resume DIR)");
+    if (out.empty()) throw Error("command line: dgrl train needs --out RUN_DIR");
+    RunConfig cfg = load_config(config, overrides);
+    trainer = std::make_unique<Trainer>(cfg, out);
+  }
+  const std::string dir = resume.empty() ? out : resume;
+  std::fprintf(stderr, "env %s | high level %s | protocol: %s\n", trainer->config().env.c_str(),
+               trainer->config().high_level.c_str(), trainer->env().spec().protocol.c_str());
+  RunSummary s = trainer->run();
+  std::printf("success_rate %.3f (%d episodes, %s protocol, high level %s)\n",
+              s.final_eval.success_rate, s.final_eval.episodes, s.final_eval.env.c_str(),
+              s.final_eval.high_level.c_str());
+  std::printf("run_dir %s\n", dir.c_str());
+  std::printf("steps %lld wall_seconds %.1f\n", s.steps, s.wall_seconds);
+  return 0;
+}
+
+int cmd_eval(const std::string& dir, int episodes, const std::string& high_level, bool json) {
+  auto t = Trainer::open(dir);
+  std::string hl = high_level.empty() ? t->config().high_level : high_level;
+  EvalResult r = t->evaluate(hl, episodes);
+  if (json) {
+    std::cout << r.to_json() << "\n";
+  } else {
+    std::printf("env %s  high level %s  episodes %d\nsuccess_rate %.3f  mean_steps %.1f  "
+                "mean_final_distance %.3f  replans/episode %.2f\nprotocol: %s\n",
+                r.env.c_str(), r.high_level.c_str(), r.episodes, r.success_rate, r.mean_steps,
+                r.mean_final_distance, r.replans_per_episode, r.protocol.c_str());
+  }
+  return 0;
+}
+
+int cmd_graph_stats(const std::string& dir, bool json) {
+  auto t = Trainer::open(dir);
+  const GoalGraph& g = t->graph();
+  VQStats vs = t->agent().vq_stats();
+  int usable = 0;
+  for (int e = 0; e < g.num_edges(); ++e) usable += g.usable(e);
+  nlohmann::json j = {{"nodes", g.num_nodes()},
+                      {"edges", g.num_edges()},
+                      {"usable_edges", usable},
+                      {"components", g.connected_components()},
+                      {"step", t->steps()},
+                      {"codebook",
+                       {{"groups", t->agent().settings().vq.groups},
+                        {"codes_per_group", t->agent().settings().vq.codes},
+                        {"used_codes", vs.used_codes},
+                        {"perplexity", vs.perplexity}}}};
+  if (json) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::printf("nodes %d  edges %d (usable %d)  components %d  at step %lld\n", g.num_nodes(),
+                g.num_edges(), usable, g.connected_components(), t->steps());
+    for (size_t k = 0; k < vs.used_codes.size(); ++k)
+      std::printf("group %zu: %d/%d codes used, perplexity %.2f\n", k, vs.used_codes[k],
+                  t->agent().settings().vq.codes, vs.perplexity[k]);
+  }
+  return 0;
+}
+
+int cmd_bench_update(const std::vector<int>& hidden, int batch, int obs_dim, int goal_dim,
+                     int act_dim, int iters, bool bottleneck, bool json) {
+  if (iters <= 0 || batch <= 0 || obs_dim <= 0 || goal_dim <= 0 || act_dim <= 0)
+    throw Error("command line: --iters, --batch and the dims must be > 0");
+  EnvSpec spec;
+  spec.name = "bench";
+  spec.obs_dim = obs_dim;
+  spec.goal_dim = goal_dim;
+  spec.act_dim = act_dim;
+  spec.obs_scale.assign(obs_dim, 1.0);
+  spec.obs_offset.assign(obs_dim, 0.0);
+  spec.goal_low.assign(goal_dim, -1.0);
+  spec.goal_high.assign(goal_dim, 1.0);
+  spec.max_episode_steps = 100;
+  LowLevelSettings s;
+  s.bottleneck = bottleneck;
+  s.train_quantizer = bottleneck;
+  s.td3.hidden = hidden;
+  s.td3.batch_size = batch;
+  LowLevelAgent agent(spec, s, 0);
+  Rng rng(0);
+  Batch b;
+  b.n = batch;
+  auto fill = [&](std::vector<float>& v, size_t n) {
+    v.resize(n);
+    for (auto& x : v) x = static_cast<float>(rng.uniform(-1, 1));
+  };
+  fill(b.obs, static_cast<size_t>(batch) * obs_dim);
+  fill(b.next_obs, static_cast<size_t>(batch) * obs_dim);
+  fill(b.goal, static_cast<size_t>(batch) * goal_dim);
+  fill(b.action, static_cast<size_t>(batch) * act_dim);
+  fill(b.reward, batch);
+  for (int i = 0; i < std::min(iters, 20); ++i) agent.update(b, rng);  // warm-up
+  auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < iters; ++i) agent.update(b, rng);
+  double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  double ups = iters / secs;
+  std::string h;
+  for (size_t i = 0; i < hidden.size(); ++i) h += (i ? "," : "") + std::to_string(hidden[i]);
+  if (json) {
+    nlohmann::json j = {{"updates_per_s", ups},   {"iters", iters},     {"seconds", secs},
+                        {"hidden", hidden},       {"batch", batch},     {"obs_dim", obs_dim},
+                        {"goal_dim", goal_dim},   {"act_dim", act_dim}, {"bottleneck", bottleneck},
+                        {"torch_threads", at::get_num_threads()}};
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::printf("updates_per_s %.1f  (%d iters, hidden %s, batch %d, obs %d, goal %d, act %d)\n",
+                ups, iters, h.c_str(), batch, obs_dim, goal_dim, act_dim);
+  }
+  return 0;
+}
+
+int cmd_envs(bool json) {
+  nlohmann::json arr = nlohmann::json::array();
+  for (const auto& name : env_names()) {
+    auto env = make_env(name);
+    const EnvSpec& s = env->spec();
+    arr.push_back({{"name", name},
+                   {"obs_dim", s.obs_dim},
+                   {"goal_dim", s.goal_dim},
+                   {"act_dim", s.act_dim},
+                   {"max_episode_steps", s.max_episode_steps},
+                   {"success_threshold", s.success_threshold},
+                   {"reward", s.sparse_reward ? "sparse" : "dense"},
+                   {"protocol", s.protocol}});
+  }
+  if (json) {
+    std::cout << arr.dump(2) << "\n";
+  } else {
+    for (const auto& e : arr)
+      std::printf("%-18s %s\n", e["name"].get<std::string>().c_str(),
+                  e["protocol"].get<std::string>().c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  pin_threads();
+  CLI::App app{"dgrl: goal-conditioned RL with discrete goal codes as the planner's state"};
+  app.require_subcommand(1);
+
+  auto* train = app.add_subcommand("train", "train an agent (or continue one with --resume)");
+  std::string config, out, resume;
+  std::vector<std::string> overrides;
+  bool help_config = false;
+  train->add_option("config", config, "CONFIG.yaml");
+  train->add_option("overrides", overrides, "key=value overrides (dotted keys)");
+  train->add_option("--out", out, "run directory to create");
+  train->add_option("--resume", resume, "run directory to continue from its last checkpoint");
+  train->add_flag("--help-config", help_config, "list every config key with its default and doc");
+
+  auto* eval = app.add_subcommand("eval", "evaluate a run with the documented protocol");
+  std::string eval_dir, eval_hl;
+  int episodes = 50;
+  bool eval_json = false;
+  eval->add_option("run_dir", eval_dir, "run directory")->required();
+  eval->add_option("--episodes", episodes, "evaluation episodes")->check(CLI::PositiveNumber);
+  eval->add_option("--high-level", eval_hl, "graph | none (default: the run's)")
+      ->check(CLI::IsMember({"graph", "none"}));
+  eval->add_flag("--json", eval_json, "print JSON");
+
+  auto* graph = app.add_subcommand("graph", "inspect a run's goal graph");
+  graph->require_subcommand(1);
+  auto* gstats = graph->add_subcommand("stats", "nodes, edges, components, codebook usage");
+  std::string graph_dir;
+  bool graph_json = false;
+  gstats->add_option("run_dir", graph_dir, "run directory")->required();
+  gstats->add_flag("--json", graph_json, "print JSON");
+
+  auto* bench = app.add_subcommand("bench", "throughput benchmarks");
+  bench->require_subcommand(1);
+  auto* bupdate = bench->add_subcommand("update", "one low-level TD3 update");
+  std::vector<int> hidden{300, 300};
+  int batch = 128, obs_dim = 30, goal_dim = 2, act_dim = 8, iters = 500;
+  bool bench_json = false, bench_bottleneck = false;
+  bupdate->add_option("--hidden", hidden, "hidden sizes")->delimiter(',');
+  bupdate->add_option("--batch", batch, "batch size");
+  bupdate->add_option("--obs-dim", obs_dim, "observation size");
+  bupdate->add_option("--goal-dim", goal_dim, "goal size");
+  bupdate->add_option("--act-dim", act_dim, "action size");
+  bupdate->add_option("--iters", iters, "timed updates");
+  bupdate->add_flag("--bottleneck", bench_bottleneck, "include the VQ bottleneck and its losses");
+  bupdate->add_flag("--json", bench_json, "print JSON");
+
+  auto* envs = app.add_subcommand("envs", "list the registered tasks and their protocols");
+  bool envs_json = false;
+  envs->add_flag("--json", envs_json, "print JSON");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+  try {
+    if (*train) return cmd_train(config, overrides, out, resume, help_config);
+    if (*eval) return cmd_eval(eval_dir, episodes, eval_hl, eval_json);
+    if (*gstats) return cmd_graph_stats(graph_dir, graph_json);
+    if (*bupdate)
+      return cmd_bench_update(hidden, batch, obs_dim, goal_dim, act_dim, iters, bench_bottleneck,
+                              bench_json);
+    if (*envs) return cmd_envs(envs_json);
+  } catch (const Error& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,289 @@
+#include "core/config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace dgrl {
+namespace {
+
+std::string fmt_double(double v) {
+  std::ostringstream os;
+  os << std::setprecision(17) << v;
+  std::string s = os.str();
+  // keep it readable: shortest form that round-trips
+  for (int p = 1; p <= 17; ++p) {
+    std::ostringstream t;
+    t << std::setprecision(p) << v;
+    if (std::strtod(t.str().c_str(), nullptr) == v) return t.str();
+  }
+  return s;
+}
+
+[[noreturn]] void bad(const std::string& where, const std::string& key, const std::string& value,
+                      const std::string& type) {
+  throw Error(where + ": " + key + ": invalid value '" + value + "' (expected " + type + ")");
+}
+
+std::string closest_key(const std::vector<std::string>& keys, const std::string& key) {
+  // suggest a key with the same last component, or sharing the longest prefix
+  std::string best;
+  size_t best_score = 0;
+  std::string last = key.substr(key.rfind('.') == std::string::npos ? 0 : key.rfind('.') + 1);
+  for (const auto& k : keys) {
+    size_t score = 0;
+    std::string klast = k.substr(k.rfind('.') == std::string::npos ? 0 : k.rfind('.') + 1);
+    if (klast == last) score += 100;
+    size_t p = 0;
+    while (p < k.size() && p < key.size() && k[p] == key[p]) ++p;
+    score += p;
+    if (score > best_score) {
+      best_score = score;
+      best = k;
+    }
+  }
+  return best_score >= 3 ? best : std::string();
+}
+
+void flatten(const YAML::Node& node, const std::string& prefix,
+             std::vector<std::pair<std::string, YAML::Node>>* out) {
+  if (node.IsMap()) {
+    for (const auto& kv : node) {
+      std::string k = kv.first.as<std::string>();
+      flatten(kv.second, prefix.empty() ? k : prefix + "." + k, out);
+    }
+  } else {
+    out->emplace_back(prefix, node);
+  }
+}
+
+}  // namespace
+
+void ConfigSchema::insert(const std::string& key, Field f) {
+  if (fields_.count(key)) throw Error("config schema: key '" + key + "' registered twice");
+  fields_[key] = std::move(f);
+  order_.push_back(key);
+}
+
+void ConfigSchema::add(const std::string& key, double* field, const std::string& doc, double lo,
+                       double hi) {
+  std::string type = "a number in [" + fmt_double(lo) + ", " + fmt_double(hi) + "]";
+  insert(key, {type, doc,
+               [=](const std::string& v, const std::string& where) {
+                 char* end = nullptr;
+                 errno = 0;
+                 double d = std::strtod(v.c_str(), &end);
+                 if (v.empty() || *end != '\0' || errno != 0 || !std::isfinite(d) || d < lo ||
+                     d > hi)
+                   bad(where, key, v, type);
+                 *field = d;
+               },
+               [=] { return fmt_double(*field); }});
+}
+
+void ConfigSchema::add(const std::string& key, long long* field, const std::string& doc,
+                       long long lo, long long hi) {
+  std::string type = "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  insert(key, {type, doc,
+               [=](const std::string& v, const std::string& where) {
+                 char* end = nullptr;
+                 errno = 0;
+                 // accept 1e5-style integers, common in RL configs
+                 double d = std::strtod(v.c_str(), &end);
+                 if (v.empty() || *end != '\0' || errno != 0 || d != std::floor(d) || d < lo ||
+                     d > hi)
+                   bad(where, key, v, type);
+                 *field = static_cast<long long>(d);
+               },
+               [=] { return std::to_string(*field); }});
+}
+
+void ConfigSchema::add(const std::string& key, int* field, const std::string& doc, int lo, int hi) {
+  std::string type = "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  insert(key, {type, doc,
+               [=](const std::string& v, const std::string& where) {
+                 char* end = nullptr;
+                 errno = 0;
+                 double d = std::strtod(v.c_str(), &end);
+                 if (v.empty() || *end != '\0' || errno != 0 || d != std::floor(d) || d < lo ||
+                     d > hi)
+                   bad(where, key, v, type);
+                 *field = static_cast<int>(d);
+               },
+               [=] { return std::to_string(*field); }});
+}
+
+void ConfigSchema::add(const std::string& key, bool* field, const std::string& doc) {
+  std::string type = "true or false";
+  insert(key, {type, doc,
+               [=](const std::string& v, const std::string& where) {
+                 if (v == "true" || v == "True" || v == "1")
+                   *field = true;
+                 else if (v == "false" || v == "False" || v == "0")
+                   *field = false;
+                 else
+                   bad(where, key, v, type);
+               },
+               [=] { return std::string(*field ? "true" : "false"); }});
+}
+
+void ConfigSchema::add(const std::string& key, std::string* field, const std::string& doc,
+                       std::vector<std::string> choices) {
+  std::string type = "a string";
+  if (!choices.empty()) {
+    type = "one of {";
+    for (size_t i = 0; i < choices.size(); ++i) type += (i ? ", " : "") + choices[i];
+    type += "}";
+  }
+  insert(key, {type, doc,
+               [=](const std::string& v, const std::string& where) {
+                 if (!choices.empty()) {
+                   bool ok = false;
+                   for (const auto& c : choices) ok = ok || c == v;
+                   if (!ok) bad(where, key, v, type);
+                 }
+                 *field = v;
+               },
+               [=] { return *field; }});
+}
+
+void ConfigSchema::add(const std::string& key, std::vector<int>* field, const std::string& doc) {
+  std::string type = "a comma-separated list of positive integers, e.g. 256,256";
+  insert(key, {type, doc,
+               [=](const std::string& v, const std::string& where) {
+                 std::vector<int> out;
+                 std::string s = v;
+                 // accept YAML flow lists "[256, 256]" as well as "256,256"
+                 for (char& c : s)
+                   if (c == '[' || c == ']' || c == ' ') c = ',';
+                 std::stringstream ss(s);
+                 std::string tok;
+                 while (std::getline(ss, tok, ',')) {
+                   if (tok.empty()) continue;
+                   char* end = nullptr;
+                   long n = std::strtol(tok.c_str(), &end, 10);
+                   if (*end != '\0' || n <= 0 || n > 1 << 16) bad(where, key, v, type);
+                   out.push_back(static_cast<int>(n));
+                 }
+                 if (out.empty()) bad(where, key, v, type);
+                 *field = out;
+               },
+               [=] {
+                 std::string s;
+                 for (size_t i = 0; i < field->size(); ++i)
+                   s += (i ? "," : "") + std::to_string((*field)[i]);
+                 return s;
+               }});
+}
+
+void ConfigSchema::set(const std::string& key, const std::string& value, const std::string& source) {
+  auto it = fields_.find(key);
+  if (it == fields_.end()) {
+    std::string hint = closest_key(order_, key);
+    throw Error(source + ": unknown key '" + key + "'" +
+                (hint.empty() ? std::string(" (see `dgrl train --help-config` for valid keys)")
+                              : " (did you mean '" + hint + "'?)"));
+  }
+  it->second.set(value, source);
+}
+
+void ConfigSchema::load_yaml_text(const std::string& text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw Error(source + ": line " + std::to_string(e.mark.line + 1) + ": YAML syntax error: " +
+                e.msg);
+  }
+  if (root.IsNull()) return;
+  if (!root.IsMap()) throw Error(source + ": the top level must be a map of keys to values");
+  std::vector<std::pair<std::string, YAML::Node>> leaves;
+  flatten(root, "", &leaves);
+  for (auto& [key, node] : leaves) {
+    std::string where = source + ":" + std::to_string(node.Mark().line + 1);
+    std::string value;
+    if (node.IsScalar()) {
+      value = node.as<std::string>();
+    } else if (node.IsSequence()) {
+      for (size_t i = 0; i < node.size(); ++i) {
+        if (!node[i].IsScalar()) throw Error(where + ": " + key + ": nested lists are not valid");
+        value += (i ? "," : "") + node[i].as<std::string>();
+      }
+    } else if (node.IsNull()) {
+      throw Error(where + ": " + key + ": missing value");
+    }
+    set(key, value, where);
+  }
+}
+
+void ConfigSchema::load_yaml_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Error(path + ": cannot read config file (does it exist?)");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  load_yaml_text(ss.str(), path);
+}
+
+void ConfigSchema::apply_overrides(const std::vector<std::string>& overrides) {
+  for (const auto& o : overrides) {
+    auto eq = o.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw Error("command line: override '" + o + "' is not of the form key=value");
+    set(o.substr(0, eq), o.substr(eq + 1), "command line");
+  }
+}
+
+std::string ConfigSchema::get(const std::string& key) const {
+  auto it = fields_.find(key);
+  if (it == fields_.end()) throw Error("config: unknown key '" + key + "'");
+  return it->second.get();
+}
+
+std::vector<std::string> ConfigSchema::keys() const { return order_; }
+
+std::string ConfigSchema::to_yaml() const {
+  // Emit keys grouped by their dotted prefix, in registration order of first appearance.
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  std::vector<std::string> opened;
+  for (const auto& key : order_) {
+    std::vector<std::string> parts;
+    std::stringstream ss(key);
+    std::string p;
+    while (std::getline(ss, p, '.')) parts.push_back(p);
+    std::vector<std::string> prefix(parts.begin(), parts.end() - 1);
+    size_t common = 0;
+    while (common < opened.size() && common < prefix.size() && opened[common] == prefix[common])
+      ++common;
+    for (size_t i = opened.size(); i > common; --i) out << YAML::EndMap;
+    opened.resize(common);
+    for (size_t i = common; i < prefix.size(); ++i) {
+      out << YAML::Key << prefix[i] << YAML::Value << YAML::BeginMap;
+      opened.push_back(prefix[i]);
+    }
+    const Field& f = fields_.at(key);
+    out << YAML::Key << parts.back() << YAML::Value << f.get() << YAML::Comment(f.doc);
+  }
+  for (size_t i = 0; i < opened.size(); ++i) out << YAML::EndMap;
+  out << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+std::string ConfigSchema::describe() const {
+  std::string s;
+  for (const auto& key : order_) {
+    const Field& f = fields_.at(key);
+    s += key + " = " + f.get() + "  (" + f.type + ")\n    " + f.doc + "\n";
+  }
+  return s;
+}
+
+}  // namespace dgrl

@@ -1,0 +1,15 @@
+#pragma once
+// Setup misuse (bad config, bad maze file, bad checkpoint) throws dgrl::Error with a one-line
+// message that names the file, the field and the fix. Expected outcomes are status values, not
+// exceptions. The CLI turns an Error into one line on stderr and exit code 2.
+#include <stdexcept>
+#include <string>
+
+namespace dgrl {
+
+class Error : public std::runtime_error {
+ public:
+  explicit Error(const std::string& what) : std::runtime_error(what) {}
+};
+
+}  // namespace dgrl

@@ -1,0 +1,19 @@
+#pragma once
+// File helpers. Every file a run writes goes through write_file_atomic, so that a kill or a full
+// disk leaves either the old file or the new one, never half of one.
+#include <string>
+
+namespace dgrl {
+
+// Writes to PATH.tmp, fsyncs it, renames it over PATH and fsyncs the directory. Throws dgrl::Error
+// naming the path and the OS error (e.g. "No space left on device") on failure; PATH is untouched.
+void write_file_atomic(const std::string& path, const std::string& data);
+// Whole file as bytes; throws dgrl::Error naming the path if it cannot be read.
+std::string read_file(const std::string& path);
+bool file_exists(const std::string& path);
+// mkdir -p; throws dgrl::Error naming the path if it cannot be created or is not writable.
+void make_dirs(const std::string& path);
+// Appends one line (with '\n') and flushes; used for metrics.csv, whose rows are whole lines.
+void append_line(const std::string& path, const std::string& line);
+
+}  // namespace dgrl

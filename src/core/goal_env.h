@@ -1,0 +1,80 @@
+#pragma once
+// The goal-conditioned environment interface, in the Gymnasium goal-env convention.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/maze_spec.h"
+
+namespace dgrl {
+
+using Vec = std::vector<double>;
+
+// What every goal env declares about itself. The protocol fields (threshold, time limit, reward)
+// are part of the spec so that every result can print the protocol it used.
+struct EnvSpec {
+  std::string name;          // registry name, e.g. "pointmaze-u"
+  int obs_dim = 0;           // length of GoalObs::observation
+  int goal_dim = 0;          // length of achieved_goal / desired_goal
+  int act_dim = 0;           // length of the action; every component in [-1, 1]
+  Vec obs_scale;             // per-component scale that maps observations to roughly [-1, 1]
+  Vec obs_offset;            // normalized = (obs - offset) / scale
+  Vec goal_low, goal_high;   // axis-aligned bounds of the goal space (world units)
+  int max_episode_steps = 0; // time limit: truncated=true at this step
+  double success_threshold = 0;  // success iff ||achieved - desired||_2 <= threshold
+  bool sparse_reward = true; // sparse: 0 on success, -1 otherwise; dense: -||achieved - desired||
+  std::string protocol;      // one line describing start/goal distributions and the above
+};
+
+struct GoalObs {
+  Vec observation;
+  Vec achieved_goal;
+  Vec desired_goal;
+};
+
+struct StepInfo {
+  bool is_success = false;
+  double distance = 0;  // ||achieved - desired||
+};
+
+struct StepResult {
+  GoalObs obs;
+  double reward = 0;
+  bool terminated = false;  // success (the episode's task is done)
+  bool truncated = false;   // time limit reached
+  StepInfo info;
+};
+
+// Which start/goal distribution reset() uses.
+enum class ResetMode {
+  kTrain,  // the training distributions (e.g. uniform over free space)
+  kEval,   // the evaluation protocol's start and goal (small start noise only)
+};
+
+class GoalEnv {
+ public:
+  virtual ~GoalEnv() = default;
+  virtual const EnvSpec& spec() const = 0;
+  // Reseeds the env's own stream, then samples start and goal for the given mode.
+  virtual GoalObs reset(uint64_t seed, ResetMode mode) = 0;
+  // Continues the env's own stream (no reseed).
+  virtual GoalObs reset(ResetMode mode) = 0;
+  // action: act_dim values, clipped to [-1, 1]
+  virtual StepResult step(const Vec& action) = 0;
+  // Vectorized reward: achieved and desired are n x goal_dim, row-major; out gets n rewards.
+  virtual void compute_reward(const double* achieved, const double* desired, int n,
+                              double* out) const;
+  // The maze this env was built from, or nullptr.
+  virtual const MazeSpec* maze() const { return nullptr; }
+  // The generated MJCF, if the env is MuJoCo-based.
+  virtual std::string mjcf() const { return {}; }
+  // The env's own random stream, for checkpoints. Checkpoints are taken between episodes, so
+  // this plus the constructor arguments is the env's whole state there.
+  virtual std::string rng_state() const = 0;
+  virtual void set_rng_state(const std::string& s) = 0;
+};
+
+// Reward of one (achieved, desired) pair under an EnvSpec's reward definition.
+double goal_reward(const EnvSpec& spec, const double* achieved, const double* desired);
+
+}  // namespace dgrl
