@@ -83,10 +83,8 @@ void ReplayBuffer::sample(int n, Rng& rng, Batch* out) const {
       g = ag + static_cast<size_t>(tg) * gd;
     }
     for (int k = 0; k < od; ++k) {
-      double inv = 1.0 / spec_.obs_scale[k];
-      out->obs[i * od + k] = static_cast<float>((obs_[(row + t) * od + k] - spec_.obs_offset[k]) * inv);
-      out->next_obs[i * od + k] =
-          static_cast<float>((obs_[(row + t + 1) * od + k] - spec_.obs_offset[k]) * inv);
+      out->obs[i * od + k] = static_cast<float>(obs_[(row + t) * od + k]);
+      out->next_obs[i * od + k] = static_cast<float>(obs_[(row + t + 1) * od + k]);
     }
     for (int k = 0; k < gd; ++k) out->goal[i * gd + k] = static_cast<float>(g[k]);
     const double* a = &act_[(static_cast<size_t>(slot) * T_ + t) * ad];

@@ -29,7 +29,7 @@ struct EpisodeRecord {
 // A sampled batch, float32 row-major, ready to become tensors.
 struct Batch {
   int n = 0;
-  std::vector<float> obs, next_obs;  // n x obs_dim, normalized with the EnvSpec
+  std::vector<float> obs, next_obs;  // n x obs_dim, raw (the learner normalizes)
   std::vector<float> goal;           // n x goal_dim, world units (the learner encodes it)
   std::vector<float> action;         // n x act_dim
   std::vector<float> reward;         // n

@@ -24,7 +24,7 @@ FactorizedVQImpl::FactorizedVQImpl(const VQSettings& s)
 VQOutput FactorizedVQImpl::forward(const torch::Tensor& z, bool update) {
   const int64_t B = z.size(0);
   auto zg = z.view({B, G_, d_}).transpose(0, 1);  // G x B x d
-  torch::Tensor idx;
+  torch::Tensor idx, e;
   {
     torch::NoGradGuard no_grad;
     auto zd = zg.detach();
@@ -32,6 +32,8 @@ VQOutput FactorizedVQImpl::forward(const torch::Tensor& z, bool update) {
     auto dist = zd.pow(2).sum(-1, true) - 2 * torch::bmm(zd, embedding.transpose(1, 2)) +
                 embedding.pow(2).sum(-1).unsqueeze(1);
     idx = dist.argmin(-1);  // G x B
+    // the codewords as they were before this batch's EMA step (as in Sonnet): G x B x d
+    e = torch::gather(embedding, 1, idx.unsqueeze(-1).expand({G_, B, d_})).clone();
     if (update) {
       auto onehot = torch::one_hot(idx, L_).to(z.scalar_type());  // G x B x L
       auto counts = onehot.sum(1);                                 // G x L
@@ -43,9 +45,7 @@ VQOutput FactorizedVQImpl::forward(const torch::Tensor& z, bool update) {
       embedding.copy_(embed_avg / smoothed.unsqueeze(-1));
     }
   }
-  // gather the chosen codewords: G x B x d
-  auto e = torch::gather(embedding, 1, idx.unsqueeze(-1).expand({G_, B, d_}));
-  auto commit = (zg - e.detach()).pow(2).sum(-1).mean(-1).sum() * (beta_ / G_);
+  auto commit = (zg - e).pow(2).sum(-1).mean(-1).sum() * (beta_ / G_);
   auto zq_g = zg + (e - zg).detach();
   VQOutput out;
   out.z_q = zq_g.transpose(0, 1).reshape({B, G_ * d_});

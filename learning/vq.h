@@ -9,7 +9,8 @@
 //   N'_g = (N_g + eps) / (sum N_g + L * eps) * sum N_g   (Laplace smoothing)
 //   e_g = m_g / N'_g
 // Loss: commitment beta / G * sum_g mean_b ||z_g - sg(e_g)||^2 (EMA needs no codebook gradient).
-// Output: z_q = z + sg(e - z), so gradients pass straight through to the encoder.
+// Output: z_q = z + sg(e - z) with the codewords from before this batch's EMA step (as Sonnet),
+// so gradients pass straight through to the encoder.
 #include <torch/torch.h>
 
 #include "core/rng.h"

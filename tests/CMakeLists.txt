@@ -34,7 +34,7 @@ function(dgrl_test_folder folder)
   endforeach()
 endfunction()
 
-dgrl_test_folder(core dgrl::core)
+dgrl_test_folder(core dgrl::core dgrl::agent)
 dgrl_test_folder(graph dgrl::graph)
 dgrl_test_folder(envs dgrl::envs mujoco::mujoco)
 dgrl_test_folder(learning dgrl::learning dgrl_torch)

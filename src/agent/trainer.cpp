@@ -261,7 +261,9 @@ EvalResult Trainer::evaluate(const std::string& high_level, int episodes) {
   long long total_steps = 0;
   double total_dist = 0;
   for (int ep = 0; ep < episodes; ++ep) {
-    GoalObs obs = env->reset(base + ep, ResetMode::kEval);
+    // Seed once, then continue the stream: a seeded reset restarts a multi-task protocol's task
+    // cycle, so episode i runs task i mod n.
+    GoalObs obs = ep == 0 ? env->reset(base, ResetMode::kEval) : env->reset(ResetMode::kEval);
     hl->reset(obs);
     StepResult res;
     int t = 0;

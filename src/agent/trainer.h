@@ -21,7 +21,8 @@
 namespace dgrl {
 
 // Evaluation protocol: `episodes` episodes from the env's evaluation start/goal (ResetMode::kEval;
-// episode i is reset with seed derive_seed(seed, "eval") + i), deterministic low-level actions,
+// the eval env is seeded once with derive_seed(seed, "eval"), so episode i runs task i mod n of a
+// multi-task protocol), deterministic low-level actions,
 // each episode ending at success or at the time limit. success_rate = successful episodes /
 // episodes; mean_steps = mean episode length over all episodes.
 struct EvalResult {

@@ -16,18 +16,11 @@
 #include "envs/registry.h"
 #include "graph/search.h"
 #include "learning/low_level.h"
+#include "learning/threads.h"
 
 using namespace dgrl;
 
 namespace {
-
-// One thread for libtorch and OpenBLAS per process: on 2 cores, intra-op threads only
-// oversubscribe (see docs/ARCHITECTURE.md); parallelism is across runs.
-void pin_threads() {
-  setenv("OPENBLAS_NUM_THREADS", "1", 0);
-  setenv("OMP_NUM_THREADS", "1", 0);
-  at::set_num_threads(1);
-}
 
 int cmd_train(const std::string& config, const std::vector<std::string>& overrides,
               const std::string& out, const std::string& resume, bool help_config) {
@@ -153,7 +146,8 @@ int cmd_bench_update(const std::vector<int>& hidden, int batch, int obs_dim, int
     nlohmann::json j = {{"updates_per_s", ups},   {"iters", iters},     {"seconds", secs},
                         {"hidden", hidden},       {"batch", batch},     {"obs_dim", obs_dim},
                         {"goal_dim", goal_dim},   {"act_dim", act_dim}, {"bottleneck", bottleneck},
-                        {"torch_threads", at::get_num_threads()}};
+                        {"torch_threads", at::get_num_threads()},
+                        {"openblas", blas_is_openblas()}};
     std::cout << j.dump(2) << "\n";
   } else {
     std::printf("updates_per_s %.1f  (%d iters, hidden %s, batch %d, obs %d, goal %d, act %d)\n",
@@ -189,7 +183,7 @@ int cmd_envs(bool json) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  pin_threads();
+  pin_compute_threads();
   CLI::App app{"dgrl: goal-conditioned RL with discrete goal codes as the planner's state"};
   app.require_subcommand(1);
 

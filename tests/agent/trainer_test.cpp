@@ -1,0 +1,172 @@
+// Trainer: a tiny real run (MuJoCo point maze, libtorch TD3, goal graph) end to end, resume after an
+// interruption reproducing an uninterrupted run exactly, and run-directory misuse.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "agent/checkpoint.h"
+#include "agent/trainer.h"
+#include "core/error.h"
+#include "core/fs.h"
+#include "learning/threads.h"
+
+namespace dgrl {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string fresh_dir(const std::string& name) {
+  std::string d = (fs::temp_directory_path() / ("dgrl_test_" + name)).string();
+  fs::remove_all(d);
+  return d;
+}
+
+RunConfig tiny_config() {
+  RunConfig c;
+  c.env = "pointmaze-u";
+  c.seed = 7;
+  c.high_level = "graph";
+  c.train.total_steps = 1200;
+  c.train.warmup_steps = 300;
+  c.train.eval_interval = 400;
+  c.train.eval_episodes = 2;
+  c.train.final_eval_episodes = 3;
+  c.train.checkpoint_interval = 400;
+  c.train.graph_interval = 300;
+  c.low.td3.hidden = {32, 32};
+  c.low.td3.batch_size = 32;
+  c.low.vq.hidden = {16};
+  c.low.vq.codes = 8;
+  c.planner.min_nodes = 2;
+  c.replay.capacity = 20000;
+  return c;
+}
+
+// metrics.csv without the wall-clock columns
+std::vector<std::string> learning_rows(const std::string& dir) {
+  std::istringstream in(read_file(dir + "/metrics.csv"));
+  std::string line;
+  std::vector<std::string> rows;
+  while (std::getline(in, line)) {
+    std::string kept;
+    std::istringstream cells(line);
+    std::string cell;
+    for (size_t i = 0; std::getline(cells, cell, ','); ++i)
+      if (kMetricColumns[i].rfind("time/", 0) != 0) kept += cell + ",";
+    rows.push_back(kept);
+  }
+  return rows;
+}
+
+TEST(Trainer, TinyRunWritesACompleteRunDirectory) {
+  pin_compute_threads();
+  std::string dir = fresh_dir("tiny");
+  RunSummary s;
+  {
+    Trainer t(tiny_config(), dir);
+    s = t.run();
+    EXPECT_EQ(s.steps, 1200);
+    EXPECT_GT(t.graph().num_nodes(), 1);
+    EXPECT_GT(t.graph().num_edges(), 0);
+  }
+  for (const char* f : {"config.yaml", "metrics.csv", "graph.json", "final_eval.json",
+                        "checkpoints/latest"})
+    EXPECT_TRUE(file_exists(dir + "/" + f)) << f;
+  EXPECT_EQ(learning_rows(dir).size(), 1u + 3u);  // header + evals at 400, 800, 1200
+  auto j = nlohmann::json::parse(read_file(dir + "/final_eval.json"));
+  EXPECT_EQ(j["episodes"], 3);
+  EXPECT_GE(j["success_rate"].get<double>(), 0.0);
+  EXPECT_LE(j["success_rate"].get<double>(), 1.0);
+  // checkpoints rotate down to keep_checkpoints
+  int ckpts = 0;
+  for (const auto& e : fs::directory_iterator(dir + "/checkpoints"))
+    ckpts += e.path().extension() == ".bin";
+  EXPECT_EQ(ckpts, 2);
+
+  // open() restores the trained state: evaluation under both high levels works
+  auto t = Trainer::open(dir);
+  EXPECT_EQ(t->steps(), 1200);
+  EvalResult g = t->evaluate("graph", 2), n = t->evaluate("none", 2);
+  EXPECT_EQ(g.episodes, 2);
+  EXPECT_EQ(n.high_level, "none");
+  // evaluation is deterministic
+  EXPECT_EQ(t->evaluate("graph", 2).mean_steps, g.mean_steps);
+  EXPECT_THROW(Trainer(tiny_config(), dir), Error);  // a run is never overwritten
+}
+
+TEST(Trainer, ResumeAfterInterruptionMatchesAnUninterruptedRun) {
+  pin_compute_threads();
+  std::string a = fresh_dir("straight"), b = fresh_dir("interrupted");
+  RunSummary sa, sb;
+  { sa = Trainer(tiny_config(), a).run(); }
+  {
+    Trainer t(tiny_config(), b);
+    RunSummary partial = t.run(/*stop_after_steps=*/500);
+    EXPECT_LT(partial.steps, 1200);
+  }
+  { sb = Trainer::resume(b)->run(); }
+  EXPECT_EQ(learning_rows(a), learning_rows(b));
+  EXPECT_EQ(sa.final_eval.success_rate, sb.final_eval.success_rate);
+  EXPECT_EQ(sa.final_eval.mean_steps, sb.final_eval.mean_steps);
+  // the learners behave bit-identically (the archives themselves may number tensors differently)
+  auto ta = Trainer::open(a), tb = Trainer::open(b);
+  Rng r(9);
+  for (int i = 0; i < 20; ++i) {
+    double obs[4] = {r.uniform(-2, 10), r.uniform(-2, 10), r.uniform(-3, 3), r.uniform(-3, 3)};
+    Subgoal sg;
+    sg.goal = {r.uniform(-2, 10), r.uniform(-2, 10)};
+    double x[2], y[2];
+    ta->agent().act(obs, sg, x);
+    tb->agent().act(obs, sg, y);
+    EXPECT_EQ(x[0], y[0]);
+    EXPECT_EQ(x[1], y[1]);
+    EXPECT_EQ(ta->agent().encode(sg.goal.data()), tb->agent().encode(sg.goal.data()));
+  }
+  EXPECT_EQ(ta->graph().to_json(), tb->graph().to_json());
+}
+
+TEST(Trainer, OpenRejectsWhatIsNotARun) {
+  std::string dir = fresh_dir("notarun");
+  fs::create_directories(dir);
+  EXPECT_THROW(Trainer::open(dir), Error);
+}
+
+TEST(Checkpoint, CorruptionAndTruncationAreReported) {
+  std::string dir = fresh_dir("ckpt");
+  fs::create_directories(dir);
+  Checkpoint c;
+  c.step = 42;
+  c.config_hash = "abc";
+  c.sections["a"] = std::string(1000, 'x');
+  c.sections["b"] = "hello";
+  std::string path = dir + "/c.bin";
+  write_checkpoint(path, c);
+  Checkpoint r = read_checkpoint(path);
+  EXPECT_EQ(r.step, 42);
+  EXPECT_EQ(r.sections, c.sections);
+  std::string bytes = read_file(path);
+  auto expect_error = [&](const std::string& data, const std::string& needle) {
+    write_file_atomic(path, data);
+    try {
+      read_checkpoint(path);
+      FAIL() << "no error for " << needle;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
+    }
+  };
+  std::string flipped = bytes;
+  flipped[bytes.size() - 10] ^= 1;
+  expect_error(flipped, "corrupted");
+  expect_error(bytes.substr(0, bytes.size() - 3), "truncated");
+  expect_error("not a checkpoint", "not a dgrl checkpoint");
+  std::string version = bytes;
+  version[8] = 9;
+  expect_error(version, "version");
+}
+
+}  // namespace
+}  // namespace dgrl

@@ -1,0 +1,86 @@
+// ConfigSchema and the run config: unknown keys, wrong types and ranges name the file and key.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "agent/settings.h"
+#include "core/error.h"
+#include "core/fs.h"
+
+namespace dgrl {
+namespace {
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ConfigSchema, TypedFieldsAndRanges) {
+  double d = 1;
+  int i = 2;
+  bool b = false;
+  std::string s = "a";
+  std::vector<int> v;
+  ConfigSchema c;
+  c.add("x.d", &d, "a double", 0, 10);
+  c.add("x.i", &i, "an int", 1, 5);
+  c.add("b", &b, "a bool");
+  c.add("s", &s, "a choice", {"a", "b"});
+  c.add("v", &v, "a list");
+  c.apply_overrides({"x.d=2.5", "x.i=4", "b=true", "s=b", "v=3,4"});
+  EXPECT_EQ(d, 2.5);
+  EXPECT_EQ(i, 4);
+  EXPECT_TRUE(b);
+  EXPECT_EQ(s, "b");
+  EXPECT_EQ(v, (std::vector<int>{3, 4}));
+  EXPECT_NE(error_of([&] { c.set("x.d", "11", "f.yaml"); }).find("f.yaml: x.d"), std::string::npos);
+  EXPECT_NE(error_of([&] { c.set("x.i", "2.5", "f"); }).find("integer"), std::string::npos);
+  EXPECT_NE(error_of([&] { c.set("b", "yes", "f"); }).find("true or false"), std::string::npos);
+  EXPECT_NE(error_of([&] { c.set("s", "c", "f"); }).find("one of {a, b}"), std::string::npos);
+  EXPECT_NE(error_of([&] { c.set("v", "3,-1", "f"); }).find("positive"), std::string::npos);
+  EXPECT_NE(error_of([&] { c.set("x.q", "1", "f"); }).find("unknown key 'x.q'"), std::string::npos);
+  EXPECT_NE(error_of([&] { c.apply_overrides({"nonsense"}); }).find("key=value"), std::string::npos);
+}
+
+TEST(RunConfig, YamlFileErrorsNameFileLineAndKey) {
+  std::string dir = (std::filesystem::temp_directory_path() / "dgrl_cfg_test").string();
+  make_dirs(dir);
+  std::string p = dir + "/c.yaml";
+  write_file_atomic(p, "env: pointmaze-u\nlow:\n  td3:\n    gamma: 2.0\n");
+  std::string e = error_of([&] { load_config(p, {}); });
+  EXPECT_NE(e.find(p + ":4: low.td3.gamma"), std::string::npos) << e;
+  write_file_atomic(p, "trian:\n  warmup_steps: 5\n");
+  e = error_of([&] { load_config(p, {}); });
+  EXPECT_NE(e.find("unknown key 'trian.warmup_steps'"), std::string::npos) << e;
+  EXPECT_NE(e.find("did you mean 'train.warmup_steps'"), std::string::npos) << e;
+  write_file_atomic(p, "env: [unclosed\n");
+  EXPECT_NE(error_of([&] { load_config(p, {}); }).find("YAML syntax error"), std::string::npos);
+  EXPECT_NE(error_of([&] { load_config(dir + "/missing.yaml", {}); }).find("cannot read"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { load_config("", {"high_level=learned"}); }).find("one of {graph, none}"),
+            std::string::npos);
+}
+
+TEST(RunConfig, ResolvedYamlRoundTrips) {
+  RunConfig a = load_config("", {"seed=5", "low.vq.groups=4", "low.td3.hidden=64,32"});
+  std::string dir = (std::filesystem::temp_directory_path() / "dgrl_cfg_test2").string();
+  make_dirs(dir);
+  write_file_atomic(dir + "/r.yaml", config_to_yaml(a));
+  RunConfig b = load_config(dir + "/r.yaml", {});
+  EXPECT_EQ(config_to_yaml(a), config_to_yaml(b));
+  EXPECT_EQ(b.seed, 5);
+  EXPECT_EQ(b.low.vq.groups, 4);
+  EXPECT_EQ(b.low.td3.hidden, (std::vector<int>{64, 32}));
+}
+
+TEST(RunConfig, ShippedConfigsLoad) {
+  for (const char* f : {"pointmaze_u.yaml", "pointmaze_large.yaml"})
+    EXPECT_NO_THROW(load_config(std::string(DGRL_SOURCE_DIR) + "/configs/" + f, {})) << f;
+}
+
+}  // namespace
+}  // namespace dgrl

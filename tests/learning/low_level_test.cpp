@@ -1,0 +1,133 @@
+// LowLevelAgent: seeded construction, exact save/load of the whole learner, and codes/prototypes.
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "learning/low_level.h"
+#include "learning/threads.h"
+
+namespace dgrl {
+namespace {
+
+EnvSpec spec2d() {
+  EnvSpec s;
+  s.name = "toy";
+  s.obs_dim = 4;
+  s.goal_dim = 2;
+  s.act_dim = 2;
+  s.obs_scale = {5, 5, 3, 3};
+  s.obs_offset = {0, 0, 0, 0};
+  s.goal_low = {-5, -5};
+  s.goal_high = {5, 5};
+  s.max_episode_steps = 50;
+  s.success_threshold = 0.5;
+  return s;
+}
+
+LowLevelSettings tiny(bool bottleneck) {
+  LowLevelSettings s;
+  s.bottleneck = bottleneck;
+  s.td3.hidden = {32, 32};
+  s.td3.batch_size = 16;
+  s.vq.hidden = {16};
+  s.vq.codes = 8;
+  s.vq.restart_interval = 3;
+  return s;
+}
+
+Batch random_batch(Rng& rng, int n) {
+  Batch b;
+  b.n = n;
+  auto fill = [&](std::vector<float>& v, size_t k, double lo, double hi) {
+    v.resize(k);
+    for (auto& x : v) x = static_cast<float>(rng.uniform(lo, hi));
+  };
+  fill(b.obs, n * 4, -5, 5);
+  fill(b.next_obs, n * 4, -5, 5);
+  fill(b.goal, n * 2, -5, 5);
+  fill(b.action, n * 2, -1, 1);
+  fill(b.reward, n, -1, 0);
+  return b;
+}
+
+TEST(LowLevelAgent, SameSeedSameUpdates) {
+  pin_compute_threads();
+  for (bool bottleneck : {true, false}) {
+    LowLevelAgent a(spec2d(), tiny(bottleneck), 11), b(spec2d(), tiny(bottleneck), 11);
+    Rng ra(1), rb(1), data(2);
+    for (int i = 0; i < 5; ++i) {
+      Batch batch = random_batch(data, 16);
+      UpdateStats x = a.update(batch, ra), y = b.update(batch, rb);
+      EXPECT_EQ(x.critic_loss, y.critic_loss);
+      EXPECT_EQ(x.vq_recon, y.vq_recon);
+    }
+  }
+}
+
+TEST(LowLevelAgent, SaveLoadContinuesBitForBit) {
+  pin_compute_threads();
+  LowLevelAgent a(spec2d(), tiny(true), 5);
+  Rng ra(1), data(2);
+  for (int i = 0; i < 7; ++i) a.update(random_batch(data, 16), ra);
+  std::string img = a.save();
+  LowLevelAgent b(spec2d(), tiny(true), 999);  // other init, overwritten by load
+  b.load(img, "test");
+  EXPECT_EQ(b.updates(), a.updates());
+  Rng rb = ra;
+  for (int i = 0; i < 4; ++i) {
+    Batch batch = random_batch(data, 16);
+    UpdateStats x = a.update(batch, ra), y = b.update(batch, rb);
+    EXPECT_EQ(x.critic_loss, y.critic_loss);
+    EXPECT_EQ(x.actor_loss, y.actor_loss);
+    EXPECT_EQ(x.vq_commit, y.vq_commit);
+  }
+  double obs[4] = {1, 2, 0, 0}, act_a[2], act_b[2];
+  Subgoal sg;
+  sg.goal = {3, -1};
+  a.act(obs, sg, act_a);
+  b.act(obs, sg, act_b);
+  EXPECT_EQ(act_a[0], act_b[0]);
+  EXPECT_EQ(act_a[1], act_b[1]);
+}
+
+TEST(LowLevelAgent, LoadRejectsAnotherArchitecture) {
+  LowLevelAgent a(spec2d(), tiny(true), 5);
+  LowLevelSettings other = tiny(true);
+  other.td3.hidden = {64};
+  LowLevelAgent b(spec2d(), other, 5);
+  EXPECT_THROW(b.load(a.save(), "ckpt"), Error);
+  EXPECT_THROW(b.load("garbage", "ckpt"), Error);
+}
+
+TEST(LowLevelAgent, CodesAreStableAndPrototypesDecode) {
+  pin_compute_threads();
+  LowLevelAgent a(spec2d(), tiny(true), 3);
+  Rng r(1), data(2);
+  for (int i = 0; i < 30; ++i) a.update(random_batch(data, 16), r);
+  double g[2] = {1.5, -2.0};
+  CodeTuple c = a.encode(g);
+  ASSERT_EQ(c.size(), 2u);
+  for (int v : c) {
+    EXPECT_GE(v, 0);
+    EXPECT_LT(v, 8);
+  }
+  std::vector<CodeTuple> batch;
+  double gs[4] = {1.5, -2.0, 1.5, -2.0};
+  a.encode_batch(gs, 2, &batch);
+  EXPECT_EQ(batch[0], c);
+  EXPECT_EQ(batch[1], c);
+  Vec proto = a.decode(c);
+  ASSERT_EQ(proto.size(), 2u);
+  EXPECT_TRUE(std::isfinite(proto[0]) && std::isfinite(proto[1]));
+  // actions are in range for a code subgoal and a goal subgoal
+  double obs[4] = {0, 0, 0, 0}, act[2];
+  Subgoal sg;
+  sg.is_code = true;
+  sg.code = c;
+  sg.goal = proto;
+  a.act(obs, sg, act);
+  EXPECT_LE(std::abs(act[0]), 1.0);
+  EXPECT_LE(std::abs(act[1]), 1.0);
+}
+
+}  // namespace
+}  // namespace dgrl

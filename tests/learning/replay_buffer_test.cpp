@@ -1,0 +1,165 @@
+// ReplayBuffer: HER relabelling strategies, rewards of relabelled goals, ring overwrite, and an
+// exact serialize round trip.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/error.h"
+#include "learning/replay_buffer.h"
+
+namespace dgrl {
+namespace {
+
+// 1-D walk: obs = [x], achieved = [x, 0], x = t; the episode's goal is far away.
+EnvSpec walk_spec(int T) {
+  EnvSpec s;
+  s.name = "walk";
+  s.obs_dim = 1;
+  s.goal_dim = 2;
+  s.act_dim = 1;
+  s.obs_scale = {1.0};
+  s.obs_offset = {0.0};
+  s.goal_low = {-100, -100};
+  s.goal_high = {100, 100};
+  s.max_episode_steps = T;
+  s.success_threshold = 0.5;
+  s.sparse_reward = true;
+  return s;
+}
+
+EpisodeRecord walk(int T, double offset = 0) {
+  EpisodeRecord ep;
+  ep.steps = T;
+  for (int t = 0; t <= T; ++t) {
+    ep.obs.push_back(offset + t);
+    ep.achieved.push_back(offset + t);
+    ep.achieved.push_back(0);
+  }
+  for (int t = 0; t < T; ++t) ep.actions.push_back(0.5);
+  ep.desired = {1000, 1000};
+  return ep;
+}
+
+ReplaySettings her(const std::string& strategy, double ratio) {
+  ReplaySettings r;
+  r.capacity = 10000;
+  r.her_strategy = strategy;
+  r.her_ratio = ratio;
+  return r;
+}
+
+TEST(ReplayBuffer, FutureGoalsComeFromLaterStepsOfTheSameEpisode) {
+  ReplayBuffer rb(walk_spec(20), her("future", 1.0));
+  rb.add(walk(20));
+  Rng rng(1);
+  Batch b;
+  rb.sample(2000, rng, &b);
+  for (int i = 0; i < b.n; ++i) {
+    double x = b.obs[i], gx = b.goal[2 * i];
+    EXPECT_GT(gx, x);       // strictly later than t
+    EXPECT_LE(gx, 20.0);    // within the episode
+    EXPECT_EQ(b.next_obs[i], x + 1);
+    // reward follows the spec for the relabelled goal and the next achieved goal
+    double expect = std::abs((x + 1) - gx) <= 0.5 ? 0.0 : -1.0;
+    EXPECT_EQ(b.reward[i], expect);
+  }
+}
+
+TEST(ReplayBuffer, FinalAndEpisodeStrategies) {
+  Rng rng(2);
+  Batch b;
+  ReplayBuffer fin(walk_spec(10), her("final", 1.0));
+  fin.add(walk(10));
+  fin.sample(500, rng, &b);
+  for (int i = 0; i < b.n; ++i) EXPECT_EQ(b.goal[2 * i], 10.0);
+  ReplayBuffer epi(walk_spec(10), her("episode", 1.0));
+  epi.add(walk(10));
+  epi.sample(2000, rng, &b);
+  bool saw_past = false;
+  for (int i = 0; i < b.n; ++i) {
+    EXPECT_GE(b.goal[2 * i], 0.0);
+    EXPECT_LE(b.goal[2 * i], 10.0);
+    saw_past = saw_past || b.goal[2 * i] < b.obs[i];
+  }
+  EXPECT_TRUE(saw_past);
+}
+
+TEST(ReplayBuffer, NoRelabellingKeepsTheEpisodeGoal) {
+  ReplayBuffer rb(walk_spec(10), her("future", 0.0));
+  rb.add(walk(10));
+  Rng rng(3);
+  Batch b;
+  rb.sample(300, rng, &b);
+  for (int i = 0; i < b.n; ++i) {
+    EXPECT_EQ(b.goal[2 * i], 1000.0);
+    EXPECT_EQ(b.reward[i], -1.0);
+  }
+}
+
+TEST(ReplayBuffer, RelabelRatioIsRespected) {
+  ReplayBuffer rb(walk_spec(10), her("future", 0.8));
+  rb.add(walk(10));
+  Rng rng(4);
+  Batch b;
+  rb.sample(20000, rng, &b);
+  int relabelled = 0;
+  for (int i = 0; i < b.n; ++i) relabelled += b.goal[2 * i] != 1000.0f;
+  EXPECT_NEAR(relabelled / 20000.0, 0.8, 0.02);
+}
+
+TEST(ReplayBuffer, ShortEpisodesAreSampledUniformlyOverTransitions) {
+  ReplayBuffer rb(walk_spec(20), her("none", 0.0));
+  rb.add(walk(2, 0));     // 2 transitions, obs 0..1
+  rb.add(walk(18, 100));  // 18 transitions, obs 100..117
+  Rng rng(5);
+  Batch b;
+  rb.sample(20000, rng, &b);
+  int first = 0;
+  for (int i = 0; i < b.n; ++i) first += b.obs[i] < 50;
+  EXPECT_NEAR(first / 20000.0, 0.1, 0.01);
+}
+
+TEST(ReplayBuffer, RingDropsTheOldestEpisode) {
+  ReplaySettings r = her("none", 0.0);
+  r.capacity = 20;  // two slots of 10 steps
+  ReplayBuffer rb(walk_spec(10), r);
+  rb.add(walk(10, 0));
+  rb.add(walk(10, 100));
+  rb.add(walk(10, 200));
+  EXPECT_EQ(rb.num_episodes(), 2);
+  EXPECT_EQ(rb.transitions(), 20);
+  Rng rng(6);
+  Batch b;
+  rb.sample(1000, rng, &b);
+  for (int i = 0; i < b.n; ++i) EXPECT_GE(b.obs[i], 100.0);
+}
+
+TEST(ReplayBuffer, SerializeRoundTripIsExact) {
+  ReplayBuffer a(walk_spec(10), her("future", 0.8));
+  a.add(walk(10, 0));
+  a.add(walk(7, 50));
+  ReplayBuffer b(walk_spec(10), her("future", 0.8));
+  b.deserialize(a.serialize(), "test");
+  Rng ra(7), rb(7);
+  Batch x, y;
+  a.sample(256, ra, &x);
+  b.sample(256, rb, &y);
+  EXPECT_EQ(x.obs, y.obs);
+  EXPECT_EQ(x.goal, y.goal);
+  EXPECT_EQ(x.reward, y.reward);
+  EXPECT_EQ(a.transitions(), b.transitions());
+}
+
+TEST(ReplayBuffer, RejectsTruncatedOrForeignImages) {
+  ReplayBuffer a(walk_spec(10), her("future", 0.8));
+  a.add(walk(10));
+  std::string img = a.serialize();
+  ReplayBuffer b(walk_spec(10), her("future", 0.8));
+  EXPECT_THROW(b.deserialize(img.substr(0, img.size() / 2), "x"), Error);
+  ReplayBuffer c(walk_spec(12), her("future", 0.8));
+  EXPECT_THROW(c.deserialize(img, "x"), Error);
+  EXPECT_THROW(parse_her_strategy("past"), Error);
+}
+
+}  // namespace
+}  // namespace dgrl
