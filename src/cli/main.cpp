@@ -31,8 +31,11 @@ int cmd_train(const std::string& config, const std::vector<std::string>& overrid
   }
   std::unique_ptr<Trainer> trainer;
   if (!resume.empty()) {
+    // with --resume there is no CONFIG.yaml: the first positional is an override
+    std::vector<std::string> given = overrides;
+    if (!config.empty()) given.insert(given.begin(), config);
     long long total = 0;
-    for (const auto& o : overrides) {
+    for (const auto& o : given) {
       if (o.rfind("total_steps=", 0) != 0)
         throw Error("command line: only total_steps=N may be given with --resume (got '" + o +
                     "'); the run's config.yaml holds the rest");

@@ -1,0 +1,110 @@
+// The dgrl executable end to end: train -> eval -> graph stats on a tiny real run, resume, and the
+// one-line error with exit code 2 for bad input.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/fs.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code;
+  std::string out;  // stdout and stderr
+};
+
+Result run(const std::string& args) {
+  std::string cmd = std::string(DGRL_BINARY_DIR) + "/bin/dgrl " + args + " 2>&1";
+  Result r{0, ""};
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string tiny_overrides() {
+  return "total_steps=900 train.warmup_steps=300 train.eval_interval=300 train.eval_episodes=2 "
+         "train.final_eval_episodes=2 train.checkpoint_interval=300 train.graph_interval=300 "
+         "low.td3.hidden=32,32 low.td3.batch_size=32 low.vq.hidden=16 low.vq.codes=8 "
+         "planner.min_nodes=2 replay.capacity=20000";
+}
+
+std::string config() { return std::string(DGRL_SOURCE_DIR) + "/configs/pointmaze_u.yaml"; }
+
+TEST(Cli, TrainEvalGraphStats) {
+  std::string dir = (fs::temp_directory_path() / "dgrl_cli_run").string();
+  fs::remove_all(dir);
+  Result t = run("train " + config() + " " + tiny_overrides() + " --out " + dir);
+  ASSERT_EQ(t.code, 0) << t.out;
+  EXPECT_NE(t.out.find("success_rate"), std::string::npos);
+  EXPECT_NE(t.out.find("run_dir " + dir), std::string::npos);
+
+  Result e = run("eval " + dir + " --episodes 3 --high-level none --json");
+  ASSERT_EQ(e.code, 0) << e.out;
+  auto j = nlohmann::json::parse(e.out);
+  EXPECT_EQ(j["episodes"], 3);
+  EXPECT_EQ(j["high_level"], "none");
+  EXPECT_TRUE(j.contains("success_rate") && j.contains("mean_steps"));
+
+  Result g = run("graph stats " + dir + " --json");
+  ASSERT_EQ(g.code, 0) << g.out;
+  auto s = nlohmann::json::parse(g.out);
+  EXPECT_GT(s["nodes"].get<int>(), 1);
+  EXPECT_LE(s["usable_edges"].get<int>(), s["edges"].get<int>());
+  EXPECT_GE(s["components"].get<int>(), 1);
+  EXPECT_EQ(s["codebook"]["used_codes"].size(), 2u);
+
+  // extending the finished run continues from its last checkpoint
+  Result r = run("train --resume " + dir + " total_steps=1200");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("resuming " + dir + " at step 900"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("steps 1200"), std::string::npos) << r.out;
+}
+
+TEST(Cli, BadInputGetsOneLineAndExitCode2) {
+  std::string dir = (fs::temp_directory_path() / "dgrl_cli_bad").string();
+  fs::remove_all(dir);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"train " + config() + " nosuch.key=1 --out " + dir, "unknown key 'nosuch.key'"},
+      {"train " + config() + " low.td3.gamma=abc --out " + dir, "low.td3.gamma"},
+      {"train " + config() + " high_level=learned --out " + dir, "one of {graph, none}"},
+      {"train /nonexistent.yaml --out " + dir, "/nonexistent.yaml: cannot read"},
+      {"train " + config() + " env=antmaze-nope --out " + dir, "unknown env 'antmaze-nope'"},
+      {"eval /nonexistent_run_dir", "not a run directory"},
+      {"graph stats /nonexistent_run_dir", "not a run directory"},
+      {"train --resume /nonexistent_run_dir", "not a run directory"},
+      {"bench update --iters 0", "must be > 0"},
+  };
+  for (const auto& [args, needle] : cases) {
+    Result r = run(args);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.out;
+    EXPECT_NE(r.out.find(needle), std::string::npos) << args << "\n" << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << args << "\n" << r.out;
+  }
+  EXPECT_FALSE(fs::exists(dir + "/metrics.csv"));
+}
+
+TEST(Cli, EnvsListsTasksWithProtocols) {
+  Result r = run("envs --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  auto j = nlohmann::json::parse(r.out);
+  ASSERT_GE(j.size(), 2u);
+  for (const auto& e : j) {
+    EXPECT_GT(e["max_episode_steps"].get<int>(), 0);
+    EXPECT_GT(e["success_threshold"].get<double>(), 0);
+    EXPECT_FALSE(e["protocol"].get<std::string>().empty());
+  }
+}
+
+}  // namespace
