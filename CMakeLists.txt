@@ -13,6 +13,14 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 option(DGRL_WERROR "Treat warnings in the project's own targets as errors" ON)
 option(DGRL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DGRL_BUILD_BENCH "Build benchmarks under bench/" ON)
+option(DGRL_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(DGRL_SANITIZE)
+  # -fno-sanitize=vptr: libtorch is built without RTTI data the vptr check needs
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(cmake/DgrlDeps.cmake)
 include(cmake/DgrlTarget.cmake)

@@ -32,11 +32,20 @@ std::string xml_escape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -77,9 +86,9 @@ std::string PointMazeEnv::build_mjcf(const MazeSpec& maze, const std::string& mo
   int k = 0;
   for (const Rect& r : maze.wall_rects()) {
     x << "    <geom name=\"wall" << k++ << "\" type=\"box\" pos=\""
-      << num(0.5 * (r.x_min + r.x_max)) << " " << num(0.5 * (r.y_min + r.y_max)) << " "
-      << num(hz) << "\" size=\"" << num(0.5 * (r.x_max - r.x_min)) << " "
-      << num(0.5 * (r.y_max - r.y_min)) << " " << num(hz)
+      << num(0.5 * (r.x_min + r.x_max)) << " " << num(0.5 * (r.y_min + r.y_max)) << " " << num(hz)
+      << "\" size=\"" << num(0.5 * (r.x_max - r.x_min)) << " " << num(0.5 * (r.y_max - r.y_min))
+      << " " << num(hz)
       << "\" contype=\"1\" conaffinity=\"0\" condim=\"1\" rgba=\"0.4 0.4 0.5 1\"/>\n";
   }
   // The body sits at the world origin (raised by its radius), so qpos is the world (x, y).
@@ -110,7 +119,7 @@ std::string describe_protocol(const MazeSpec& maze, const PointMazeProtocol& p) 
     << ", max speed " << num(PointMazeEnv::kMaxSpeed) << " m/s, dt "
     << num(PointMazeEnv::kTimestep * PointMazeEnv::kFrameSkip) << " s; train: start "
     << (p.train_start == TrainStart::kUniformFree ? "uniform over free space"
-                                                   : "a random eval task's start + noise")
+                                                  : "a random eval task's start + noise")
     << ", goal uniform over free space; eval: ";
   if (p.eval_tasks.size() == 1) {
     s << "start " << xy(p.eval_tasks[0].start) << " + U(+-" << num(p.eval_start_noise)
@@ -132,8 +141,7 @@ PointMazeEnv::PointMazeEnv(MazeSpec maze, PointMazeProtocol protocol)
   const std::string& name = protocol_.name;
   if (protocol_.eval_tasks.empty())
     throw Error(name + ": protocol has no eval task (give at least one start/goal pair)");
-  if (!(protocol_.success_threshold > 0))
-    throw Error(name + ": success_threshold must be > 0");
+  if (!(protocol_.success_threshold > 0)) throw Error(name + ": success_threshold must be > 0");
   if (protocol_.max_episode_steps <= 0) throw Error(name + ": max_episode_steps must be > 0");
   if (!(protocol_.eval_start_noise >= 0)) throw Error(name + ": eval_start_noise must be >= 0");
   for (size_t i = 0; i < protocol_.eval_tasks.size(); ++i) {

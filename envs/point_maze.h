@@ -34,28 +34,28 @@ enum class TrainStart {
 
 // The protocol: everything besides the maze that defines the task and its reported numbers.
 struct PointMazeProtocol {
-  std::string name;                 // registry name, becomes EnvSpec::name
-  double success_threshold = 0.5;   // success iff ||achieved - desired|| <= threshold
-  int max_episode_steps = 300;      // truncated at this step
-  bool sparse_reward = true;        // sparse: 0 / -1; dense: -distance
+  std::string name;                // registry name, becomes EnvSpec::name
+  double success_threshold = 0.5;  // success iff ||achieved - desired|| <= threshold
+  int max_episode_steps = 300;     // truncated at this step
+  bool sparse_reward = true;       // sparse: 0 / -1; dense: -distance
   // Eval episodes cycle through these: the i-th eval reset since the last seeded reset uses
   // task i mod n. Must be non-empty; starts and goals must be free for the point.
   std::vector<PointMazeTask> eval_tasks;
-  double eval_start_noise = 0.1;    // eval start = task start + U(-noise, noise) per axis
+  double eval_start_noise = 0.1;  // eval start = task start + U(-noise, noise) per axis
   TrainStart train_start = TrainStart::kUniformFree;
 };
 
 class PointMazeEnv : public GoalEnv {
  public:
   // Physics constants, fixed so that every run of a task sees the same dynamics.
-  static constexpr double kTimestep = 0.01;   // MuJoCo step (s), Euler integrator
-  static constexpr int kFrameSkip = 5;        // MuJoCo steps per env step: 0.05 s per step
-  static constexpr double kRadius = 0.25;     // point sphere radius (m)
-  static constexpr double kMass = 1.0;        // point mass (kg)
+  static constexpr double kTimestep = 0.01;  // MuJoCo step (s), Euler integrator
+  static constexpr int kFrameSkip = 5;       // MuJoCo steps per env step: 0.05 s per step
+  static constexpr double kRadius = 0.25;    // point sphere radius (m)
+  static constexpr double kMass = 1.0;       // point mass (kg)
   // Terminal speed is gear / damping = 3 m/s per axis at |u| = 1; the velocity time constant is
   // mass / damping = 0.2 s, so the point reaches 78% of it within 0.3 s.
-  static constexpr double kDamping = 5.0;     // joint damping (N s / m)
-  static constexpr double kGear = 15.0;       // motor force at |ctrl| = 1 (N)
+  static constexpr double kDamping = 5.0;  // joint damping (N s / m)
+  static constexpr double kGear = 15.0;    // motor force at |ctrl| = 1 (N)
   static constexpr double kMaxSpeed = kGear / kDamping;
   // Training samples keep this much clearance beyond the radius from every wall.
   static constexpr double kSampleMargin = 0.1;

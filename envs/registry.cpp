@@ -28,7 +28,8 @@ MazeSpec task_maze(const std::string& task, const EnvOptions& options) {
 std::unique_ptr<GoalEnv> make_pointmaze_u(const EnvOptions& options) {
   MazeSpec maze = task_maze("pointmaze-u", options);
   if (maze.goal_cells.empty()) {
-    throw Error(maze.source + ": pointmaze-u takes its eval goal from the first 'G' cell; "
+    throw Error(maze.source +
+                ": pointmaze-u takes its eval goal from the first 'G' cell; "
                 "the grid has none (mark one)");
   }
   PointMazeProtocol p;
@@ -37,8 +38,8 @@ std::unique_ptr<GoalEnv> make_pointmaze_u(const EnvOptions& options) {
   p.max_episode_steps = 300;
   p.sparse_reward = true;
   const auto& g = maze.goal_cells[0];
-  p.eval_tasks = {{maze.cell_center(maze.start_cell[0], maze.start_cell[1]),
-                   maze.cell_center(g[0], g[1])}};
+  p.eval_tasks = {
+      {maze.cell_center(maze.start_cell[0], maze.start_cell[1]), maze.cell_center(g[0], g[1])}};
   return std::make_unique<PointMazeEnv>(std::move(maze), std::move(p));
 }
 
@@ -56,7 +57,8 @@ std::unique_ptr<GoalEnv> make_pointmaze_large(const EnvOptions& options) {
     for (int k : {0, 2}) {
       if (maze.is_wall_cell(c[k], c[k + 1])) {
         throw Error(maze.source + ": pointmaze-large task cell (" + std::to_string(c[k]) + ", " +
-                    std::to_string(c[k + 1]) + ") is a wall (the maze must keep OGBench's "
+                    std::to_string(c[k + 1]) +
+                    ") is a wall (the maze must keep OGBench's "
                     "large layout)");
       }
     }

@@ -9,7 +9,7 @@
 namespace dgrl {
 
 struct EnvOptions {
-  std::string maze_file;   // override the task's maze file (empty: configs/mazes/<task>.yaml)
+  std::string maze_file;  // override the task's maze file (empty: configs/mazes/<task>.yaml)
 };
 
 // Builds a registered task; throws dgrl::Error listing the valid names for an unknown one.

@@ -20,24 +20,24 @@
 namespace dgrl {
 
 struct GraphSettings {
-  int window = 5;                         // k: max step gap that makes an edge
-  std::string edge_cost = "mean_steps";   // mean_steps | min_steps | unit
-  int min_edge_count = 1;                 // edges seen fewer times are ignored by search
+  int window = 5;                        // k: max step gap that makes an edge
+  std::string edge_cost = "mean_steps";  // mean_steps | min_steps | unit
+  int min_edge_count = 1;                // edges seen fewer times are ignored by search
 };
 
 struct GraphNode {
   CodeTuple code;
-  long long visits = 0;            // achieved goals that mapped to this code
-  std::vector<double> mean_goal;   // goal_dim, running mean of those achieved goals
+  long long visits = 0;           // achieved goals that mapped to this code
+  std::vector<double> mean_goal;  // goal_dim, running mean of those achieved goals
 };
 
 struct GraphEdge {
   int from = -1, to = -1;
-  long long count = 0;     // observations of this transition
-  int min_steps = 0;       // smallest step gap seen
-  double mean_steps = 0;   // mean step gap
-  double cost = 0;         // search cost (see edge_cost)
-  bool pruned = false;     // pruned edges are kept for statistics but ignored by search
+  long long count = 0;           // observations of this transition
+  int min_steps = 0;             // smallest step gap seen
+  double mean_steps = 0;         // mean step gap
+  double cost = 0;               // search cost (see edge_cost)
+  bool pruned = false;           // pruned edges are kept for statistics but ignored by search
   bool cost_overridden = false;  // set_edge_cost() was called: observations keep `cost` as is
 };
 

@@ -12,9 +12,9 @@ const char* to_string(SearchStatus s);
 
 struct PlanResult {
   SearchStatus status = SearchStatus::kUnreachable;
-  std::vector<int> path;    // node indices from start to goal inclusive; empty unless kFound
-  double cost = 0;          // sum of edge costs along path
-  long long expanded = 0;   // nodes popped from the open list
+  std::vector<int> path;   // node indices from start to goal inclusive; empty unless kFound
+  double cost = 0;         // sum of edge costs along path
+  long long expanded = 0;  // nodes popped from the open list
   explicit operator bool() const { return status == SearchStatus::kFound; }
 };
 

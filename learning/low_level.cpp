@@ -57,7 +57,8 @@ struct LowLevelAgent::Impl {
                                                      torch::optim::AdamOptions(s.td3.actor_lr));
     std::vector<torch::Tensor> cp = q1->parameters();
     for (auto& p : q2->parameters()) cp.push_back(p);
-    critic_opt = std::make_unique<torch::optim::Adam>(cp, torch::optim::AdamOptions(s.td3.critic_lr));
+    critic_opt =
+        std::make_unique<torch::optim::Adam>(cp, torch::optim::AdamOptions(s.td3.critic_lr));
     std::vector<torch::Tensor> ap = encoder->parameters();
     for (auto& p : decoder->parameters()) ap.push_back(p);
     ae_opt = std::make_unique<torch::optim::Adam>(ap, torch::optim::AdamOptions(s.vq.lr));
@@ -91,8 +92,8 @@ void LowLevelAgent::act(const double* obs, const Subgoal& subgoal, double* actio
   auto o = m.norm_obs(to_tensor(obs, 1, m.od));
   torch::Tensor f;
   if (subgoal.is_code && m.s.bottleneck) {
-    auto idx = torch::tensor(std::vector<int64_t>(subgoal.code.begin(), subgoal.code.end()))
-                   .view({1, -1});
+    auto idx =
+        torch::tensor(std::vector<int64_t>(subgoal.code.begin(), subgoal.code.end())).view({1, -1});
     f = m.vq->embed(idx);
   } else {
     f = m.goal_features(to_tensor(subgoal.goal.data(), 1, m.gd));

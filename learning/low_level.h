@@ -18,7 +18,7 @@
 namespace dgrl {
 
 struct LowLevelSettings {
-  bool bottleneck = true;  // condition the policy on z_q (DGRL) rather than the raw goal
+  bool bottleneck = true;       // condition the policy on z_q (DGRL) rather than the raw goal
   bool train_quantizer = true;  // train encoder + VQ in update(); must be true when bottleneck
   TD3Settings td3;
   VQSettings vq;
@@ -28,12 +28,12 @@ struct LowLevelSettings {
 struct Subgoal {
   bool is_code = false;  // true: reach the region of `code`; false: reach `goal`
   CodeTuple code;
-  Vec goal;              // goal_dim, world units (for codes: the code's prototype)
+  Vec goal;  // goal_dim, world units (for codes: the code's prototype)
 };
 
 struct UpdateStats {
   double critic_loss = 0;
-  double actor_loss = 0;   // last actor loss (updated every policy_delay)
+  double actor_loss = 0;  // last actor loss (updated every policy_delay)
   double q_mean = 0;
   double vq_commit = 0;
   double vq_recon = 0;

@@ -89,7 +89,8 @@ void ReplayBuffer::sample(int n, Rng& rng, Batch* out) const {
     for (int k = 0; k < gd; ++k) out->goal[i * gd + k] = static_cast<float>(g[k]);
     const double* a = &act_[(static_cast<size_t>(slot) * T_ + t) * ad];
     for (int k = 0; k < ad; ++k) out->action[i * ad + k] = static_cast<float>(a[k]);
-    out->reward[i] = static_cast<float>(goal_reward(spec_, ag + static_cast<size_t>(t + 1) * gd, g));
+    out->reward[i] =
+        static_cast<float>(goal_reward(spec_, ag + static_cast<size_t>(t + 1) * gd, g));
   }
 }
 
@@ -156,7 +157,8 @@ void ReplayBuffer::deserialize(const std::string& bytes, const std::string& sour
   Reader r{bytes, 0, source};
   uint64_t slots = r.get<uint64_t>(), T = r.get<uint64_t>(), filled = r.get<uint64_t>();
   if (slots != static_cast<uint64_t>(slots_) || T != static_cast<uint64_t>(T_) || filled > slots)
-    throw Error(source + ": replay buffer shape differs from the config (capacity or episode "
+    throw Error(source +
+                ": replay buffer shape differs from the config (capacity or episode "
                 "length changed?)");
   added_ = r.get<long long>();
   transitions_ = r.get<long long>();

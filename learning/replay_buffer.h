@@ -18,12 +18,17 @@ HerStrategy parse_her_strategy(const std::string& s);  // throws dgrl::Error on 
 
 // One finished episode as the rollout wrote it.
 struct EpisodeRecord {
-  int steps = 0;               // T actions
-  std::vector<double> obs;     // (T + 1) x obs_dim
+  int steps = 0;                 // T actions
+  std::vector<double> obs;       // (T + 1) x obs_dim
   std::vector<double> achieved;  // (T + 1) x goal_dim
   std::vector<double> actions;   // T x act_dim
   std::vector<double> desired;   // goal_dim: the episode's goal
-  void clear() { steps = 0; obs.clear(); achieved.clear(); actions.clear(); }
+  void clear() {
+    steps = 0;
+    obs.clear();
+    achieved.clear();
+    actions.clear();
+  }
 };
 
 // A sampled batch, float32 row-major, ready to become tensors.

@@ -7,37 +7,37 @@
 namespace dgrl {
 
 struct VQSettings {
-  int groups = 2;              // G: code groups; the encoder output is split into G segments
-  int codes = 32;              // L: codebook size per group
-  int group_dim = 4;           // size of each segment and codeword (encoder output = G * group_dim)
-  double decay = 0.99;         // EMA decay of codebook counts and sums (Sonnet default)
-  double epsilon = 1e-5;       // Laplace smoothing of EMA counts
-  double commitment = 0.25;    // beta of the commitment loss beta/G * sum_g ||z_g - sg(e_g)||^2
+  int groups = 2;            // G: code groups; the encoder output is split into G segments
+  int codes = 32;            // L: codebook size per group
+  int group_dim = 4;         // size of each segment and codeword (encoder output = G * group_dim)
+  double decay = 0.99;       // EMA decay of codebook counts and sums (Sonnet default)
+  double epsilon = 1e-5;     // Laplace smoothing of EMA counts
+  double commitment = 0.25;  // beta of the commitment loss beta/G * sum_g ||z_g - sg(e_g)||^2
   std::vector<int> hidden{64, 64};  // encoder and decoder hidden sizes
-  double lr = 1e-3;            // Adam learning rate of encoder + decoder
-  double dead_threshold = 0.01;  // a code whose EMA count falls below this is dead
-  int restart_interval = 200;  // updates between dead-code restarts (0: never)
-  bool critic_grad = false;    // also train the encoder through the critic loss (straight-through)
+  double lr = 1e-3;                 // Adam learning rate of encoder + decoder
+  double dead_threshold = 0.01;     // a code whose EMA count falls below this is dead
+  int restart_interval = 200;       // updates between dead-code restarts (0: never)
+  bool critic_grad = false;  // also train the encoder through the critic loss (straight-through)
 };
 
 struct TD3Settings {
   std::vector<int> hidden{256, 256};  // actor and critic hidden sizes
-  double actor_lr = 1e-3;      // Adam learning rate of the actor
-  double critic_lr = 1e-3;     // Adam learning rate of the twin critics
-  double gamma = 0.98;         // discount
-  double tau = 0.005;          // Polyak factor of the target networks
-  int batch_size = 256;        // transitions per update
-  int policy_delay = 2;        // critic updates per actor/target update
-  double target_noise = 0.2;   // std of the target policy smoothing noise
-  double target_noise_clip = 0.5;  // clip of that noise
-  double action_l2 = 1.0;      // weight of the actor's action-magnitude penalty (HER's action_l2)
-  bool clip_target = true;     // clip TD targets to [-1/(1-gamma), 0] under sparse rewards
+  double actor_lr = 1e-3;             // Adam learning rate of the actor
+  double critic_lr = 1e-3;            // Adam learning rate of the twin critics
+  double gamma = 0.98;                // discount
+  double tau = 0.005;                 // Polyak factor of the target networks
+  int batch_size = 256;               // transitions per update
+  int policy_delay = 2;               // critic updates per actor/target update
+  double target_noise = 0.2;          // std of the target policy smoothing noise
+  double target_noise_clip = 0.5;     // clip of that noise
+  double action_l2 = 1.0;   // weight of the actor's action-magnitude penalty (HER's action_l2)
+  bool clip_target = true;  // clip TD targets to [-1/(1-gamma), 0] under sparse rewards
 };
 
 struct ReplaySettings {
-  long long capacity = 1000000;   // transitions kept (oldest episodes are dropped first)
+  long long capacity = 1000000;         // transitions kept (oldest episodes are dropped first)
   std::string her_strategy = "future";  // future | final | episode | none
-  double her_ratio = 0.8;         // probability that a sampled transition's goal is relabelled
+  double her_ratio = 0.8;  // probability that a sampled transition's goal is relabelled
 };
 
 // Sizes of one low-level problem.

@@ -36,8 +36,8 @@ VQOutput FactorizedVQImpl::forward(const torch::Tensor& z, bool update) {
     e = torch::gather(embedding, 1, idx.unsqueeze(-1).expand({G_, B, d_})).clone();
     if (update) {
       auto onehot = torch::one_hot(idx, L_).to(z.scalar_type());  // G x B x L
-      auto counts = onehot.sum(1);                                 // G x L
-      auto sums = torch::bmm(onehot.transpose(1, 2), zd);          // G x L x d
+      auto counts = onehot.sum(1);                                // G x L
+      auto sums = torch::bmm(onehot.transpose(1, 2), zd);         // G x L x d
       cluster_size.mul_(decay_).add_(counts, 1 - decay_);
       embed_avg.mul_(decay_).add_(sums, 1 - decay_);
       auto n = cluster_size.sum(-1, true);  // G x 1

@@ -27,18 +27,18 @@ struct PlannerSettings {
 };
 
 struct PlannerDecision {
-  bool use_goal = true;     // true: chase the episode goal itself; false: chase `node`
-  int node = -1;            // target node index when !use_goal
+  bool use_goal = true;  // true: chase the episode goal itself; false: chase `node`
+  int node = -1;         // target node index when !use_goal
   SearchStatus status = SearchStatus::kUnreachable;  // status of the latest search
-  bool replanned = false;   // a search ran at this step
+  bool replanned = false;                            // a search ran at this step
 };
 
 struct PlannerStats {
-  long long searches = 0;      // searches run (first plan + replans)
-  long long replans = 0;       // searches after the first in an episode
-  long long failures = 0;      // searches that found no path
-  double search_seconds = 0;   // total wall time in search
-  long long expanded = 0;      // nodes expanded in total
+  long long searches = 0;     // searches run (first plan + replans)
+  long long replans = 0;      // searches after the first in an episode
+  long long failures = 0;     // searches that found no path
+  double search_seconds = 0;  // total wall time in search
+  long long expanded = 0;     // nodes expanded in total
 };
 
 class GraphPlanner {

@@ -3,8 +3,8 @@
 //   bytes 0-7   "DGRLCKPT"
 //   bytes 8-11  format version (uint32, little endian)
 //   bytes 12-19 header length H (uint64)
-//   H bytes     JSON header: {"version", "config_hash", "step", "sections": [{name, size, fnv1a64}]}
-//   sections, concatenated in header order
+//   H bytes     JSON header: {"version", "config_hash", "step", "sections": [{name, size,
+//   fnv1a64}]} sections, concatenated in header order
 // Written with write_file_atomic, so a kill leaves the previous checkpoint intact.
 #include <cstdint>
 #include <map>

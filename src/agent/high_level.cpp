@@ -19,8 +19,8 @@ void GraphController::reset(const GoalObs& obs) {
 }
 
 Subgoal GraphController::subgoal(const GoalObs& obs) {
-  PlannerDecision d = planner_.step(agent_.encode(obs.achieved_goal.data()),
-                                    obs.achieved_goal.data());
+  PlannerDecision d =
+      planner_.step(agent_.encode(obs.achieved_goal.data()), obs.achieved_goal.data());
   Subgoal s;
   if (d.use_goal) {
     s.goal = obs.desired_goal;

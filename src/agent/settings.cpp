@@ -20,8 +20,8 @@ ConfigSchema make_schema(RunConfig* c) {
   s.add("train.end_on_success", &t.end_on_success, "training episodes end at the goal");
   s.add("train.eval_interval", &t.eval_interval, "env steps between evaluations", 1, 1LL << 40);
   s.add("train.eval_episodes", &t.eval_episodes, "episodes per periodic evaluation", 1, 100000);
-  s.add("train.final_eval_episodes", &t.final_eval_episodes, "episodes of the final evaluation",
-        1, 100000);
+  s.add("train.final_eval_episodes", &t.final_eval_episodes, "episodes of the final evaluation", 1,
+        100000);
   s.add("train.checkpoint_interval", &t.checkpoint_interval, "env steps between checkpoints", 1,
         1LL << 40);
   s.add("train.keep_checkpoints", &t.keep_checkpoints, "newest checkpoints kept", 1, 1000);
@@ -29,8 +29,10 @@ ConfigSchema make_schema(RunConfig* c) {
         1LL << 40);
 
   LowLevelSettings& l = c->low;
-  s.add("low.bottleneck", &l.bottleneck, "condition the low level on z_q (DGRL) instead of the goal");
-  s.add("low.train_quantizer", &l.train_quantizer, "train the goal encoder + VQ (always on with "
+  s.add("low.bottleneck", &l.bottleneck,
+        "condition the low level on z_q (DGRL) instead of the goal");
+  s.add("low.train_quantizer", &l.train_quantizer,
+        "train the goal encoder + VQ (always on with "
         "the bottleneck or the graph high level)");
   TD3Settings& d = l.td3;
   s.add("low.td3.hidden", &d.hidden, "actor and critic hidden sizes");
@@ -54,8 +56,10 @@ ConfigSchema make_schema(RunConfig* c) {
   s.add("low.vq.hidden", &v.hidden, "encoder and decoder hidden sizes");
   s.add("low.vq.lr", &v.lr, "encoder/decoder Adam learning rate", 1e-7, 1);
   s.add("low.vq.dead_threshold", &v.dead_threshold, "EMA count below which a code is dead", 0, 1e6);
-  s.add("low.vq.restart_interval", &v.restart_interval, "updates between dead-code restarts (0: "
-        "never)", 0, 1 << 30);
+  s.add("low.vq.restart_interval", &v.restart_interval,
+        "updates between dead-code restarts (0: "
+        "never)",
+        0, 1 << 30);
   s.add("low.vq.critic_grad", &v.critic_grad, "also train the encoder through the critic loss");
 
   ReplaySettings& r = c->replay;
@@ -74,7 +78,8 @@ ConfigSchema make_schema(RunConfig* c) {
   PlannerSettings& p = c->planner;
   s.add("planner.search", &p.search, "graph search algorithm", {"astar", "dijkstra"});
   s.add("planner.horizon", &p.horizon, "path cost (steps) the next subgoal may lie ahead", 0, 1e6);
-  s.add("planner.stuck_steps", &p.stuck_steps, "steps without progress before a replan", 1, 1 << 20);
+  s.add("planner.stuck_steps", &p.stuck_steps, "steps without progress before a replan", 1,
+        1 << 20);
   s.add("planner.min_nodes", &p.min_nodes, "graph nodes needed before the planner is used", 1,
         1 << 30);
   return s;
@@ -82,7 +87,8 @@ ConfigSchema make_schema(RunConfig* c) {
 
 void validate(const RunConfig& c, const std::string& src) {
   if (c.low.td3.hidden.empty()) throw Error(src + ": low.td3.hidden: must list at least one size");
-  if (c.train.final_eval_episodes <= 0) throw Error(src + ": train.final_eval_episodes: must be > 0");
+  if (c.train.final_eval_episodes <= 0)
+    throw Error(src + ": train.final_eval_episodes: must be > 0");
 }
 
 RunConfig load_config(const std::string& path, const std::vector<std::string>& overrides) {

@@ -12,18 +12,18 @@
 namespace dgrl {
 
 struct TrainSettings {
-  long long total_steps = 100000;    // environment steps of the whole run
-  long long warmup_steps = 2000;     // uniform random actions, no updates, before learning starts
-  double explore_noise = 0.2;        // std of Gaussian action noise while training
-  double random_eps = 0.1;           // probability of a uniform random action while training
-  double updates_per_step = 1.0;     // gradient updates per environment step
-  bool end_on_success = true;        // training episodes end when the goal is reached
-  long long eval_interval = 5000;    // environment steps between evaluations (one metrics row each)
-  int eval_episodes = 10;            // episodes per periodic evaluation
-  int final_eval_episodes = 50;      // episodes of the final evaluation
+  long long total_steps = 100000;  // environment steps of the whole run
+  long long warmup_steps = 2000;   // uniform random actions, no updates, before learning starts
+  double explore_noise = 0.2;      // std of Gaussian action noise while training
+  double random_eps = 0.1;         // probability of a uniform random action while training
+  double updates_per_step = 1.0;   // gradient updates per environment step
+  bool end_on_success = true;      // training episodes end when the goal is reached
+  long long eval_interval = 5000;  // environment steps between evaluations (one metrics row each)
+  int eval_episodes = 10;          // episodes per periodic evaluation
+  int final_eval_episodes = 50;    // episodes of the final evaluation
   long long checkpoint_interval = 10000;  // environment steps between checkpoints
-  int keep_checkpoints = 2;          // newest checkpoints kept; older ones are deleted
-  long long graph_interval = 2000;   // environment steps between goal-graph rebuilds from replay
+  int keep_checkpoints = 2;               // newest checkpoints kept; older ones are deleted
+  long long graph_interval = 2000;  // environment steps between goal-graph rebuilds from replay
 };
 
 struct RunConfig {

@@ -19,13 +19,30 @@
 
 namespace dgrl {
 
-const std::vector<std::string> kMetricColumns = {
-    "step",           "episodes",         "rollout/success_rate", "eval/success_rate",
-    "eval/mean_steps", "eval/final_distance", "train/critic_loss", "train/actor_loss",
-    "train/q_mean",   "vq/commit",        "vq/recon",             "vq/used_codes",
-    "vq/perplexity",  "graph/nodes",      "graph/edges",          "graph/components",
-    "plan/replans_per_episode", "time/elapsed_s", "time/steps_per_s", "time/env_s",
-    "time/update_s",  "time/plan_s",      "time/graph_s",         "time/eval_s"};
+const std::vector<std::string> kMetricColumns = {"step",
+                                                 "episodes",
+                                                 "rollout/success_rate",
+                                                 "eval/success_rate",
+                                                 "eval/mean_steps",
+                                                 "eval/final_distance",
+                                                 "train/critic_loss",
+                                                 "train/actor_loss",
+                                                 "train/q_mean",
+                                                 "vq/commit",
+                                                 "vq/recon",
+                                                 "vq/used_codes",
+                                                 "vq/perplexity",
+                                                 "graph/nodes",
+                                                 "graph/edges",
+                                                 "graph/components",
+                                                 "plan/replans_per_episode",
+                                                 "time/elapsed_s",
+                                                 "time/steps_per_s",
+                                                 "time/env_s",
+                                                 "time/update_s",
+                                                 "time/plan_s",
+                                                 "time/graph_s",
+                                                 "time/eval_s"};
 
 namespace {
 
@@ -339,9 +356,8 @@ void Trainer::eval_and_log() {
   std::fprintf(stderr,
                "%s[%s] step %lld/%lld  %.0f steps/s  eval success %.2f  rollout %.2f  graph %d "
                "nodes  ETA %.0fs%s",
-               stderr_is_tty() ? "\r\033[K" : "", cfg_.env.c_str(), step_,
-               cfg_.train.total_steps, rate, r.success_rate, roll, graph_.num_nodes(), eta,
-               stderr_is_tty() ? "" : "\n");
+               stderr_is_tty() ? "\r\033[K" : "", cfg_.env.c_str(), step_, cfg_.train.total_steps,
+               rate, r.success_rate, roll, graph_.num_nodes(), eta, stderr_is_tty() ? "" : "\n");
   std::fflush(stderr);
 }
 

@@ -70,10 +70,11 @@ int cmd_eval(const std::string& dir, int episodes, const std::string& high_level
   if (json) {
     std::cout << r.to_json() << "\n";
   } else {
-    std::printf("env %s  high level %s  episodes %d\nsuccess_rate %.3f  mean_steps %.1f  "
-                "mean_final_distance %.3f  replans/episode %.2f\nprotocol: %s\n",
-                r.env.c_str(), r.high_level.c_str(), r.episodes, r.success_rate, r.mean_steps,
-                r.mean_final_distance, r.replans_per_episode, r.protocol.c_str());
+    std::printf(
+        "env %s  high level %s  episodes %d\nsuccess_rate %.3f  mean_steps %.1f  "
+        "mean_final_distance %.3f  replans/episode %.2f\nprotocol: %s\n",
+        r.env.c_str(), r.high_level.c_str(), r.episodes, r.success_rate, r.mean_steps,
+        r.mean_final_distance, r.replans_per_episode, r.protocol.c_str());
   }
   return 0;
 }
@@ -146,9 +147,15 @@ int cmd_bench_update(const std::vector<int>& hidden, int batch, int obs_dim, int
   std::string h;
   for (size_t i = 0; i < hidden.size(); ++i) h += (i ? "," : "") + std::to_string(hidden[i]);
   if (json) {
-    nlohmann::json j = {{"updates_per_s", ups},   {"iters", iters},     {"seconds", secs},
-                        {"hidden", hidden},       {"batch", batch},     {"obs_dim", obs_dim},
-                        {"goal_dim", goal_dim},   {"act_dim", act_dim}, {"bottleneck", bottleneck},
+    nlohmann::json j = {{"updates_per_s", ups},
+                        {"iters", iters},
+                        {"seconds", secs},
+                        {"hidden", hidden},
+                        {"batch", batch},
+                        {"obs_dim", obs_dim},
+                        {"goal_dim", goal_dim},
+                        {"act_dim", act_dim},
+                        {"bottleneck", bottleneck},
                         {"torch_threads", at::get_num_threads()},
                         {"openblas", blas_is_openblas()}};
     std::cout << j.dump(2) << "\n";

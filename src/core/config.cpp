@@ -65,6 +65,27 @@ void flatten(const YAML::Node& node, const std::string& prefix,
   }
 }
 
+// Integers are parsed exactly; failing that, as doubles, so that 1e5-style values (common in RL
+// configs) work.
+template <typename T>
+std::function<void(const std::string&, const std::string&)> integer_setter(
+    const std::string& key, T* field, T lo, T hi, const std::string& type) {
+  return [=](const std::string& v, const std::string& where) {
+    char* end = nullptr;
+    errno = 0;
+    long long n = std::strtoll(v.c_str(), &end, 10);
+    bool ok = !v.empty() && *end == '\0' && errno == 0;
+    if (!ok && !v.empty()) {
+      errno = 0;
+      double d = std::strtod(v.c_str(), &end);
+      ok = *end == '\0' && errno == 0 && d == std::floor(d) && std::abs(d) < 9e15;
+      n = ok ? static_cast<long long>(d) : 0;
+    }
+    if (!ok || n < lo || n > hi) bad(where, key, v, type);
+    *field = static_cast<T>(n);
+  };
+}
+
 }  // namespace
 
 void ConfigSchema::insert(const std::string& key, Field f) {
@@ -76,48 +97,29 @@ void ConfigSchema::insert(const std::string& key, Field f) {
 void ConfigSchema::add(const std::string& key, double* field, const std::string& doc, double lo,
                        double hi) {
   std::string type = "a number in [" + fmt_double(lo) + ", " + fmt_double(hi) + "]";
-  insert(key, {type, doc,
-               [=](const std::string& v, const std::string& where) {
-                 char* end = nullptr;
-                 errno = 0;
-                 double d = std::strtod(v.c_str(), &end);
-                 if (v.empty() || *end != '\0' || errno != 0 || !std::isfinite(d) || d < lo ||
-                     d > hi)
-                   bad(where, key, v, type);
-                 *field = d;
-               },
-               [=] { return fmt_double(*field); }});
+  insert(key,
+         {type, doc,
+          [=](const std::string& v, const std::string& where) {
+            char* end = nullptr;
+            errno = 0;
+            double d = std::strtod(v.c_str(), &end);
+            if (v.empty() || *end != '\0' || errno != 0 || !std::isfinite(d) || d < lo || d > hi)
+              bad(where, key, v, type);
+            *field = d;
+          },
+          [=] { return fmt_double(*field); }});
 }
 
 void ConfigSchema::add(const std::string& key, long long* field, const std::string& doc,
                        long long lo, long long hi) {
   std::string type = "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
-  insert(key, {type, doc,
-               [=](const std::string& v, const std::string& where) {
-                 char* end = nullptr;
-                 errno = 0;
-                 // accept 1e5-style integers, common in RL configs
-                 double d = std::strtod(v.c_str(), &end);
-                 if (v.empty() || *end != '\0' || errno != 0 || d != std::floor(d) || d < lo ||
-                     d > hi)
-                   bad(where, key, v, type);
-                 *field = static_cast<long long>(d);
-               },
+  insert(key, {type, doc, integer_setter(key, field, lo, hi, type),
                [=] { return std::to_string(*field); }});
 }
 
 void ConfigSchema::add(const std::string& key, int* field, const std::string& doc, int lo, int hi) {
   std::string type = "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
-  insert(key, {type, doc,
-               [=](const std::string& v, const std::string& where) {
-                 char* end = nullptr;
-                 errno = 0;
-                 double d = std::strtod(v.c_str(), &end);
-                 if (v.empty() || *end != '\0' || errno != 0 || d != std::floor(d) || d < lo ||
-                     d > hi)
-                   bad(where, key, v, type);
-                 *field = static_cast<int>(d);
-               },
+  insert(key, {type, doc, integer_setter(key, field, lo, hi, type),
                [=] { return std::to_string(*field); }});
 }
 
@@ -184,7 +186,8 @@ void ConfigSchema::add(const std::string& key, std::vector<int>* field, const st
                }});
 }
 
-void ConfigSchema::set(const std::string& key, const std::string& value, const std::string& source) {
+void ConfigSchema::set(const std::string& key, const std::string& value,
+                       const std::string& source) {
   auto it = fields_.find(key);
   if (it == fields_.end()) {
     std::string hint = closest_key(order_, key);
@@ -200,8 +203,8 @@ void ConfigSchema::load_yaml_text(const std::string& text, const std::string& so
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw Error(source + ": line " + std::to_string(e.mark.line + 1) + ": YAML syntax error: " +
-                e.msg);
+    throw Error(source + ": line " + std::to_string(e.mark.line + 1) +
+                ": YAML syntax error: " + e.msg);
   }
   if (root.IsNull()) return;
   if (!root.IsMap()) throw Error(source + ": the top level must be a map of keys to values");

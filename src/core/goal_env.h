@@ -13,17 +13,17 @@ using Vec = std::vector<double>;
 // What every goal env declares about itself. The protocol fields (threshold, time limit, reward)
 // are part of the spec so that every result can print the protocol it used.
 struct EnvSpec {
-  std::string name;          // registry name, e.g. "pointmaze-u"
-  int obs_dim = 0;           // length of GoalObs::observation
-  int goal_dim = 0;          // length of achieved_goal / desired_goal
-  int act_dim = 0;           // length of the action; every component in [-1, 1]
-  Vec obs_scale;             // per-component scale that maps observations to roughly [-1, 1]
-  Vec obs_offset;            // normalized = (obs - offset) / scale
-  Vec goal_low, goal_high;   // axis-aligned bounds of the goal space (world units)
-  int max_episode_steps = 0; // time limit: truncated=true at this step
+  std::string name;              // registry name, e.g. "pointmaze-u"
+  int obs_dim = 0;               // length of GoalObs::observation
+  int goal_dim = 0;              // length of achieved_goal / desired_goal
+  int act_dim = 0;               // length of the action; every component in [-1, 1]
+  Vec obs_scale;                 // per-component scale that maps observations to roughly [-1, 1]
+  Vec obs_offset;                // normalized = (obs - offset) / scale
+  Vec goal_low, goal_high;       // axis-aligned bounds of the goal space (world units)
+  int max_episode_steps = 0;     // time limit: truncated=true at this step
   double success_threshold = 0;  // success iff ||achieved - desired||_2 <= threshold
-  bool sparse_reward = true; // sparse: 0 on success, -1 otherwise; dense: -||achieved - desired||
-  std::string protocol;      // one line describing start/goal distributions and the above
+  bool sparse_reward = true;  // sparse: 0 on success, -1 otherwise; dense: -||achieved - desired||
+  std::string protocol;       // one line describing start/goal distributions and the above
 };
 
 struct GoalObs {

@@ -231,8 +231,8 @@ MazeSpec parse_maze(const std::string& yaml_text, const std::string& source) {
 
   for (const auto& kv : root) {
     std::string key = kv.first.as<std::string>();
-    const char* const known[] = {"name", "grid", "cell_size", "wall_height", "origin_cell",
-                                 "extra_walls"};
+    const char* const known[] = {"name",        "grid",        "cell_size",
+                                 "wall_height", "origin_cell", "extra_walls"};
     if (std::find(std::begin(known), std::end(known), key) == std::end(known))
       p.fail("unknown key '" + key + "'" + at_line(kv.first) + " (valid: " + keys + ")");
   }
@@ -297,8 +297,8 @@ MazeSpec parse_maze(const std::string& yaml_text, const std::string& source) {
     if (r < 0 || r >= m.rows() || c < 0 || c >= m.cols()) {
       p.fail("origin_cell" + at_line(n) + ": " + cell_str(r, c) + " is outside the " +
              std::to_string(m.rows()) + "x" + std::to_string(m.cols()) +
-             " grid (use [row, col] with 0 <= row < " + std::to_string(m.rows()) +
-             ", 0 <= col < " + std::to_string(m.cols()) + ")");
+             " grid (use [row, col] with 0 <= row < " + std::to_string(m.rows()) + ", 0 <= col < " +
+             std::to_string(m.cols()) + ")");
     }
     if (m.is_wall_cell(r, c))
       p.fail("origin_cell" + at_line(n) + ": " + cell_str(r, c) + " is a wall (pick a free cell)");

@@ -37,11 +37,11 @@ struct Rect {
 
 struct MazeSpec {
   std::string name;
-  std::string source;              // file the spec was read from ("<string>" when parsed inline)
+  std::string source;  // file the spec was read from ("<string>" when parsed inline)
   double cell_size = 1.0;
   double wall_height = 1.0;
-  std::vector<std::string> grid;   // grid[i][j]: row i (i = 0 is the lowest y), column j
-  std::array<int, 2> start_cell{{0, 0}};       // [row, col]
+  std::vector<std::string> grid;          // grid[i][j]: row i (i = 0 is the lowest y), column j
+  std::array<int, 2> start_cell{{0, 0}};  // [row, col]
   std::vector<std::array<int, 2>> goal_cells;  // [row, col]
   std::array<int, 2> origin_cell{{0, 0}};      // [row, col]
   std::vector<Rect> extra_walls;

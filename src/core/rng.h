@@ -18,7 +18,9 @@ class Rng {
   // uniform in [lo, hi)
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
   // uniform integer in [0, n); n > 0
-  uint64_t index(uint64_t n) { return static_cast<uint64_t>(uniform() * static_cast<double>(n)) % n; }
+  uint64_t index(uint64_t n) {
+    return static_cast<uint64_t>(uniform() * static_cast<double>(n)) % n;
+  }
   // standard normal (Box-Muller, one value per call, no cached state)
   double normal();
   // raw 64-bit draw, e.g. to derive child seeds

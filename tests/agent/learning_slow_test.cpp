@@ -17,7 +17,8 @@ TEST(Learning, GraphPlannerSolvesPointMazeU) {
   RunConfig cfg = load_config(std::string(DGRL_SOURCE_DIR) + "/configs/pointmaze_u.yaml",
                               {"total_steps=40000", "seed=0"});
   RunSummary s = Trainer(cfg, dir).run();
-  EXPECT_GE(s.final_eval.success_rate, 0.8) << "final 50-episode success " << s.final_eval.success_rate;
+  EXPECT_GE(s.final_eval.success_rate, 0.8)
+      << "final 50-episode success " << s.final_eval.success_rate;
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
-// Trainer: a tiny real run (MuJoCo point maze, libtorch TD3, goal graph) end to end, resume after an
-// interruption reproducing an uninterrupted run exactly, and run-directory misuse.
+// Trainer: a tiny real run (MuJoCo point maze, libtorch TD3, goal graph) end to end, resume after
+// an interruption reproducing an uninterrupted run exactly, and run-directory misuse.
+#include "agent/trainer.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -8,7 +10,6 @@
 #include <sstream>
 
 #include "agent/checkpoint.h"
-#include "agent/trainer.h"
 #include "core/error.h"
 #include "core/fs.h"
 #include "learning/threads.h"
@@ -72,8 +73,8 @@ TEST(Trainer, TinyRunWritesACompleteRunDirectory) {
     EXPECT_GT(t.graph().num_nodes(), 1);
     EXPECT_GT(t.graph().num_edges(), 0);
   }
-  for (const char* f : {"config.yaml", "metrics.csv", "graph.json", "final_eval.json",
-                        "checkpoints/latest"})
+  for (const char* f :
+       {"config.yaml", "metrics.csv", "graph.json", "final_eval.json", "checkpoints/latest"})
     EXPECT_TRUE(file_exists(dir + "/" + f)) << f;
   EXPECT_EQ(learning_rows(dir).size(), 1u + 3u);  // header + evals at 400, 800, 1200
   auto j = nlohmann::json::parse(read_file(dir + "/final_eval.json"));

@@ -115,13 +115,13 @@ TEST(MazeSpec, PointFree) {
   MazeSpec m = parse_maze(kU);
   EXPECT_TRUE(m.point_free(0, 0));
   EXPECT_TRUE(m.point_free(0, 0, 1.9));
-  EXPECT_FALSE(m.point_free(0, 0, 2.1));     // reaches the left wall face at x = -2
-  EXPECT_FALSE(m.point_free(-2.0, 0));       // on the face counts as inside
+  EXPECT_FALSE(m.point_free(0, 0, 2.1));  // reaches the left wall face at x = -2
+  EXPECT_FALSE(m.point_free(-2.0, 0));    // on the face counts as inside
   EXPECT_TRUE(m.point_free(-1.7, 0, 0.25));
   EXPECT_FALSE(m.point_free(-1.8, 0, 0.25));
-  EXPECT_FALSE(m.point_free(0, 4));          // middle of the wall row
-  EXPECT_TRUE(m.point_free(8, 4));           // the U's bend
-  EXPECT_FALSE(m.point_free(-10, 0));        // outside the grid
+  EXPECT_FALSE(m.point_free(0, 4));    // middle of the wall row
+  EXPECT_TRUE(m.point_free(8, 4));     // the U's bend
+  EXPECT_FALSE(m.point_free(-10, 0));  // outside the grid
   // corner of wall cell (2, 2) is at (6, 2): a disc near it but not touching is free
   EXPECT_TRUE(m.point_free(6.3, 1.7, 0.4));
   EXPECT_FALSE(m.point_free(6.1, 1.9, 0.2));
@@ -214,8 +214,7 @@ TEST(MazeSpec, OriginCell) {
   e = parse_error(with_grid(g, "origin_cell: [1, -1]\n"));
   EXPECT_NE(e.find("origin_cell (line 6): (1, -1) is outside"), std::string::npos) << e;
   e = parse_error(with_grid(g, "origin_cell: [0, 0]\n"));
-  EXPECT_NE(e.find("origin_cell (line 6): (0, 0) is a wall (pick a free cell)"),
-            std::string::npos)
+  EXPECT_NE(e.find("origin_cell (line 6): (0, 0) is a wall (pick a free cell)"), std::string::npos)
       << e;
   e = parse_error(with_grid(g, "origin_cell: [1]\n"));
   EXPECT_NE(e.find("origin_cell (line 6): expected [row, col]"), std::string::npos) << e;
@@ -241,8 +240,7 @@ TEST(MazeSpec, ExtraWalls) {
   e = parse_error(with_grid(g, "extra_walls:\n  - [0, 2, 1, 1]\n"));
   EXPECT_NE(e.find("extra_walls[0] (line 7): needs x_min < x_max"), std::string::npos) << e;
   e = parse_error(with_grid(g, "extra_walls:\n  - [0, a, 1, 1]\n"));
-  EXPECT_NE(e.find("extra_walls[0] (line 7): expected a number, got 'a'"), std::string::npos)
-      << e;
+  EXPECT_NE(e.find("extra_walls[0] (line 7): expected a number, got 'a'"), std::string::npos) << e;
   e = parse_error(with_grid(g, "extra_walls: 3\n"));
   EXPECT_NE(e.find("extra_walls (line 6): expected a list"), std::string::npos) << e;
 }

@@ -134,7 +134,9 @@ TEST(PointMaze, ActionsAreClippedAndChecked) {
   }
   EXPECT_NE(error_of([&] { a.step({1.0}); }).find("action has 1 values, expected 2"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { a.step({NAN, 0.0}); }).find("action[0] is not finite"),
+  EXPECT_NE(error_of([&] {
+              a.step({NAN, 0.0});
+            }).find("action[0] is not finite"),
             std::string::npos);
   PointMazeEnv fresh = u_env();
   EXPECT_NE(error_of([&] { fresh.step({0.0, 0.0}); }).find("before reset"), std::string::npos);
@@ -145,8 +147,8 @@ std::vector<Vec> rollout(GoalEnv& env, uint64_t seed, int episodes, int steps, b
   Rng act(99);
   std::vector<Vec> out;
   for (int e = 0; e < episodes; ++e) {
-    GoalObs o = (seeded && e == 0) ? env.reset(seed, ResetMode::kTrain)
-                                   : env.reset(ResetMode::kTrain);
+    GoalObs o =
+        (seeded && e == 0) ? env.reset(seed, ResetMode::kTrain) : env.reset(ResetMode::kTrain);
     out.push_back(o.observation);
     out.push_back(o.desired_goal);
     for (int t = 0; t < steps; ++t) {
@@ -164,8 +166,8 @@ TEST(PointMaze, SameSeedSameTrajectoryBitwise) {
   auto tc = rollout(c, 43, 3, 100, true);
   ASSERT_EQ(ta.size(), tb.size());
   for (size_t i = 0; i < ta.size(); ++i) ASSERT_EQ(ta[i], tb[i]) << "row " << i;  // exact
-  EXPECT_NE(ta[0], tc[0]);  // different start
-  EXPECT_NE(ta[1], tc[1]);  // different goal
+  EXPECT_NE(ta[0], tc[0]);                                                        // different start
+  EXPECT_NE(ta[1], tc[1]);                                                        // different goal
   // reseeding the same env reproduces it too
   auto ta2 = rollout(a, 42, 3, 100, true);
   EXPECT_EQ(ta, ta2);
@@ -186,9 +188,9 @@ TEST(PointMaze, RngStateRoundTripReproducesNextEpisode) {
   EXPECT_EQ(rollout(other, 0, 2, 50, false), next);
 
   EXPECT_NE(error_of([&] { env.set_rng_state("garbage"); }).find("rng state"), std::string::npos);
-  EXPECT_NE(error_of([&] { env.set_rng_state(s.substr(0, s.rfind('|')) + "|x"); })
-                .find("eval counter"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of([&] { env.set_rng_state(s.substr(0, s.rfind('|')) + "|x"); }).find("eval counter"),
+      std::string::npos);
 }
 
 TEST(PointMaze, RngStateIncludesEvalCounter) {
@@ -346,9 +348,9 @@ TEST(PointMaze, InvalidProtocolIsAnError) {
   EXPECT_NE(error_of([&] { PointMazeEnv env(m, p); }).find("bad: protocol has no eval task"),
             std::string::npos);
   p.eval_tasks = {{{{0, 0}}, {{0, 4}}}};  // goal inside the wall row
-  EXPECT_NE(error_of([&] { PointMazeEnv env(m, p); })
-                .find("eval task 0 goal (0, 4) overlaps a wall"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of([&] { PointMazeEnv env(m, p); }).find("eval task 0 goal (0, 4) overlaps a wall"),
+      std::string::npos);
 }
 
 TEST(PointMaze, MovedEnvKeepsWorking) {

@@ -1,8 +1,9 @@
 // LowLevelAgent: seeded construction, exact save/load of the whole learner, and codes/prototypes.
+#include "learning/low_level.h"
+
 #include <gtest/gtest.h>
 
 #include "core/error.h"
-#include "learning/low_level.h"
 #include "learning/threads.h"
 
 namespace dgrl {

@@ -1,11 +1,12 @@
 // ReplayBuffer: HER relabelling strategies, rewards of relabelled goals, ring overwrite, and an
 // exact serialize round trip.
+#include "learning/replay_buffer.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "core/error.h"
-#include "learning/replay_buffer.h"
 
 namespace dgrl {
 namespace {
@@ -56,8 +57,8 @@ TEST(ReplayBuffer, FutureGoalsComeFromLaterStepsOfTheSameEpisode) {
   rb.sample(2000, rng, &b);
   for (int i = 0; i < b.n; ++i) {
     double x = b.obs[i], gx = b.goal[2 * i];
-    EXPECT_GT(gx, x);       // strictly later than t
-    EXPECT_LE(gx, 20.0);    // within the episode
+    EXPECT_GT(gx, x);     // strictly later than t
+    EXPECT_LE(gx, 20.0);  // within the episode
     EXPECT_EQ(b.next_obs[i], x + 1);
     // reward follows the spec for the relabelled goal and the next achieved goal
     double expect = std::abs((x + 1) - gx) <= 0.5 ? 0.0 : -1.0;

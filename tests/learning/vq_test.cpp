@@ -1,9 +1,10 @@
 // FactorizedVQ: the EMA step against a hand-computed case, straight-through gradients, grouping,
 // usage statistics and dead-code restarts.
+#include "learning/vq.h"
+
 #include <gtest/gtest.h>
 
 #include "learning/nets.h"
-#include "learning/vq.h"
 
 namespace dgrl {
 namespace {
