@@ -31,12 +31,45 @@ def commit():
         return "unknown"
 
 
+def write_svg(path, curves, names, title):
+    """Eval success against env steps, one polyline per run (graph runs solid, others dashed)."""
+    W, H, L, B, T, R = 720, 360, 60, 40, 30, 170
+    xmax = max(c["step"] for c in curves) or 1
+    px = lambda x: L + (W - L - R) * x / xmax
+    py = lambda y: H - B - (H - B - T) * y
+    colors = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#17becf", "#7f7f7f"]
+    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" font-family="sans-serif" font-size="11">',
+           f'<rect width="{W}" height="{H}" fill="white"/>',
+           f'<text x="{L}" y="18" font-size="13">{title}</text>']
+    for y in (0, 0.25, 0.5, 0.75, 1.0):
+        out.append(f'<line x1="{L}" x2="{W - R}" y1="{py(y):.1f}" y2="{py(y):.1f}" stroke="#ddd"/>')
+        out.append(f'<text x="{L - 6}" y="{py(y) + 4:.1f}" text-anchor="end">{y:.2f}</text>')
+    for i in range(0, 6):
+        x = xmax * i / 5
+        out.append(f'<text x="{px(x):.1f}" y="{H - B + 16}" text-anchor="middle">{int(x/1000)}k</text>')
+    out.append(f'<text x="{(L + W - R) / 2}" y="{H - 6}" text-anchor="middle">environment steps</text>')
+    out.append(f'<text x="14" y="{(H - B + T) / 2}" transform="rotate(-90 14 {(H - B + T) / 2})" '
+               'text-anchor="middle">eval success rate</text>')
+    for k, n in enumerate(names):
+        pts = sorted((c["step"], c["eval_success_rate"]) for c in curves if c["run"] == n)
+        col = colors[k % len(colors)]
+        dash = "" if "graph" in n else ' stroke-dasharray="5,3"'
+        poly = " ".join(f"{px(x):.1f},{py(y):.1f}" for x, y in pts)
+        out.append(f'<polyline fill="none" stroke="{col}" stroke-width="1.8"{dash} points="{poly}"><title>{n}</title></polyline>')
+        out.append(f'<line x1="{W - R + 10}" x2="{W - R + 30}" y1="{T + 14 * k}" y2="{T + 14 * k}" stroke="{col}" stroke-width="2"{dash}/>')
+        out.append(f'<text x="{W - R + 34}" y="{T + 14 * k + 4}">{n}</text>')
+    out.append("</svg>")
+    open(path, "w").write("\n".join(out) + "\n")
+
+
 def main():
     p = argparse.ArgumentParser()
     p.add_argument("--runs", default="runs/bench")
     p.add_argument("--prefix", default="")
     p.add_argument("--out", required=True)
     p.add_argument("--command", default="bench/scripts/learning_runs.sh")
+    p.add_argument("--provenance", default="", help="replaces the commit line (how the runs map "
+                   "to commits, when they were made from an uncommitted tree)")
     a = p.parse_args()
     rows, curves = [], []
     for d in sorted(glob.glob(os.path.join(a.runs, a.prefix + "*"))):
@@ -79,7 +112,7 @@ def main():
     lines = [f"# Learning runs: {a.prefix or 'all'}", "",
              f"- command: `{a.command}`, then `python3 bench/scripts/summarize.py --runs {a.runs} "
              f"--prefix {a.prefix} --out {a.out}`",
-             f"- commit: {commit()}", f"- machine: {machine()}",
+             f"- commit: {a.provenance or commit()}", f"- machine: {machine()}",
              "- two runs at a time on the 2 cores, one torch/OpenBLAS thread each; wall time is "
              "per run while sharing the machine", "",
              "| run | steps | final success (episodes) | first eval >= 0.5 / 0.8 / 0.9 at step | "
@@ -103,6 +136,11 @@ def main():
         by = {(c["run"], c["step"]): c["eval_success_rate"] for c in curves}
         for s in steps:
             lines.append(f"| {s} | " + " | ".join(fmt(by.get((n, s))) for n in names) + " |")
+    if names:
+        write_svg(a.out + "_curves.svg", curves, names,
+                  f"{a.prefix.rstrip('_') or 'runs'}: eval success (10 episodes per point)")
+        lines.append("")
+        lines.append(f"![curves]({os.path.basename(a.out)}_curves.svg)")
     open(a.out + ".md", "w").write("\n".join(lines) + "\n")
     print("\n".join(lines[:12 + len(rows)]))
 
