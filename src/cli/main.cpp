@@ -242,7 +242,7 @@ int main(int argc, char** argv) {
   int episodes = 50;
   bool eval_json = false;
   eval->add_option("run_dir", eval_dir, "run directory")->required();
-  eval->add_option("--episodes", episodes, "evaluation episodes")->check(CLI::PositiveNumber);
+  eval->add_option("--episodes", episodes, "evaluation episodes")->check(CLI::Range(1, 1000000));
   eval->add_option("--high-level", eval_hl, "graph | none (default: the run's)")
       ->check(CLI::IsMember({"graph", "none"}));
   eval->add_flag("--json", eval_json, "print JSON");
@@ -285,8 +285,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    int rc = app.exit(e);
-    return rc == 0 ? 0 : 2;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    std::fprintf(stderr, "error: command line: %s (see dgrl --help)\n", e.what());
+    return 2;
   }
   try {
     if (*train) return cmd_train(config, overrides, out, resume, help_config);
