@@ -6,18 +6,10 @@
 #include "agent/settings.h"
 #include "core/error.h"
 #include "core/fs.h"
+#include "test_util.h"
 
 namespace dgrl {
 namespace {
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
 
 TEST(ConfigSchema, TypedFieldsAndRanges) {
   double d = 1;

@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "core/rng.h"
 #include "envs/registry.h"
+#include "test_util.h"
 
 namespace dgrl {
 namespace {
@@ -30,15 +31,6 @@ PointMazeEnv u_env(int max_steps = 300, bool sparse = true) {
   p.sparse_reward = sparse;
   p.eval_tasks = {{{{0, 0}}, {{0, 8}}}};
   return PointMazeEnv(load_maze(maze_path("pointmaze-u")), p);
-}
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
 }
 
 TEST(PointMaze, GeneratedMjcfLoads) {
