@@ -105,9 +105,8 @@ Trainer::Trainer(const RunConfig& cfg, const std::string& run_dir, bool fresh)
   graph_ = GoalGraph(spec.goal_dim, cfg_.graph);
   replay_ = std::make_unique<ReplayBuffer>(spec, cfg_.replay);
   agent_ = std::make_unique<LowLevelAgent>(spec, effective_low(cfg_), cfg_.seed);
-  // validate the planner settings now rather than at the first episode
-  GraphPlanner check(graph_, cfg_.planner);
-  (void)check;
+  // a throwaway planner validates the planner settings now rather than at the first episode
+  GraphPlanner{graph_, cfg_.planner};
   env_->reset(derive_seed(cfg_.seed, "env"), ResetMode::kTrain);
   next_eval_ = cfg_.train.eval_interval;
   next_ckpt_ = cfg_.train.checkpoint_interval;
@@ -251,7 +250,6 @@ void Trainer::checkpoint() {
 }
 
 void Trainer::rebuild_graph() {
-  const int gd = env_->spec().goal_dim;
   graph_.clear();
   std::vector<CodeTuple> codes;
   for (int i = 0; i < replay_->num_episodes(); ++i) {
@@ -260,7 +258,6 @@ void Trainer::rebuild_graph() {
     agent_->encode_batch(ag, T + 1, &codes);
     graph_.observe_episode(codes, ag);
   }
-  (void)gd;
 }
 
 EvalResult Trainer::evaluate(const std::string& high_level, int episodes) {
@@ -368,7 +365,7 @@ void Trainer::write_final(const EvalResult& r) {
 RunSummary Trainer::run(long long stop_after_steps) {
   const TrainSettings& ts = cfg_.train;
   const EnvSpec& spec = env_->spec();
-  const int ad = spec.act_dim, od = spec.obs_dim, gd = spec.goal_dim;
+  const int ad = spec.act_dim;
   auto hl = make_high_level(cfg_.high_level, graph_, *agent_, cfg_.planner);
   const long long started_at = step_;
   EpisodeRecord ep;
@@ -424,8 +421,6 @@ RunSummary Trainer::run(long long stop_after_steps) {
       }
       if ((res.terminated && ts.end_on_success) || res.truncated || step_ >= ts.total_steps) break;
     }
-    (void)od;
-    (void)gd;
     replay_->add(ep);
     ++episodes_;
     ++roll_episodes_;
