@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Learning-curve runs for the foundation issue: PointMaze-U (graph planner vs flat TD3+HER, 3 seeds,
-# 100k steps) and pointmaze-large (graph vs flat, 2 seeds, 300k steps). Runs two jobs at a time (one per
+# 100k steps) and pointmaze-large (graph vs flat, 3 seeds, 300k steps). Runs two jobs at a time (one per
 # core), each pinned to one torch/OpenBLAS thread, into runs/bench/. Finished runs (with
 # final_eval.json) are skipped, interrupted ones resumed, so the script can be re-run.
 #   bench/scripts/learning_runs.sh [u|large|all]
@@ -16,7 +16,7 @@ if [[ $which == u || $which == all ]]; then
   done
 fi
 if [[ $which == large || $which == all ]]; then
-  for seed in 0 1; do
+  for seed in 0 1 2; do
     jobs+=("configs/pointmaze_large.yaml|large_graph_s$seed|seed=$seed")
     jobs+=("configs/pointmaze_large.yaml|large_flat_s$seed|seed=$seed high_level=none low.bottleneck=false")
   done
