@@ -1,6 +1,7 @@
 #include "learning/low_level.h"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 #include "core/error.h"
@@ -79,6 +80,29 @@ struct LowLevelAgent::Impl {
   }
 };
 
+namespace {
+
+bool all_finite(const torch::Tensor& t) { return torch::isfinite(t).all().item<bool>(); }
+
+// One reduction over every gradient of an optimizer: a NaN or Inf anywhere (or a float overflow
+// in the sum, which is as unusable) makes the total non-finite. Cheaper than one isfinite per
+// tensor, and it runs once per update.
+bool grads_finite(const torch::optim::Optimizer& opt) {
+  torch::NoGradGuard no_grad;
+  double total = 0;
+  for (const auto& group : opt.param_groups())
+    for (const auto& p : group.params())
+      if (p.grad().defined()) total += p.grad().sum().item<double>();
+  return std::isfinite(total);
+}
+
+void zero_all(torch::optim::Optimizer& a, torch::optim::Optimizer& b) {
+  a.zero_grad();
+  b.zero_grad();
+}
+
+}  // namespace
+
 LowLevelAgent::LowLevelAgent(const EnvSpec& spec, const LowLevelSettings& settings, uint64_t seed)
     : impl_(std::make_unique<Impl>(spec, settings, seed)) {}
 LowLevelAgent::~LowLevelAgent() = default;
@@ -147,6 +171,12 @@ UpdateStats LowLevelAgent::update(const Batch& batch, Rng& rng) {
   auto act = to_tensor(batch.action, n, m.ad);
   auto rew = to_tensor(batch.reward, n, 1);
   auto gn = m.norm_goal(to_tensor(batch.goal, n, m.gd));
+  // Inputs are checked before anything (EMA codebooks included) changes state.
+  if (!all_finite(obs) || !all_finite(next_obs) || !all_finite(act) || !all_finite(rew) ||
+      !all_finite(gn)) {
+    st.nonfinite = "batch input (observation, action, reward or goal)";
+    return st;
+  }
 
   // Quantizer: autoencoder on this batch's goals, with the EMA codebook step.
   const bool train_vq = m.s.train_quantizer || m.s.bottleneck;
@@ -154,8 +184,12 @@ UpdateStats LowLevelAgent::update(const Batch& batch, Rng& rng) {
   VQOutput q;
   if (train_vq) {
     z = m.encoder->forward(gn);
+    if (!all_finite(z)) {
+      st.nonfinite = "goal encoder output";
+      return st;
+    }
     if (!m.vq->initialized()) m.vq->init_from(z, rng);
-    q = m.vq->forward(z, true);
+    q = m.vq->forward(z, false);  // the EMA step waits until the losses are known finite
     recon = torch::mse_loss(m.decoder->forward(q.z_q), gn);
     ae_loss = recon + q.loss;
   }
@@ -188,13 +222,27 @@ UpdateStats LowLevelAgent::update(const Batch& batch, Rng& rng) {
   auto c2 = m.q2->forward(in);
   auto critic_loss = torch::mse_loss(c1, y) + torch::mse_loss(c2, y);
 
-  m.critic_opt->zero_grad();
-  if (train_vq) {
-    m.ae_opt->zero_grad();
+  // A non-finite loss or gradient skips the optimizer steps, so the networks keep their last
+  // finite values and the caller decides (stop or roll back) with the state still usable.
+  if (!all_finite(critic_loss)) st.nonfinite = "critic loss";
+  if (train_vq && st.nonfinite.empty() && !all_finite(ae_loss))
+    st.nonfinite = "quantizer loss (reconstruction + commitment)";
+  if (!st.nonfinite.empty()) return st;
+  zero_all(*m.critic_opt, *m.ae_opt);
+  if (train_vq)
     (critic_loss + ae_loss).backward();
-    m.ae_opt->step();
-  } else {
+  else
     critic_loss.backward();
+  if (!grads_finite(*m.critic_opt)) st.nonfinite = "critic gradient";
+  if (train_vq && st.nonfinite.empty() && !grads_finite(*m.ae_opt))
+    st.nonfinite = "quantizer gradient";
+  if (!st.nonfinite.empty()) {
+    zero_all(*m.critic_opt, *m.ae_opt);
+    return st;
+  }
+  if (train_vq) {
+    m.vq->ema_update(z, q.indices);
+    m.ae_opt->step();
   }
   m.critic_opt->step();
   ++m.updates;
@@ -205,6 +253,11 @@ UpdateStats LowLevelAgent::update(const Batch& batch, Rng& rng) {
         -m.q1->forward(m.critic_in(obs, feat_d, a)).mean() + t.action_l2 * a.pow(2).mean();
     m.actor_opt->zero_grad();
     actor_loss.backward();
+    if (!all_finite(actor_loss) || !grads_finite(*m.actor_opt)) {
+      m.actor_opt->zero_grad();
+      st.nonfinite = all_finite(actor_loss) ? "actor gradient" : "actor loss";
+      return st;
+    }
     m.actor_opt->step();
     m.last_actor_loss = actor_loss.item<double>();
     soft_update(*m.actor_t, *m.actor, t.tau);

@@ -38,6 +38,10 @@ struct UpdateStats {
   double vq_commit = 0;
   double vq_recon = 0;
   int restarted_codes = 0;
+  // Empty when the update was applied. Otherwise names the first non-finite quantity found
+  // ("critic loss", "critic gradient", "actor gradient", ...): the optimizer steps it guarded
+  // were skipped, so the networks hold their last finite values.
+  std::string nonfinite;
 };
 
 struct VQStats {

@@ -34,16 +34,6 @@ VQOutput FactorizedVQImpl::forward(const torch::Tensor& z, bool update) {
     idx = dist.argmin(-1);  // G x B
     // the codewords as they were before this batch's EMA step (as in Sonnet): G x B x d
     e = torch::gather(embedding, 1, idx.unsqueeze(-1).expand({G_, B, d_})).clone();
-    if (update) {
-      auto onehot = torch::one_hot(idx, L_).to(z.scalar_type());  // G x B x L
-      auto counts = onehot.sum(1);                                // G x L
-      auto sums = torch::bmm(onehot.transpose(1, 2), zd);         // G x L x d
-      cluster_size.mul_(decay_).add_(counts, 1 - decay_);
-      embed_avg.mul_(decay_).add_(sums, 1 - decay_);
-      auto n = cluster_size.sum(-1, true);  // G x 1
-      auto smoothed = (cluster_size + eps_) / (n + L_ * eps_) * n;
-      embedding.copy_(embed_avg / smoothed.unsqueeze(-1));
-    }
   }
   auto commit = (zg - e).pow(2).sum(-1).mean(-1).sum() * (beta_ / G_);
   auto zq_g = zg + (e - zg).detach();
@@ -51,7 +41,23 @@ VQOutput FactorizedVQImpl::forward(const torch::Tensor& z, bool update) {
   out.z_q = zq_g.transpose(0, 1).reshape({B, G_ * d_});
   out.loss = commit;
   out.indices = idx.transpose(0, 1).contiguous();  // B x G
+  // e was cloned, so the EMA step after the lookup leaves this output as it is
+  if (update) ema_update(z, out.indices);
   return out;
+}
+
+void FactorizedVQImpl::ema_update(const torch::Tensor& z, const torch::Tensor& indices) {
+  torch::NoGradGuard no_grad;
+  const int64_t B = z.size(0);
+  auto zd = z.detach().view({B, G_, d_}).transpose(0, 1);                         // G x B x d
+  auto onehot = torch::one_hot(indices.transpose(0, 1), L_).to(z.scalar_type());  // G x B x L
+  auto counts = onehot.sum(1);                                                    // G x L
+  auto sums = torch::bmm(onehot.transpose(1, 2), zd);                             // G x L x d
+  cluster_size.mul_(decay_).add_(counts, 1 - decay_);
+  embed_avg.mul_(decay_).add_(sums, 1 - decay_);
+  auto n = cluster_size.sum(-1, true);  // G x 1
+  auto smoothed = (cluster_size + eps_) / (n + L_ * eps_) * n;
+  embedding.copy_(embed_avg / smoothed.unsqueeze(-1));
 }
 
 torch::Tensor FactorizedVQImpl::embed(const torch::Tensor& indices) const {

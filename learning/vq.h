@@ -30,6 +30,10 @@ class FactorizedVQImpl : public torch::nn::Module {
 
   // update: apply the EMA step with this batch (training); false: pure lookup
   VQOutput forward(const torch::Tensor& z, bool update);
+  // The EMA step of forward(z, true) on its own, for indices = forward(z, false).indices: lets a
+  // caller check the batch's losses first and leave the codebooks untouched if they are not
+  // finite.
+  void ema_update(const torch::Tensor& z, const torch::Tensor& indices);
   // codewords of index tuples: B x G int64 -> B x G*d
   torch::Tensor embed(const torch::Tensor& indices) const;
   // Re-seed codes whose EMA count is below dead_threshold with random rows of z (B x G*d).

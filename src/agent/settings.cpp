@@ -27,6 +27,11 @@ ConfigSchema make_schema(RunConfig* c) {
   s.add("train.keep_checkpoints", &t.keep_checkpoints, "newest checkpoints kept", 1, 1000);
   s.add("train.graph_interval", &t.graph_interval, "env steps between goal-graph rebuilds", 1,
         1LL << 40);
+  s.add("train.on_nonfinite", &t.on_nonfinite, "NaN/Inf in an observation, loss or gradient",
+        {"stop", "rollback"});
+  s.add("train.max_rollbacks", &t.max_rollbacks, "rollbacks per run before stopping", 0, 1000);
+  s.add("train.fault_nan_step", &t.fault_nan_step, "testing aid: NaN observation at this step", 0,
+        1LL << 40);
 
   LowLevelSettings& l = c->low;
   s.add("low.bottleneck", &l.bottleneck,

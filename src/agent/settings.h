@@ -24,6 +24,16 @@ struct TrainSettings {
   long long checkpoint_interval = 10000;  // environment steps between checkpoints
   int keep_checkpoints = 2;               // newest checkpoints kept; older ones are deleted
   long long graph_interval = 2000;  // environment steps between goal-graph rebuilds from replay
+  // What a NaN or Inf in an observation, a loss or a gradient does (it is caught at the step it
+  // happens, before any optimizer uses it): "stop" ends the run with exit code 3, leaving the
+  // last checkpoint as it was; "rollback" reloads the last checkpoint, reseeds the exploration
+  // and sampling streams (so the same data does not come back) and goes on, at most
+  // max_rollbacks times per run, then stops.
+  std::string on_nonfinite = "stop";
+  int max_rollbacks = 3;
+  // Testing aid: poison the observation of this env step with a NaN, once per process (0: off).
+  // It exercises the guard above with a real training loop.
+  long long fault_nan_step = 0;
 };
 
 struct RunConfig {

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iomanip>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -79,6 +80,44 @@ LowLevelSettings effective_low(const RunConfig& cfg) {
 
 bool stderr_is_tty() { return ::isatty(STDERR_FILENO) == 1; }
 
+// Thrown inside Trainer::run when a guard sees a NaN or Inf; handled there (stop or roll back).
+struct NonFinite {
+  std::string what;
+  long long step;
+};
+
+// Index of the first non-finite value, or -1.
+int first_nonfinite(const Vec& v) {
+  for (size_t i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i])) return static_cast<int>(i);
+  return -1;
+}
+
+void check_step_finite(const StepResult& r, long long step) {
+  auto fail = [&](const char* name, const Vec& v, int i) {
+    throw NonFinite{
+        std::string(name) + "[" + std::to_string(i) + "] = " + fmt(v[i]) + " from the environment",
+        step};
+  };
+  if (int i = first_nonfinite(r.obs.observation); i >= 0) fail("observation", r.obs.observation, i);
+  if (int i = first_nonfinite(r.obs.achieved_goal); i >= 0)
+    fail("achieved_goal", r.obs.achieved_goal, i);
+  if (!std::isfinite(r.reward))
+    throw NonFinite{"reward = " + fmt(r.reward) + " from the environment", step};
+}
+
+std::vector<std::string> checkpoint_files(const std::string& cdir) {
+  std::vector<std::string> all;
+  if (!std::filesystem::is_directory(cdir)) return all;
+  for (const auto& e : std::filesystem::directory_iterator(cdir)) {
+    std::string f = e.path().filename().string();
+    if (f.rfind("ckpt_", 0) == 0 && f.size() > 4 && f.substr(f.size() - 4) == ".bin")
+      all.push_back(f);
+  }
+  std::sort(all.begin(), all.end());  // names sort by step
+  return all;
+}
+
 }  // namespace
 
 std::string EvalResult::to_json() const {
@@ -141,22 +180,29 @@ std::unique_ptr<Trainer> Trainer::resume(const std::string& run_dir, long long t
     t->cfg_.train.total_steps = total_steps;
     write_file_atomic(run_dir + "/config.yaml", config_to_yaml(t->cfg_));
   }
-  // drop metric rows written after the checkpoint, so the resumed run appends exactly once
-  std::string csv = read_file(run_dir + "/metrics.csv");
+  t->truncate_metrics();
+  return t;
+}
+
+void Trainer::truncate_metrics() {
+  // Drop metric rows written after the checkpoint, so the resumed run appends exactly once, and
+  // any partial row (a write cut short by a kill or a full disk has fewer columns).
+  std::string csv = read_file(dir_ + "/metrics.csv");
   std::istringstream in(csv);
   std::string line, kept;
   bool first = true;
+  const auto columns = static_cast<long>(kMetricColumns.size());
   while (std::getline(in, line)) {
     if (line.empty()) continue;
     if (!first) {
+      if (std::count(line.begin(), line.end(), ',') + 1 != columns) continue;
       long long s = std::atoll(line.substr(0, line.find(',')).c_str());
-      if (s > t->step_) continue;
+      if (s > step_) continue;
     }
     first = false;
     kept += line + "\n";
   }
-  write_file_atomic(run_dir + "/metrics.csv", kept);
-  return t;
+  write_file_atomic(dir_ + "/metrics.csv", kept);
 }
 
 void Trainer::load_latest() {
@@ -165,8 +211,30 @@ void Trainer::load_latest() {
     throw Error(dir_ + ": no checkpoint yet (checkpoints/latest is missing); start the run again");
   std::string name = read_file(latest);
   while (!name.empty() && (name.back() == '\n' || name.back() == ' ')) name.pop_back();
-  std::string path = dir_ + "/checkpoints/" + name;
-  Checkpoint ck = read_checkpoint(path);
+  const std::string cdir = dir_ + "/checkpoints";
+  std::string path = cdir + "/" + name;
+  Checkpoint ck;
+  try {
+    ck = read_checkpoint(path);
+  } catch (const Error& bad) {
+    // A damaged newest checkpoint (truncated, flipped bytes) falls back to the newest older one
+    // that reads cleanly; the damaged file is left as it is for inspection.
+    std::vector<std::string> files = checkpoint_files(cdir);
+    bool found = false;
+    for (auto it = files.rbegin(); it != files.rend() && !found; ++it) {
+      if (*it >= name) continue;
+      try {
+        ck = read_checkpoint(cdir + "/" + *it);
+      } catch (const Error&) {
+        continue;
+      }
+      std::fprintf(stderr, "dgrl: warning: %s; using %s (step %lld) instead\n", bad.what(),
+                   it->c_str(), ck.step);
+      path = cdir + "/" + *it;
+      found = true;
+    }
+    if (!found) throw;
+  }
   if (ck.config_hash != config_hash(cfg_))
     throw Error(path + ": checkpoint was written with another config than " + dir_ +
                 "/config.yaml (was config.yaml edited?)");
@@ -187,6 +255,7 @@ void Trainer::load_latest() {
     next_graph_ = st.at("next_graph");
     roll_episodes_ = st.at("roll_episodes");
     roll_successes_ = st.at("roll_successes");
+    rollbacks_ = st.value("rollbacks", 0);
     explore_rng_.set_state(st.at("explore_rng"));
     sample_rng_.set_state(st.at("sample_rng"));
     env_->set_rng_state(st.at("env_rng"));
@@ -217,6 +286,7 @@ void Trainer::checkpoint() {
                        {"next_graph", next_graph_},
                        {"roll_episodes", roll_episodes_},
                        {"roll_successes", roll_successes_},
+                       {"rollbacks", rollbacks_},
                        {"explore_rng", explore_rng_.state()},
                        {"sample_rng", sample_rng_.state()},
                        {"env_rng", env_->rng_state()},
@@ -237,14 +307,9 @@ void Trainer::checkpoint() {
   write_checkpoint(cdir + "/" + name, ck);
   write_file_atomic(cdir + "/latest", std::string(name) + "\n");
   write_file_atomic(dir_ + "/graph.json", ck.sections["graph"]);
-  // rotate: keep the newest keep_checkpoints files (names sort by step)
-  std::vector<std::string> all;
-  for (const auto& e : std::filesystem::directory_iterator(cdir)) {
-    std::string f = e.path().filename().string();
-    if (f.rfind("ckpt_", 0) == 0 && f.size() > 4 && f.substr(f.size() - 4) == ".bin")
-      all.push_back(f);
-  }
-  std::sort(all.begin(), all.end());
+  // rotate: keep the newest keep_checkpoints files; the new one is already durable and named
+  // by `latest`, so a failure before this point leaves the older ones in place
+  std::vector<std::string> all = checkpoint_files(cdir);
   for (size_t i = 0; i + cfg_.train.keep_checkpoints < all.size(); ++i)
     std::filesystem::remove(cdir + "/" + all[i]);
 }
@@ -358,6 +423,35 @@ void Trainer::eval_and_log() {
   std::fflush(stderr);
 }
 
+void Trainer::recover(const std::string& what, long long step) {
+  const TrainSettings& ts = cfg_.train;
+  std::string msg = dir_ + ": step " + std::to_string(step) + ": non-finite " + what;
+  append_line(dir_ + "/guard.log", msg);
+  const std::string resume = "; fix the cause and `dgrl train --resume " + dir_ + "`";
+  if (ts.on_nonfinite == "stop")
+    throw RunStopped(msg +
+                     "; training stopped (train.on_nonfinite=stop), the last checkpoint is "
+                     "intact" +
+                     resume + ", or set train.on_nonfinite=rollback");
+  if (rollbacks_ >= ts.max_rollbacks)
+    throw RunStopped(msg + "; training stopped after " + std::to_string(rollbacks_) +
+                     " rollbacks (train.max_rollbacks)" + resume);
+  if (!file_exists(dir_ + "/checkpoints/latest"))
+    throw RunStopped(msg + "; training stopped: no checkpoint to roll back to yet" + resume);
+  const int n = rollbacks_ + 1;
+  load_latest();
+  rollbacks_ = n;
+  // Fresh streams, so the rolled-back run does not replay the exact data that led to the fault.
+  explore_rng_ = Rng(derive_seed(cfg_.seed, "explore/rollback" + std::to_string(n)));
+  sample_rng_ = Rng(derive_seed(cfg_.seed, "sampling/rollback" + std::to_string(n)));
+  truncate_metrics();
+  std::string note = msg + "; rolled back to the checkpoint at step " + std::to_string(step_) +
+                     " (rollback " + std::to_string(n) + " of " + std::to_string(ts.max_rollbacks) +
+                     ")";
+  append_line(dir_ + "/guard.log", note);
+  std::fprintf(stderr, "%sdgrl: %s\n", stderr_is_tty() ? "\n" : "", note.c_str());
+}
+
 void Trainer::write_final(const EvalResult& r) {
   write_file_atomic(dir_ + "/final_eval.json", r.to_json() + "\n");
 }
@@ -375,80 +469,97 @@ RunSummary Trainer::run(long long stop_after_steps) {
   double total_at_start = t_total_;
 
   while (step_ < ts.total_steps) {
-    // one training episode
-    GoalObs obs = env_->reset(ResetMode::kTrain);
-    hl->reset(obs);
-    ep.clear();
-    ep.desired = obs.desired_goal;
-    ep.obs.insert(ep.obs.end(), obs.observation.begin(), obs.observation.end());
-    ep.achieved.insert(ep.achieved.end(), obs.achieved_goal.begin(), obs.achieved_goal.end());
-    bool success = false;
-    while (true) {
-      if (step_ < ts.warmup_steps) {
-        for (auto& a : action) a = explore_rng_.uniform(-1.0, 1.0);
-      } else {
-        auto tp = Clock::now();
-        Subgoal sg = hl->subgoal(obs);
-        t_plan_ += since(tp);
-        agent_->act(obs.observation.data(), sg, action.data());
-        if (explore_rng_.uniform() < ts.random_eps) {
-          for (auto& a : action) a = explore_rng_.uniform(-1.0, 1.0);
-        } else {
-          for (auto& a : action)
-            a = std::clamp(a + ts.explore_noise * explore_rng_.normal(), -1.0, 1.0);
-        }
-      }
-      auto te = Clock::now();
-      StepResult res = env_->step(action);
-      t_env_ += since(te);
-      ++step_;
-      obs = res.obs;
-      ep.actions.insert(ep.actions.end(), action.begin(), action.end());
+    try {
+      // one training episode
+      GoalObs obs = env_->reset(ResetMode::kTrain);
+      hl->reset(obs);
+      ep.clear();
+      ep.desired = obs.desired_goal;
       ep.obs.insert(ep.obs.end(), obs.observation.begin(), obs.observation.end());
       ep.achieved.insert(ep.achieved.end(), obs.achieved_goal.begin(), obs.achieved_goal.end());
-      ++ep.steps;
-      success = success || res.info.is_success;
-
-      if (step_ >= ts.warmup_steps && replay_->transitions() > 0) {
-        update_credit_ += ts.updates_per_step;
-        auto tu = Clock::now();
-        while (update_credit_ >= 1.0) {
-          replay_->sample(cfg_.low.td3.batch_size, sample_rng_, &batch);
-          last_update_ = agent_->update(batch, sample_rng_);
-          update_credit_ -= 1.0;
+      bool success = false;
+      while (true) {
+        if (step_ < ts.warmup_steps) {
+          for (auto& a : action) a = explore_rng_.uniform(-1.0, 1.0);
+        } else {
+          auto tp = Clock::now();
+          Subgoal sg = hl->subgoal(obs);
+          t_plan_ += since(tp);
+          agent_->act(obs.observation.data(), sg, action.data());
+          if (explore_rng_.uniform() < ts.random_eps) {
+            for (auto& a : action) a = explore_rng_.uniform(-1.0, 1.0);
+          } else {
+            for (auto& a : action)
+              a = std::clamp(a + ts.explore_noise * explore_rng_.normal(), -1.0, 1.0);
+          }
         }
-        t_update_ += since(tu);
-      }
-      if ((res.terminated && ts.end_on_success) || res.truncated || step_ >= ts.total_steps) break;
-    }
-    replay_->add(ep);
-    ++episodes_;
-    ++roll_episodes_;
-    roll_successes_ += success;
-    t_total_ = total_at_start + since(run_t0);
+        auto te = Clock::now();
+        StepResult res = env_->step(action);
+        t_env_ += since(te);
+        if (ts.fault_nan_step > 0 && step_ + 1 == ts.fault_nan_step && !fault_fired_) {
+          fault_fired_ = true;
+          res.obs.observation[0] = std::numeric_limits<double>::quiet_NaN();
+        }
+        check_step_finite(res, step_ + 1);
+        ++step_;
+        obs = res.obs;
+        ep.actions.insert(ep.actions.end(), action.begin(), action.end());
+        ep.obs.insert(ep.obs.end(), obs.observation.begin(), obs.observation.end());
+        ep.achieved.insert(ep.achieved.end(), obs.achieved_goal.begin(), obs.achieved_goal.end());
+        ++ep.steps;
+        success = success || res.info.is_success;
 
-    // periodic work happens between episodes, so a checkpoint never splits an episode
-    if (step_ >= next_graph_) {
-      auto tg = Clock::now();
-      rebuild_graph();
-      t_graph_ += since(tg);
-      while (next_graph_ <= step_) next_graph_ += ts.graph_interval;
-    }
-    if (step_ >= next_eval_) {
-      eval_and_log();
-      while (next_eval_ <= step_) next_eval_ += ts.eval_interval;
-    }
-    t_total_ = total_at_start + since(run_t0);
-    bool stop_now = stop_after_steps > 0 && step_ - started_at >= stop_after_steps;
-    if (step_ >= next_ckpt_ || step_ >= ts.total_steps || stop_now) {
-      while (next_ckpt_ <= step_) next_ckpt_ += ts.checkpoint_interval;
-      checkpoint();
-    }
-    if (stop_now && step_ < ts.total_steps) {
-      RunSummary s;
-      s.steps = step_;
-      s.wall_seconds = t_total_;
-      return s;
+        if (step_ >= ts.warmup_steps && replay_->transitions() > 0) {
+          update_credit_ += ts.updates_per_step;
+          auto tu = Clock::now();
+          while (update_credit_ >= 1.0) {
+            replay_->sample(cfg_.low.td3.batch_size, sample_rng_, &batch);
+            last_update_ = agent_->update(batch, sample_rng_);
+            if (!last_update_.nonfinite.empty())
+              throw NonFinite{last_update_.nonfinite + " in low-level update " +
+                                  std::to_string(agent_->updates() + 1),
+                              step_};
+            update_credit_ -= 1.0;
+          }
+          t_update_ += since(tu);
+        }
+        if ((res.terminated && ts.end_on_success) || res.truncated || step_ >= ts.total_steps)
+          break;
+      }
+      replay_->add(ep);
+      ++episodes_;
+      ++roll_episodes_;
+      roll_successes_ += success;
+      t_total_ = total_at_start + since(run_t0);
+
+      // periodic work happens between episodes, so a checkpoint never splits an episode
+      if (step_ >= next_graph_) {
+        auto tg = Clock::now();
+        rebuild_graph();
+        t_graph_ += since(tg);
+        while (next_graph_ <= step_) next_graph_ += ts.graph_interval;
+      }
+      if (step_ >= next_eval_) {
+        eval_and_log();
+        while (next_eval_ <= step_) next_eval_ += ts.eval_interval;
+      }
+      t_total_ = total_at_start + since(run_t0);
+      bool stop_now = stop_after_steps > 0 && step_ - started_at >= stop_after_steps;
+      if (step_ >= next_ckpt_ || step_ >= ts.total_steps || stop_now) {
+        while (next_ckpt_ <= step_) next_ckpt_ += ts.checkpoint_interval;
+        checkpoint();
+      }
+      if (stop_now && step_ < ts.total_steps) {
+        RunSummary s;
+        s.steps = step_;
+        s.wall_seconds = t_total_;
+        return s;
+      }
+    } catch (const NonFinite& nf) {
+      recover(nf.what, nf.step);
+      hl = make_high_level(cfg_.high_level, graph_, *agent_, cfg_.planner);
+      total_at_start = t_total_;
+      run_t0 = Clock::now();
     }
   }
   if (stderr_is_tty()) std::fprintf(stderr, "\n");

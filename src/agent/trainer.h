@@ -7,6 +7,7 @@
 //   RUN_DIR/graph.json             the goal graph at the latest checkpoint
 //   RUN_DIR/checkpoints/ckpt_<step>.bin, RUN_DIR/checkpoints/latest
 //   RUN_DIR/final_eval.json        the final evaluation (written when the run completes)
+//   RUN_DIR/guard.log              non-finite values caught and what was done (only if any)
 #include <functional>
 #include <memory>
 #include <string>
@@ -73,6 +74,9 @@ class Trainer {
   void load_latest();
   void eval_and_log();
   void write_final(const EvalResult& r);
+  void truncate_metrics();
+  // A guard saw a NaN/Inf at `step`: throws RunStopped, or rolls back to the last checkpoint.
+  void recover(const std::string& what, long long step);
 
   RunConfig cfg_;
   std::string dir_;
@@ -83,6 +87,8 @@ class Trainer {
   Rng explore_rng_, sample_rng_;
 
   long long step_ = 0, episodes_ = 0;
+  int rollbacks_ = 0;         // NaN/Inf rollbacks so far in this run (kept in checkpoints)
+  bool fault_fired_ = false;  // train.fault_nan_step fires once per process
   double update_credit_ = 0;
   long long next_eval_ = 0, next_ckpt_ = 0, next_graph_ = 0;
   // rollout statistics since the last metrics row

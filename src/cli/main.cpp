@@ -1,9 +1,11 @@
-// dgrl: the command-line front end. Every dgrl::Error (bad config, bad file, bad argument)
-// becomes one line on stderr and exit code 2.
+// dgrl: the command-line front end. Every dgrl::Error (bad config, bad file, bad argument, a
+// run directory that cannot be written) becomes one line on stderr and exit code 2; a run
+// stopped by a guard (RunStopped: NaN/Inf) gives exit code 3.
 #include <ATen/Parallel.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -282,6 +284,9 @@ int main(int argc, char** argv) {
   bool envs_json = false;
   envs->add_flag("--json", envs_json, "print JSON");
 
+  // A file-size limit (ulimit -f) then fails a write with EFBIG, which is reported like a full
+  // disk, instead of killing the process in the middle of a file.
+  std::signal(SIGXFSZ, SIG_IGN);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -298,6 +303,9 @@ int main(int argc, char** argv) {
                               bench_json);
     if (*benv) return cmd_bench_env(bench_env_name, bench_env_steps, bench_env_json);
     if (*envs) return cmd_envs(envs_json);
+  } catch (const RunStopped& e) {
+    std::fprintf(stderr, "\nerror: %s\n", e.what());
+    return 3;
   } catch (const Error& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;

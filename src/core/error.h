@@ -1,7 +1,8 @@
 #pragma once
 // Setup misuse (bad config, bad maze file, bad checkpoint) throws dgrl::Error with a one-line
 // message that names the file, the field and the fix. Expected outcomes are status values, not
-// exceptions. The CLI turns an Error into one line on stderr and exit code 2.
+// exceptions. The CLI turns an Error into one line on stderr and exit code 2, and a RunStopped
+// (a guard stopped training, e.g. on a NaN loss; the run directory is intact) into exit code 3.
 #include <stdexcept>
 #include <string>
 
@@ -10,6 +11,11 @@ namespace dgrl {
 class Error : public std::runtime_error {
  public:
   explicit Error(const std::string& what) : std::runtime_error(what) {}
+};
+
+class RunStopped : public Error {
+ public:
+  explicit RunStopped(const std::string& what) : Error(what) {}
 };
 
 }  // namespace dgrl

@@ -83,9 +83,16 @@ void make_dirs(const std::string& path) {
 void append_line(const std::string& path, const std::string& line) {
   int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd < 0) throw Error(path + ": cannot append: " + os_error());
+  struct stat st;
+  const off_t before = ::fstat(fd, &st) == 0 ? st.st_size : -1;
   try {
     write_all(fd, line + "\n", path);
   } catch (...) {
+    // a full disk may have taken part of the line: cut it off so the file stays whole rows
+    if (before >= 0) {
+      int rc = ::ftruncate(fd, before);  // best effort: the write error is what gets reported
+      (void)rc;
+    }
     ::close(fd);
     throw;
   }

@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "core/fs.h"
 #include "learning/threads.h"
+#include "test_util.h"
 
 namespace dgrl {
 namespace {
@@ -127,6 +128,99 @@ TEST(Trainer, ResumeAfterInterruptionMatchesAnUninterruptedRun) {
     EXPECT_EQ(ta->agent().encode(sg.goal.data()), tb->agent().encode(sg.goal.data()));
   }
   EXPECT_EQ(ta->graph().to_json(), tb->graph().to_json());
+}
+
+// Number of metrics rows (without the header) and whether their steps strictly increase.
+std::pair<int, bool> metric_steps(const std::string& dir) {
+  std::istringstream in(read_file(dir + "/metrics.csv"));
+  std::string line;
+  std::getline(in, line);
+  int rows = 0;
+  long long last = -1;
+  bool increasing = true;
+  while (std::getline(in, line)) {
+    long long s = std::atoll(line.c_str());
+    increasing = increasing && s > last;
+    last = s;
+    ++rows;
+  }
+  return {rows, increasing};
+}
+
+TEST(Trainer, NonFiniteObservationStopsTheRunAndKeepsItsCheckpoint) {
+  pin_compute_threads();
+  std::string dir = fresh_dir("nan_stop");
+  RunConfig c = tiny_config();
+  c.train.fault_nan_step = 650;  // after the checkpoint at step ~400
+  {
+    Trainer t(c, dir);
+    try {
+      t.run();
+      FAIL() << "no RunStopped";
+    } catch (const RunStopped& e) {
+      std::string m = e.what();
+      EXPECT_NE(m.find("step 650: non-finite observation[0] = nan"), std::string::npos) << m;
+      EXPECT_NE(m.find("train.on_nonfinite"), std::string::npos) << m;
+      EXPECT_EQ(m.find('\n'), std::string::npos);
+    }
+  }
+  EXPECT_NE(read_file(dir + "/guard.log").find("step 650"), std::string::npos);
+  // the run stays resumable from its last checkpoint (the fault fires once per process, so a
+  // resumed run without the testing aid would finish; here it fires again, as configured)
+  auto t = Trainer::open(dir);
+  EXPECT_GE(t->steps(), 400);
+  EXPECT_LT(t->steps(), 650);
+}
+
+TEST(Trainer, NonFiniteValueRollsBackToTheLastCheckpointAndFinishes) {
+  pin_compute_threads();
+  std::string dir = fresh_dir("nan_rollback");
+  RunConfig c = tiny_config();
+  c.train.fault_nan_step = 650;
+  c.train.on_nonfinite = "rollback";
+  RunSummary s = Trainer(c, dir).run();
+  EXPECT_EQ(s.steps, 1200);
+  std::string log = read_file(dir + "/guard.log");
+  EXPECT_NE(log.find("rolled back to the checkpoint at step"), std::string::npos) << log;
+  EXPECT_NE(log.find("rollback 1 of 3"), std::string::npos) << log;
+  auto [rows, increasing] = metric_steps(dir);
+  EXPECT_EQ(rows, 3);  // evals at 400, 800, 1200: the rolled-back stretch is logged once
+  EXPECT_TRUE(increasing);
+}
+
+TEST(Trainer, RollbackWithoutACheckpointStops) {
+  pin_compute_threads();
+  std::string dir = fresh_dir("nan_early");
+  RunConfig c = tiny_config();
+  c.train.fault_nan_step = 100;  // before the first checkpoint
+  c.train.on_nonfinite = "rollback";
+  try {
+    Trainer(c, dir).run();
+    FAIL() << "no RunStopped";
+  } catch (const RunStopped& e) {
+    EXPECT_NE(std::string(e.what()).find("no checkpoint to roll back to"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Trainer, CorruptNewestCheckpointFallsBackToTheOlderOne) {
+  pin_compute_threads();
+  std::string dir = fresh_dir("fallback");
+  { Trainer(tiny_config(), dir).run(); }
+  std::string newest = read_file(dir + "/checkpoints/latest");
+  newest.pop_back();
+  std::string path = dir + "/checkpoints/" + newest;
+  std::string bytes = read_file(path);
+  write_file_atomic(path, bytes.substr(0, bytes.size() / 2));
+  auto t = Trainer::open(dir);
+  EXPECT_GE(t->steps(), 800);  // the kept older checkpoint (the first after step 800)
+  EXPECT_LT(t->steps(), 1200);
+  EXPECT_EQ(read_file(path).size(), bytes.size() / 2);  // the damaged file is left as it was
+  // with no readable checkpoint at all, the error names the damaged newest one
+  for (const auto& e : fs::directory_iterator(dir + "/checkpoints"))
+    if (e.path().extension() == ".bin") write_file_atomic(e.path().string(), "garbage");
+  std::string err = error_of([&] { Trainer::open(dir); });
+  EXPECT_NE(err.find(newest), std::string::npos) << err;
 }
 
 TEST(Trainer, OpenRejectsWhatIsNotARun) {

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "core/error.h"
 #include "learning/threads.h"
 
@@ -88,6 +90,33 @@ TEST(LowLevelAgent, SaveLoadContinuesBitForBit) {
   b.act(obs, sg, act_b);
   EXPECT_EQ(act_a[0], act_b[0]);
   EXPECT_EQ(act_a[1], act_b[1]);
+}
+
+TEST(LowLevelAgent, NonFiniteUpdatesAreReportedAndNotApplied) {
+  pin_compute_threads();
+  LowLevelAgent a(spec2d(), tiny(true), 5);
+  Rng ra(1), data(2);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(a.update(random_batch(data, 16), ra).nonfinite, "");
+  const long long updates = a.updates();
+  double obs[4] = {1, 2, 0, 0}, before[2], after[2];
+  Subgoal sg;
+  sg.goal = {3, -1};
+  a.act(obs, sg, before);
+
+  Batch nan_input = random_batch(data, 16);
+  nan_input.reward[3] = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_NE(a.update(nan_input, ra).nonfinite.find("batch input"), std::string::npos);
+  // finite inputs whose activations overflow float: the loss is caught before any step
+  Batch huge = random_batch(data, 16);
+  for (auto& v : huge.obs) v = 1e30f;
+  std::string what = a.update(huge, ra).nonfinite;
+  EXPECT_TRUE(what == "critic loss" || what == "critic gradient") << what;
+
+  EXPECT_EQ(a.updates(), updates);
+  a.act(obs, sg, after);
+  EXPECT_EQ(before[0], after[0]);
+  EXPECT_EQ(before[1], after[1]);
+  EXPECT_EQ(a.update(random_batch(data, 16), ra).nonfinite, "");  // and it goes on
 }
 
 TEST(LowLevelAgent, LoadRejectsAnotherArchitecture) {
