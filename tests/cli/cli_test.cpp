@@ -21,8 +21,10 @@ struct Result {
   std::string out;  // stdout and stderr
 };
 
-Result run(const std::string& args) {
-  std::string cmd = std::string(DGRL_BINARY_DIR) + "/bin/dgrl " + args + " 2>&1";
+std::string dgrl_exe() { return std::string(DGRL_BINARY_DIR) + "/bin/dgrl"; }
+
+// A shell command line, with stderr folded into stdout.
+Result run_shell(const std::string& cmd) {
   Result r{0, ""};
   FILE* p = popen(cmd.c_str(), "r");
   std::array<char, 4096> buf;
@@ -32,6 +34,8 @@ Result run(const std::string& args) {
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
 }
+
+Result run(const std::string& args) { return run_shell(dgrl_exe() + " " + args + " 2>&1"); }
 
 std::string tiny_overrides() {
   return "total_steps=900 train.warmup_steps=300 train.eval_interval=300 train.eval_episodes=2 "
@@ -93,6 +97,37 @@ TEST(Cli, BadInputGetsOneLineAndExitCode2) {
     EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << args << "\n" << r.out;
   }
   EXPECT_FALSE(fs::exists(dir + "/metrics.csv"));
+}
+
+TEST(Cli, FullDiskStopsTheRunCleanlyAndItResumes) {
+  std::string dir = (fs::temp_directory_path() / "dgrl_cli_full").string();
+  fs::remove_all(dir);
+  // ulimit -f 200 (KiB): the first checkpoint (~140 KB) fits, the second (~230 KB) does not, and
+  // its write fails with EFBIG just as it would with ENOSPC on a full disk.
+  Result r = run_shell("bash -c 'ulimit -f 200; exec " + dgrl_exe() + " train " + config() + " " +
+                       tiny_overrides() + " --out " + dir + "' 2>&1");
+  EXPECT_EQ(r.code, 2) << r.out;
+  std::string last = r.out.substr(r.out.rfind("error:"));
+  EXPECT_NE(last.find("write failed: File too large"), std::string::npos) << r.out;
+  EXPECT_EQ(std::count(last.begin(), last.end(), '\n'), 1) << r.out;
+  // what was written before stays whole: the first checkpoint is the latest, nothing half-written
+  EXPECT_EQ(dgrl::read_file(dir + "/checkpoints/latest"), "ckpt_000000000300.bin\n");
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+  Result resumed = run("train --resume " + dir);
+  ASSERT_EQ(resumed.code, 0) << resumed.out;
+  EXPECT_NE(resumed.out.find("resuming " + dir + " at step 300"), std::string::npos) << resumed.out;
+  EXPECT_NE(resumed.out.find("steps 900"), std::string::npos) << resumed.out;
+}
+
+TEST(Cli, NonFiniteValueStopsWithExitCode3) {
+  std::string dir = (fs::temp_directory_path() / "dgrl_cli_nan").string();
+  fs::remove_all(dir);
+  Result r =
+      run("train " + config() + " " + tiny_overrides() + " train.fault_nan_step=450 --out " + dir);
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("step 450: non-finite observation[0] = nan"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(dir + "/checkpoints/ckpt_000000000300.bin"));
 }
 
 TEST(Cli, EnvsListsTasksWithProtocols) {
