@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "agent/checkpoint.h"
+#include "core/checkpoint.h"
 #include "agent/high_level.h"
 #include "core/error.h"
 #include "core/fs.h"

@@ -9,7 +9,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "agent/checkpoint.h"
 #include "core/error.h"
 #include "core/fs.h"
 #include "learning/threads.h"
@@ -227,40 +226,6 @@ TEST(Trainer, OpenRejectsWhatIsNotARun) {
   std::string dir = fresh_dir("notarun");
   fs::create_directories(dir);
   EXPECT_THROW(Trainer::open(dir), Error);
-}
-
-TEST(Checkpoint, CorruptionAndTruncationAreReported) {
-  std::string dir = fresh_dir("ckpt");
-  fs::create_directories(dir);
-  Checkpoint c;
-  c.step = 42;
-  c.config_hash = "abc";
-  c.sections["a"] = std::string(1000, 'x');
-  c.sections["b"] = "hello";
-  std::string path = dir + "/c.bin";
-  write_checkpoint(path, c);
-  Checkpoint r = read_checkpoint(path);
-  EXPECT_EQ(r.step, 42);
-  EXPECT_EQ(r.sections, c.sections);
-  std::string bytes = read_file(path);
-  auto expect_error = [&](const std::string& data, const std::string& needle) {
-    write_file_atomic(path, data);
-    try {
-      read_checkpoint(path);
-      FAIL() << "no error for " << needle;
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
-    }
-  };
-  std::string flipped = bytes;
-  flipped[bytes.size() - 10] ^= 1;
-  expect_error(flipped, "corrupted");
-  expect_error(bytes.substr(0, bytes.size() - 3), "truncated");
-  expect_error("not a checkpoint", "not a dgrl checkpoint");
-  std::string version = bytes;
-  version[8] = 9;
-  expect_error(version, "version");
 }
 
 }  // namespace

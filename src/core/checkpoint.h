@@ -25,5 +25,7 @@ void write_checkpoint(const std::string& path, const Checkpoint& ckpt);
 // Validates magic, version, header, sizes and checksums; throws dgrl::Error with a one-line
 // message naming the file and what is wrong (truncated, corrupted section, other version).
 Checkpoint read_checkpoint(const std::string& path);
+// The same on bytes already in memory; `path` only names them in errors.
+Checkpoint parse_checkpoint(const std::string& data, const std::string& path);
 
 }  // namespace dgrl

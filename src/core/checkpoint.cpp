@@ -1,4 +1,4 @@
-#include "agent/checkpoint.h"
+#include "core/checkpoint.h"
 
 #include <cstring>
 #include <nlohmann/json.hpp>
@@ -40,7 +40,10 @@ void write_checkpoint(const std::string& path, const Checkpoint& ckpt) {
 }
 
 Checkpoint read_checkpoint(const std::string& path) {
-  std::string data = read_file(path);
+  return parse_checkpoint(read_file(path), path);
+}
+
+Checkpoint parse_checkpoint(const std::string& data, const std::string& path) {
   if (data.size() < 20 || data.compare(0, 8, "DGRLCKPT") != 0)
     throw Error(path + ": not a dgrl checkpoint (bad magic or truncated header)");
   uint32_t v;
@@ -59,12 +62,22 @@ Checkpoint read_checkpoint(const std::string& path) {
   }
   Checkpoint ck;
   size_t pos = 20 + hl;
+  // types are checked before conversion: a float where an integer belongs must not be cast
+  auto uint_field = [&](const nlohmann::json& j, const char* key) {
+    const auto& v = j.at(key);
+    if (!v.is_number_unsigned()) throw Error(path + ": checkpoint header is corrupted");
+    return v.get<uint64_t>();
+  };
   try {
-    ck.step = header.at("step").get<long long>();
+    uint64_t step = uint_field(header, "step");
+    if (step > (1ull << 62)) throw Error(path + ": checkpoint header is corrupted");
+    ck.step = static_cast<long long>(step);
     ck.config_hash = header.at("config_hash").get<std::string>();
-    for (const auto& s : header.at("sections")) {
+    const auto& sections = header.at("sections");
+    if (!sections.is_array()) throw Error(path + ": checkpoint header is corrupted");
+    for (const auto& s : sections) {
       std::string name = s.at("name").get<std::string>();
-      size_t size = s.at("size").get<size_t>();
+      uint64_t size = uint_field(s, "size");
       if (size > data.size() - pos)
         throw Error(path + ": checkpoint is truncated (section '" + name + "')");
       std::string bytes = data.substr(pos, size);

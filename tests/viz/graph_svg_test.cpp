@@ -1,0 +1,187 @@
+#include "viz/graph_svg.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "test_util.h"
+
+namespace dgrl {
+namespace {
+
+int count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+// The text of every element `<tag ...>...</tag>` (tag with children, as circles and lines here).
+std::vector<std::string> elements(const std::string& svg, const std::string& tag) {
+  std::vector<std::string> out;
+  const std::string open = "<" + tag + " ", close = "</" + tag + ">";
+  for (size_t at = svg.find(open); at != std::string::npos; at = svg.find(open, at + 1)) {
+    const size_t end = svg.find(close, at);
+    out.push_back(end == std::string::npos ? svg.substr(at) : svg.substr(at, end - at));
+  }
+  return out;
+}
+
+// U-maze in world coordinates: cell size 4, origin at the start cell
+const char* const kU =
+    "name: u\n"
+    "cell_size: 4.0\n"
+    "grid: |\n"
+    "  #####\n"
+    "  #S..#\n"
+    "  ###.#\n"
+    "  #G..#\n"
+    "  #####\n";
+
+// four nodes over two code groups; edges 0->1, 1->2, 2->3 (pruned), 1->0
+GoalGraph maze_graph() {
+  GoalGraph g(2);
+  std::vector<std::vector<double>> pts = {{0, 0}, {4, 0}, {8, 4}, {0, 8}};
+  g.add_node({0, 1}, pts[0].data());
+  g.add_node({1, 1}, pts[1].data());
+  g.add_node({2, 0}, pts[2].data());
+  g.add_node({3, 0}, pts[3].data());
+  for (int k = 0; k < 5; ++k) g.add_node({1, 1}, pts[1].data());
+  g.add_edge_observation({0, 1}, {1, 1}, 2);
+  g.add_edge_observation({1, 1}, {2, 0}, 3);
+  g.add_edge_observation({2, 0}, {3, 0}, 4);
+  g.add_edge_observation({1, 1}, {0, 1}, 2);
+  g.prune_edge(g.find_edge(2, 3));
+  return g;
+}
+
+TEST(GraphSvg, NodesEdgesAndWalls) {
+  const GoalGraph g = maze_graph();
+  const MazeSpec maze = parse_maze(kU);
+  SvgOptions opt;
+  opt.title = "U-maze <graph> & plan";
+  const std::string svg = graph_to_svg(g, &maze, opt);
+  EXPECT_EQ(svg.rfind("<svg xmlns=\"http://www.w3.org/2000/svg\"", 0), 0u) << svg;
+  EXPECT_EQ(svg.substr(svg.size() - 7), "</svg>\n");
+  EXPECT_EQ(count(svg, "<svg"), 1);
+
+  const auto circles = elements(svg, "circle");
+  EXPECT_EQ(static_cast<int>(circles.size()), g.num_nodes());
+  EXPECT_EQ(count(svg, "<circle"), g.num_nodes());
+  for (const auto& c : circles) EXPECT_NE(c.find("><title>node "), std::string::npos) << c;
+  EXPECT_NE(svg.find("<title>node 1: code 1-1\nvisits 6\nprototype (4, 0)</title>"),
+            std::string::npos)
+      << svg;
+
+  const auto lines = elements(svg, "line");
+  EXPECT_EQ(lines.size(), 3u);  // usable edges only: the pruned 2 -> 3 is left out
+  EXPECT_EQ(count(svg, "<line"), 3);
+  for (const auto& l : lines) {
+    EXPECT_NE(l.find("marker-end=\"url(#dgrl-arrow)\"><title>"), std::string::npos) << l;
+  }
+  EXPECT_NE(svg.find("<title>1-1 -&gt; 2-0\ncount 1, mean steps 3, min steps 3\ncost 3</title>"),
+            std::string::npos)
+      << svg;
+  EXPECT_EQ(svg.find("2-0 -&gt; 3-0"), std::string::npos);
+
+  EXPECT_EQ(count(svg, "<rect class=\"wall\""), static_cast<int>(maze.wall_rects().size()));
+  EXPECT_EQ(count(svg, "<polyline"), 0);
+  // caption escaped; legend lists the values of group 0
+  EXPECT_NE(svg.find(">U-maze &lt;graph&gt; &amp; plan</text>"), std::string::npos);
+  EXPECT_EQ(svg.find("<graph>"), std::string::npos);
+  EXPECT_NE(svg.find("node colour: code group 0"), std::string::npos);
+  EXPECT_EQ(count(svg, "class=\"legend-swatch\""), 4);
+  EXPECT_NE(svg.find("4 nodes, 3 of 4 edges usable"), std::string::npos);
+}
+
+TEST(GraphSvg, WorldYPointsUp) {
+  // U-maze bounds: x, y in [-6, 14]; 800 px wide, margin 24: 37.6 px per unit, top at y = 14
+  const MazeSpec maze = parse_maze(kU);
+  GoalGraph g(2);
+  std::vector<double> low = {0, 0}, high = {0, 8};
+  g.add_node({0}, low.data());
+  g.add_node({1}, high.data());
+  const std::string svg = graph_to_svg(g, &maze);
+  EXPECT_NE(svg.find("cx=\"249.6\" cy=\"550.4\""), std::string::npos) << svg;  // y = 0: lower
+  EXPECT_NE(svg.find("cx=\"249.6\" cy=\"249.6\""), std::string::npos) << svg;  // y = 8: higher
+}
+
+TEST(GraphSvg, PlanStartGoalAndColourGroup) {
+  const GoalGraph g = maze_graph();
+  SvgOptions opt;
+  opt.plan = {0, 1, 2};
+  opt.start = std::array<double, 2>{0.5, 0.5};
+  opt.goal = std::array<double, 2>{8, 4};
+  opt.color_group = 1;
+  const std::string svg = graph_to_svg(g, nullptr, opt);  // no maze: bounds from the nodes
+  EXPECT_EQ(count(svg, "<rect class=\"wall\""), 0);
+  ASSERT_EQ(count(svg, "<polyline class=\"plan\""), 1);
+  EXPECT_NE(svg.find("<title>plan: 0-1 -&gt; 1-1 -&gt; 2-0</title>"), std::string::npos) << svg;
+  const auto plan = elements(svg, "polyline")[0];
+  EXPECT_EQ(count(plan.substr(0, plan.find(">")), ","), 3);  // three points
+  EXPECT_EQ(count(svg, "<polygon class=\"start\""), 1);
+  EXPECT_EQ(count(svg, "<polygon class=\"goal\""), 1);
+  EXPECT_NE(svg.find("node colour: code group 1"), std::string::npos);
+  EXPECT_EQ(count(svg, "class=\"legend-swatch\""), 2);  // group 1 takes values 0 and 1
+  EXPECT_EQ(count(svg, "<circle"), g.num_nodes());      // markers are not circles
+
+  // group-1 value 1 (nodes 0, 1) and 0 (nodes 2, 3) get the palette's second and first colours
+  const auto circles = elements(svg, "circle");
+  EXPECT_NE(circles[0].find("fill=\"#f28e2b\""), std::string::npos) << circles[0];
+  EXPECT_NE(circles[2].find("fill=\"#4e79a7\""), std::string::npos) << circles[2];
+}
+
+TEST(GraphSvg, RadiusGrowsWithVisits) {
+  const GoalGraph g = maze_graph();  // node 1 has 6 visits, the others 1
+  SvgOptions opt;
+  opt.min_node_radius = 2;
+  opt.max_node_radius = 14;
+  const auto circles = elements(graph_to_svg(g, nullptr, opt), "circle");
+  EXPECT_NE(circles[1].find("r=\"14\""), std::string::npos) << circles[1];
+  // 2 + 12 * sqrt(1 / 6) = 6.899
+  EXPECT_NE(circles[0].find("r=\"6.9\""), std::string::npos) << circles[0];
+}
+
+TEST(GraphSvg, BadOptionsAreErrors) {
+  const GoalGraph g = maze_graph();
+  SvgOptions opt;
+  opt.plan = {0, 4};
+  const std::string e = error_of([&] { graph_to_svg(g, nullptr, opt); });
+  EXPECT_NE(e.find("plan[1] = 4 is not a node index; the graph has 4 nodes"), std::string::npos)
+      << e;
+  opt.plan = {-1};
+  EXPECT_NE(error_of([&] { graph_to_svg(g, nullptr, opt); }).find("plan[0] = -1"),
+            std::string::npos);
+
+  SvgOptions group;
+  group.color_group = 2;
+  EXPECT_NE(error_of([&] { graph_to_svg(g, nullptr, group); }).find("color_group 2"),
+            std::string::npos);
+  SvgOptions narrow;
+  narrow.width = 40;
+  EXPECT_NE(error_of([&] { graph_to_svg(g, nullptr, narrow); }).find("width"), std::string::npos);
+  SvgOptions start;
+  start.start = std::array<double, 2>{0, 1.0 / 0.0};
+  EXPECT_NE(error_of([&] { graph_to_svg(g, nullptr, start); }).find("start"), std::string::npos);
+}
+
+TEST(GraphSvg, EmptyAndSingleNodeGraphs) {
+  const std::string empty = graph_to_svg(GoalGraph(2));
+  EXPECT_EQ(empty.rfind("<svg", 0), 0u);
+  EXPECT_EQ(count(empty, "<circle"), 0);
+  EXPECT_EQ(count(empty, "<line"), 0);
+
+  GoalGraph g(1);
+  double x = 3;
+  g.add_node({0}, &x);
+  SvgOptions opt;
+  opt.plan = {0};
+  const std::string one = graph_to_svg(g, nullptr, opt);
+  EXPECT_EQ(count(one, "<circle"), 1);
+  EXPECT_EQ(count(one, "<polyline class=\"plan\""), 1);
+  EXPECT_EQ(one.find("nan"), std::string::npos) << one;
+  EXPECT_EQ(one.find("inf"), std::string::npos) << one;
+}
+
+}  // namespace
+}  // namespace dgrl
