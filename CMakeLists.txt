@@ -14,12 +14,24 @@ option(DGRL_WERROR "Treat warnings in the project's own targets as errors" ON)
 option(DGRL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DGRL_BUILD_BENCH "Build benchmarks under bench/" ON)
 option(DGRL_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(DGRL_FUZZ "Build the libFuzzer harnesses in bench/fuzz (needs clang; see scripts/fuzz.sh)"
+       OFF)
 
 if(DGRL_SANITIZE)
   # -fno-sanitize=vptr: libtorch is built without RTTI data the vptr check needs
   add_compile_options(-fsanitize=address,undefined -fno-sanitize=vptr -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(DGRL_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "DGRL_FUZZ needs clang (libFuzzer): configure with "
+                        "-DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang")
+  endif()
+  # coverage instrumentation for every library the harnesses link
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
 endif()
 
 include(cmake/DgrlDeps.cmake)
@@ -40,4 +52,7 @@ if(DGRL_BUILD_TESTS)
 endif()
 if(DGRL_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(DGRL_FUZZ)
+  add_subdirectory(bench/fuzz)
 endif()

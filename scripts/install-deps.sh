@@ -4,6 +4,7 @@
 # present are not reinstalled, and apt-get update runs only when something is missing.
 #   scripts/install-deps.sh          build + run + test
 #   scripts/install-deps.sh --bench  also python3-torch, for the Python baseline in bench/
+#   scripts/install-deps.sh --fuzz   also clang and its libFuzzer runtime, for scripts/fuzz.sh
 set -euo pipefail
 
 pkgs=(
@@ -16,9 +17,13 @@ pkgs=(
   libfcl-dev libccd-dev liboctomap-dev
   libpng-dev libegl-dev libgl-dev libopengl-dev libgl1-mesa-dri libegl-mesa0 libosmesa6-dev
 )
-if [[ "${1:-}" == "--bench" ]]; then
-  pkgs+=(python3-torch)
-fi
+for opt in "$@"; do
+  case "$opt" in
+    --bench) pkgs+=(python3-torch) ;;
+    --fuzz) pkgs+=(clang libclang-rt-14-dev) ;;
+    *) echo "install-deps: unknown option '$opt' (valid: --bench, --fuzz)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${pkgs[@]}"; do

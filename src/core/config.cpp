@@ -57,6 +57,9 @@ void flatten(const YAML::Node& node, const std::string& prefix,
              std::vector<std::pair<std::string, YAML::Node>>* out) {
   if (node.IsMap()) {
     for (const auto& kv : node) {
+      if (!kv.first.IsScalar())
+        throw Error("line " + std::to_string(kv.first.Mark().line + 1) +
+                    ": keys must be plain names");
       std::string k = kv.first.as<std::string>();
       flatten(kv.second, prefix.empty() ? k : prefix + "." + k, out);
     }
@@ -209,7 +212,11 @@ void ConfigSchema::load_yaml_text(const std::string& text, const std::string& so
   if (root.IsNull()) return;
   if (!root.IsMap()) throw Error(source + ": the top level must be a map of keys to values");
   std::vector<std::pair<std::string, YAML::Node>> leaves;
-  flatten(root, "", &leaves);
+  try {
+    flatten(root, "", &leaves);
+  } catch (const Error& e) {
+    throw Error(source + ": " + e.what());
+  }
   for (auto& [key, node] : leaves) {
     std::string where = source + ":" + std::to_string(node.Mark().line + 1);
     std::string value;

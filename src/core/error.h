@@ -8,9 +8,14 @@
 
 namespace dgrl {
 
+// The message with line breaks and other control characters written as escapes (\n, \xNN):
+// messages quote user input (a YAML parser's complaint about the file, a bad value), and that
+// input must not break the one-line promise.
+std::string one_line(const std::string& text);
+
 class Error : public std::runtime_error {
  public:
-  explicit Error(const std::string& what) : std::runtime_error(what) {}
+  explicit Error(const std::string& what) : std::runtime_error(one_line(what)) {}
 };
 
 class RunStopped : public Error {

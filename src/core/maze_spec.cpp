@@ -216,7 +216,22 @@ bool MazeSpec::reachable(const std::array<int, 2>& from, const std::array<int, 2
   return false;
 }
 
+namespace {
+MazeSpec parse_maze_checked(const std::string& yaml_text, const std::string& source);
+}
+
 MazeSpec parse_maze(const std::string& yaml_text, const std::string& source) {
+  try {
+    return parse_maze_checked(yaml_text, source);
+  } catch (const YAML::Exception& e) {
+    // a node shape the checks below did not foresee; still one line naming the place
+    throw Error(source + ": line " + std::to_string(e.mark.line + 1) + ": " + e.msg +
+                " (see the format in src/core/maze_spec.h)");
+  }
+}
+
+namespace {
+MazeSpec parse_maze_checked(const std::string& yaml_text, const std::string& source) {
   Parser p(source);
   YAML::Node root;
   try {
@@ -230,6 +245,7 @@ MazeSpec parse_maze(const std::string& yaml_text, const std::string& source) {
   if (!root.IsMap()) p.fail("expected a map at the top level with keys " + keys);
 
   for (const auto& kv : root) {
+    if (!kv.first.IsScalar()) p.fail("keys must be plain names" + at_line(kv.first));
     std::string key = kv.first.as<std::string>();
     const char* const known[] = {"name",        "grid",        "cell_size",
                                  "wall_height", "origin_cell", "extra_walls"};
@@ -325,6 +341,8 @@ MazeSpec parse_maze(const std::string& yaml_text, const std::string& source) {
   }
   return m;
 }
+
+}  // namespace
 
 MazeSpec load_maze(const std::string& path) { return parse_maze(read_file(path), path); }
 

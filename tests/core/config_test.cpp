@@ -83,3 +83,19 @@ TEST(RunConfig, ShippedConfigsLoad) {
 
 }  // namespace
 }  // namespace dgrl
+
+namespace dgrl {
+namespace {
+
+// Inputs the fuzzer (bench/fuzz) found, now one-line dgrl::Errors.
+TEST(RunConfig, FuzzFindingsAreOneLineErrors) {
+  for (const std::string text : {"seed: 1\n? [a, b]\n: 2\n", "seed: \"\\x01\\n\"\n"}) {
+    RunConfig cfg;
+    std::string err = error_of([&] { make_schema(&cfg).load_yaml_text(text, "c.yaml"); });
+    EXPECT_EQ(err.rfind("c.yaml", 0), 0u) << err;
+    EXPECT_EQ(err.find('\n'), std::string::npos) << err;
+  }
+}
+
+}  // namespace
+}  // namespace dgrl

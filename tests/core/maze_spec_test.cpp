@@ -298,3 +298,29 @@ TEST(MazeSpec, ShippedLargeMaze) {
 
 }  // namespace
 }  // namespace dgrl
+
+namespace dgrl {
+namespace {
+
+// Inputs the fuzzer (bench/fuzz) found: each once escaped as a yaml-cpp exception or as a
+// message with a raw line break.
+TEST(MazeSpec, FuzzFindingsAreOneLineErrors) {
+  const std::string cases[] = {
+      "cell_size: 4\n? - a\n: 1\n",  // a sequence used as a key
+      "grid: \"#S\\\x01#\"\n",       // a YAML escape of a control character
+      "grid: \"\\\n\"\n",            // a YAML escape of a line break
+  };
+  for (const std::string& text : cases) {
+    try {
+      parse_maze(text, "m.yaml");
+      ADD_FAILURE() << "no error for " << text;
+    } catch (const Error& e) {
+      std::string m = e.what();
+      EXPECT_EQ(m.rfind("m.yaml: ", 0), 0u) << m;
+      EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace dgrl

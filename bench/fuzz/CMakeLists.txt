@@ -1,0 +1,16 @@
+# libFuzzer harnesses for the parsers (configured with -DDGRL_FUZZ=ON and clang; see
+# scripts/fuzz.sh). Each links only the torch-free libraries it needs.
+set(_fuzz_link -fsanitize=fuzzer,address,undefined)
+add_executable(maze_fuzz maze_fuzz.cpp)
+target_link_libraries(maze_fuzz PRIVATE dgrl::core ${_fuzz_link})
+add_executable(checkpoint_fuzz checkpoint_fuzz.cpp)
+target_link_libraries(checkpoint_fuzz PRIVATE dgrl::core ${_fuzz_link})
+add_executable(graph_fuzz graph_fuzz.cpp)
+target_link_libraries(graph_fuzz PRIVATE dgrl::graph ${_fuzz_link})
+# the RunConfig schema without the rest of the agent (which needs libtorch)
+add_executable(config_fuzz config_fuzz.cpp ${PROJECT_SOURCE_DIR}/src/agent/settings.cpp)
+target_link_libraries(config_fuzz PRIVATE dgrl::core dgrl::graph ${_fuzz_link})
+foreach(t maze_fuzz checkpoint_fuzz graph_fuzz config_fuzz)
+  target_include_directories(${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  dgrl_warnings(${t})
+endforeach()
