@@ -7,6 +7,15 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(mujoco REQUIRED)
 find_package(Torch REQUIRED)
+find_package(fcl 0.7 REQUIRED)  # target `fcl` (no namespace); pulls ccd and octomap
+find_package(octomap REQUIRED)  # target `octomap`
+find_package(ompl REQUIRED)     # variables only (OMPL_INCLUDE_DIRS, OMPL_LIBRARIES)
+
+# OMPL 1.5 exports no target; wrap its variables. Its OMPL_LIBRARIES names the boost
+# serialization/filesystem/system .so files, which is why install-deps installs their -dev packages.
+add_library(ompl_iface INTERFACE)
+target_include_directories(ompl_iface SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(ompl_iface INTERFACE ${OMPL_LIBRARIES})
 
 # MuJoCo's exported target names /usr/include/libqhull_r/ as an include dir; drop it so the
 # generate step does not depend on libqhull-dev being present.

@@ -1,6 +1,7 @@
 #include "graph/search.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <queue>
@@ -37,7 +38,9 @@ double goal_distance(const GoalGraph& g, int n, int to) {
 // A* over usable edges; scale 0 is plain Dijkstra. Binary heap with lazy deletion: a node may
 // sit in the heap several times and only its first pop (the settled one) is expanded. With a
 // consistent heuristic that first pop carries the optimal g.
-PlanResult best_first(const GoalGraph& g, int from, int to, double scale) {
+PlanResult best_first(const GoalGraph& g, int from, int to, double scale,
+                      const SearchLimits& limits = {}) {
+  const auto t0 = std::chrono::steady_clock::now();
   PlanResult r;
   const int n = g.num_nodes();
   if (from < 0 || from >= n) {
@@ -66,6 +69,16 @@ PlanResult best_first(const GoalGraph& g, int from, int to, double scale) {
     closed[u] = 1;
     ++r.expanded;
     if (u == to) break;
+    if (limits.max_expansions > 0 && r.expanded >= limits.max_expansions) {
+      r.status = SearchStatus::kLimitReached;
+      return r;
+    }
+    if (limits.time_limit_s > 0 && r.expanded % 64 == 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >
+            limits.time_limit_s) {
+      r.status = SearchStatus::kLimitReached;
+      return r;
+    }
     for (int e : g.out_edges(u)) {
       if (!g.usable(e)) continue;
       const GraphEdge& edge = g.edge(e);
@@ -102,6 +115,8 @@ const char* to_string(SearchStatus s) {
       return "unknown_start";
     case SearchStatus::kUnknownGoal:
       return "unknown_goal";
+    case SearchStatus::kLimitReached:
+      return "limit_reached";
   }
   return "unknown";
 }
@@ -118,6 +133,11 @@ PlanResult astar(const GoalGraph& g, int from, int to) {
 
 PlanResult astar(const GoalGraph& g, int from, int to, double heuristic_scale) {
   return best_first(g, from, to, heuristic_scale);
+}
+
+PlanResult search(const GoalGraph& g, int from, int to, double heuristic_scale,
+                  const SearchLimits& limits) {
+  return best_first(g, from, to, heuristic_scale, limits);
 }
 
 std::vector<double> costs_to(const GoalGraph& g, int to) {

@@ -6,8 +6,8 @@
 
 namespace dgrl {
 
-enum class SearchStatus { kFound, kUnreachable, kUnknownStart, kUnknownGoal };
-// "found", "unreachable", "unknown_start", "unknown_goal"
+enum class SearchStatus { kFound, kUnreachable, kUnknownStart, kUnknownGoal, kLimitReached };
+// "found", "unreachable", "unknown_start", "unknown_goal", "limit_reached"
 const char* to_string(SearchStatus s);
 
 struct PlanResult {
@@ -18,6 +18,14 @@ struct PlanResult {
   explicit operator bool() const { return status == SearchStatus::kFound; }
 };
 
+// Budget of one search; 0 means no limit. A search that hits either stops with kLimitReached and
+// no path (a partial path is not a plan). The expansion budget is deterministic; the wall-clock
+// one is a guard for huge graphs and is checked every 64 expansions.
+struct SearchLimits {
+  long long max_expansions = 0;
+  double time_limit_s = 0;
+};
+
 // from / to are node indices; an index outside [0, num_nodes) gives kUnknownStart / kUnknownGoal.
 PlanResult dijkstra(const GoalGraph& g, int from, int to);
 // A* with h(n) = heuristic_scale() * ||mean_goal(n) - mean_goal(to)||, which is admissible, so the
@@ -26,6 +34,9 @@ PlanResult astar(const GoalGraph& g, int from, int to);
 // The same with a given heuristic scale, so many queries on one graph compute heuristic_scale()
 // (O(E)) once. Any scale in [0, g.heuristic_scale()] keeps the result optimal; 0 is Dijkstra.
 PlanResult astar(const GoalGraph& g, int from, int to, double heuristic_scale);
+// Both searches under limits (heuristic_scale 0 is Dijkstra).
+PlanResult search(const GoalGraph& g, int from, int to, double heuristic_scale,
+                  const SearchLimits& limits);
 // Costs to `to` from every node (reverse Dijkstra); +inf where unreachable. Empty if `to` is not
 // a node index.
 std::vector<double> costs_to(const GoalGraph& g, int to);

@@ -11,6 +11,8 @@ GraphPlanner::GraphPlanner(const GoalGraph& graph, PlannerSettings settings)
   if (settings_.search != "astar" && settings_.search != "dijkstra")
     throw Error("planner.search: unknown value '" + settings_.search +
                 "' (expected one of {astar, dijkstra})");
+  if (settings_.max_expansions < 0) throw Error("planner.max_expansions: must be >= 0");
+  if (!(settings_.time_limit_ms >= 0)) throw Error("planner.time_limit_ms: must be >= 0");
 }
 
 void GraphPlanner::reset(const CodeTuple& goal_code, const double* goal) {
@@ -27,8 +29,11 @@ void GraphPlanner::reset(const CodeTuple& goal_code, const double* goal) {
 
 void GraphPlanner::plan(int from) {
   auto t0 = std::chrono::steady_clock::now();
-  PlanResult r = settings_.search == "astar" ? astar(graph_, from, goal_node_)
-                                             : dijkstra(graph_, from, goal_node_);
+  SearchLimits limits;
+  limits.max_expansions = settings_.max_expansions;
+  limits.time_limit_s = settings_.time_limit_ms / 1000.0;
+  const double scale = settings_.search == "astar" ? graph_.heuristic_scale() : 0.0;
+  PlanResult r = search(graph_, from, goal_node_, scale, limits);
   stats_.search_seconds +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ++stats_.searches;
@@ -39,8 +44,10 @@ void GraphPlanner::plan(int from) {
   prefix_cost_.clear();
   progress_ = 0;
   since_progress_ = 0;
+  last_status_ = r.status;
   if (!r) {
     ++stats_.failures;
+    stats_.limited += r.status == SearchStatus::kLimitReached;
     return;
   }
   path_ = r.path;
@@ -79,7 +86,7 @@ PlannerDecision GraphPlanner::step(const CodeTuple& current, const double* achie
   if (due) {
     plan(cur);
     d.replanned = true;
-    d.status = path_.empty() ? SearchStatus::kUnreachable : SearchStatus::kFound;
+    d.status = last_status_;
     if (path_.empty()) return d;  // no path: chase the goal
   } else {
     d.status = SearchStatus::kFound;

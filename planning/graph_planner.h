@@ -24,6 +24,9 @@ struct PlannerSettings {
   double horizon = 10;           // path cost (steps) the handed-out node may lie ahead
   int stuck_steps = 30;          // steps without progress along the path before replanning
   int min_nodes = 10;            // below this many graph nodes the planner hands out the goal
+  long long max_expansions = 0;  // node expansions per search (0: no limit)
+  double time_limit_ms = 50;     // wall time per search (0: no limit); far above what graphs of
+                                 // replay size need (< 1 ms), so it only guards huge graphs
 };
 
 struct PlannerDecision {
@@ -37,6 +40,7 @@ struct PlannerStats {
   long long searches = 0;     // searches run (first plan + replans)
   long long replans = 0;      // searches after the first in an episode
   long long failures = 0;     // searches that found no path
+  long long limited = 0;      // of those, searches stopped by max_expansions / time_limit_ms
   double search_seconds = 0;  // total wall time in search
   long long expanded = 0;     // nodes expanded in total
 };
@@ -64,6 +68,7 @@ class GraphPlanner {
   int progress_ = 0;                 // furthest path index the agent has reached
   int since_progress_ = 0;
   bool planned_this_episode_ = false;
+  SearchStatus last_status_ = SearchStatus::kUnreachable;
   PlannerStats stats_;
 
   void plan(int from);

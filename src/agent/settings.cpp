@@ -87,6 +87,9 @@ ConfigSchema make_schema(RunConfig* c) {
         1 << 20);
   s.add("planner.min_nodes", &p.min_nodes, "graph nodes needed before the planner is used", 1,
         1 << 30);
+  s.add("planner.max_expansions", &p.max_expansions, "node expansions per search (0: no limit)", 0,
+        1LL << 40);
+  s.add("planner.time_limit_ms", &p.time_limit_ms, "wall time per search (0: no limit)", 0, 1e7);
   return s;
 }
 

@@ -153,6 +153,28 @@ GoalGraph diamond() {
   return g;
 }
 
+TEST(Search, LimitsStopTheSearchWithoutAPath) {
+  GoalGraph g(2);
+  for (int i = 0; i < 200; ++i) {
+    std::vector<double> p = {static_cast<double>(i), 0};
+    g.add_node({i}, p.data());
+    if (i > 0) g.add_edge_observation({i - 1}, {i}, 1);
+  }
+  PlanResult full = search(g, 0, 199, 0, {});
+  ASSERT_EQ(full.status, SearchStatus::kFound);
+  EXPECT_EQ(full.expanded, 200);
+  SearchLimits few;
+  few.max_expansions = 50;
+  PlanResult cut = search(g, 0, 199, g.heuristic_scale(), few);
+  EXPECT_EQ(cut.status, SearchStatus::kLimitReached);
+  EXPECT_TRUE(cut.path.empty());
+  EXPECT_EQ(cut.expanded, 50);
+  EXPECT_FALSE(static_cast<bool>(cut));
+  SearchLimits enough;
+  enough.max_expansions = 200;  // the goal is settled by the 200th expansion
+  EXPECT_EQ(search(g, 0, 199, 0, enough).status, SearchStatus::kFound);
+}
+
 TEST(Search, Statuses) {
   GoalGraph g = diamond();
   for (auto plan : {dijkstra, static_cast<PlanResult (*)(const GoalGraph&, int, int)>(astar)}) {
@@ -184,6 +206,7 @@ TEST(Search, Statuses) {
   EXPECT_STREQ(to_string(SearchStatus::kUnreachable), "unreachable");
   EXPECT_STREQ(to_string(SearchStatus::kUnknownStart), "unknown_start");
   EXPECT_STREQ(to_string(SearchStatus::kUnknownGoal), "unknown_goal");
+  EXPECT_STREQ(to_string(SearchStatus::kLimitReached), "limit_reached");
 }
 
 TEST(Search, PruneThenReplanAvoidsPrunedEdge) {

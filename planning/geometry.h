@@ -1,0 +1,44 @@
+#pragma once
+// Geometry: free-space questions the planner asks in goal coordinates (world x, y), for a disc
+// agent of radius r, answered by FCL.
+//   maze_geometry:      the privileged map, one FCL box per wall of a MazeSpec;
+//   occupancy_geometry: an OctoMap learned from replay: cells the agent's achieved goals visited
+//                       are free, every other cell inside the bounds is occupied (space the agent
+//                       never reached is not trusted). No map is needed.
+// motion_free() is exact for the disc: the swept volume of a disc moving along a segment is a
+// capsule, checked in one FCL query (dependencies.md §5: ~30x faster than continuousCollide and,
+// unlike sampling the segment, it cannot cut a wall corner).
+#include <memory>
+#include <string>
+
+#include "core/maze_spec.h"
+
+namespace dgrl {
+
+class Geometry {
+ public:
+  virtual ~Geometry() = default;
+  // true if the disc centred at (x, y) overlaps no obstacle and lies inside bounds()
+  virtual bool free(double x, double y) const = 0;
+  // true if the disc moving on the straight segment (ax, ay) -> (bx, by) touches no obstacle
+  virtual bool motion_free(double ax, double ay, double bx, double by) const = 0;
+  virtual Rect bounds() const = 0;
+  virtual double radius() const = 0;
+  virtual std::string name() const = 0;  // "maze" or "occupancy"
+};
+
+// Walls of `maze` (wall cells and extra walls) as FCL boxes. radius >= 0.
+std::unique_ptr<Geometry> maze_geometry(const MazeSpec& maze, double radius);
+
+struct OccupancySettings {
+  double resolution = 0.5;  // OctoMap voxel size (world units); a visited point frees its voxel
+  double radius = 0.1;      // agent disc radius used against the occupied voxels
+  int dilate = 1;           // voxels around each visited one also marked free (fills sparse data)
+};
+
+// OctoMap from n visited points (row-major, `dim` values each; x and y are the first two) inside
+// `bounds`. Throws dgrl::Error on bad settings, n < 1 or non-finite points.
+std::unique_ptr<Geometry> occupancy_geometry(const double* points, int n, int dim,
+                                             const Rect& bounds, const OccupancySettings& s);
+
+}  // namespace dgrl
