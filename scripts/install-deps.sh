@@ -16,6 +16,7 @@ pkgs=(
   libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
   libfcl-dev libccd-dev liboctomap-dev
   libpng-dev libegl-dev libgl-dev libopengl-dev libgl1-mesa-dri libegl-mesa0 libosmesa6-dev
+  graphviz librsvg2-bin ffmpeg chromium
 )
 for opt in "$@"; do
   case "$opt" in

@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "core/code_tuple.h"
-#include "viz/xml.h"
+#include "core/xml.h"
 
 namespace dgrl {
 namespace {

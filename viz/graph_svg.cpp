@@ -9,7 +9,7 @@
 
 #include "core/code_tuple.h"
 #include "core/error.h"
-#include "viz/xml.h"
+#include "core/xml.h"
 
 namespace dgrl {
 namespace {
@@ -75,6 +75,9 @@ void check_options(const GoalGraph& g, const SvgOptions& opt) {
     if (*p && !(std::isfinite((**p)[0]) && std::isfinite((**p)[1])))
       throw Error(where + (p == &opt.start ? "start" : "goal") + " must be a finite 2-d point");
   }
+  for (size_t k = 0; k < opt.trajectory.size(); ++k)
+    if (!std::isfinite(opt.trajectory[k][0]) || !std::isfinite(opt.trajectory[k][1]))
+      throw Error(where + "trajectory[" + std::to_string(k) + "] must be a finite 2-d point");
 }
 
 // World box shown by the map.
@@ -209,6 +212,17 @@ std::string graph_to_svg(const GoalGraph& g, const MazeSpec* maze, const SvgOpti
        << "</title></circle>\n";
   }
   os << "</g>\n";
+
+  if (opt.trajectory.size() >= 2) {
+    std::string points;
+    for (size_t k = 0; k < opt.trajectory.size(); ++k) {
+      points += (k ? " " : "") + px(X(opt.trajectory[k][0])) + "," + px(Y(opt.trajectory[k][1]));
+    }
+    os << "<polyline class=\"trajectory\" points=\"" << points
+       << "\" fill=\"none\" stroke=\"#333333\" stroke-width=\"1.5\" opacity=\"0.8\"><title>"
+       << xml_escape("trajectory: " + std::to_string(opt.trajectory.size()) + " steps")
+       << "</title></polyline>\n";
+  }
 
   if (!opt.plan.empty()) {
     std::string points, text = "plan:";

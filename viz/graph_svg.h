@@ -23,6 +23,8 @@ struct SvgOptions {
   double edge_opacity = 0.35;   // 0..1, edges are many and should not hide the nodes
   double edge_width = 1.0;      // px
   std::vector<int> plan;        // node indices drawn as a thick polyline on top; empty: none
+  // the path the agent actually took (world points), a thin dark polyline under the plan
+  std::vector<std::array<double, 2>> trajectory;
   std::optional<std::array<double, 2>> start;  // world point marked with a triangle
   std::optional<std::array<double, 2>> goal;   // world point marked with a star
   std::string title;                           // caption under the map; empty: none
@@ -33,9 +35,10 @@ struct SvgOptions {
 // the node prototypes and start/goal. World y points up, so it is flipped for SVG. Elements:
 // one <circle class="node"> per node and one <line class="edge"> per usable edge (pruned and
 // rarely seen ones are left out, as search ignores them), each with a <title>; the plan as one
-// <polyline class="plan">; a legend of the colour group's values and the caption below the map.
-// Numbers are written in the C locale. Throws dgrl::Error for a plan index that is not a node,
-// a color_group outside the codes' groups, non-finite start/goal, or bad sizes.
+// <polyline class="plan">, the trajectory as <polyline class="trajectory">; a legend of the colour
+// group's values and the caption below the map. Numbers are written in the C locale. Throws
+// dgrl::Error for a plan index that is not a node, a color_group outside the codes' groups,
+// non-finite start/goal, or bad sizes.
 std::string graph_to_svg(const GoalGraph& g, const MazeSpec* maze = nullptr,
                          const SvgOptions& opt = {});
 

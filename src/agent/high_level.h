@@ -22,6 +22,8 @@ class HighLevelController {
   virtual Subgoal subgoal(const GoalObs& obs) = 0;
   // planner statistics, when the controller plans
   virtual const PlannerStats* stats() const { return nullptr; }
+  // the current plan as graph-node indices, when the controller plans
+  virtual const std::vector<int>* plan() const { return nullptr; }
 };
 
 class FlatController : public HighLevelController {
@@ -39,6 +41,7 @@ class GraphController : public HighLevelController {
   void reset(const GoalObs& obs) override;
   Subgoal subgoal(const GoalObs& obs) override;
   const PlannerStats* stats() const override { return &planner_.stats(); }
+  const std::vector<int>* plan() const override { return &planner_.path(); }
   const GraphPlanner& planner() const { return planner_; }
 
  private:

@@ -12,11 +12,12 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "core/checkpoint.h"
 #include "agent/high_level.h"
+#include "core/checkpoint.h"
 #include "core/error.h"
 #include "core/fs.h"
 #include "envs/registry.h"
+#include "viz/tensorboard.h"
 
 namespace dgrl {
 
@@ -106,6 +107,14 @@ void check_step_finite(const StepResult& r, long long step) {
     throw NonFinite{"reward = " + fmt(r.reward) + " from the environment", step};
 }
 
+// A metrics row (kMetricColumns order) as TensorBoard scalars: every column but the step.
+std::vector<std::pair<std::string, double>> row_scalars(const std::vector<double>& row) {
+  std::vector<std::pair<std::string, double>> out;
+  for (size_t i = 1; i < row.size() && i < kMetricColumns.size(); ++i)
+    out.emplace_back(kMetricColumns[i], row[i]);
+  return out;
+}
+
 std::vector<std::string> checkpoint_files(const std::string& cdir) {
   std::vector<std::string> all;
   if (!std::filesystem::is_directory(cdir)) return all;
@@ -159,18 +168,19 @@ Trainer::Trainer(const RunConfig& cfg, const std::string& run_dir, bool fresh)
   std::string header;
   for (size_t i = 0; i < kMetricColumns.size(); ++i) header += (i ? "," : "") + kMetricColumns[i];
   write_file_atomic(dir_ + "/metrics.csv", header + "\n");
+  open_tensorboard(true);
 }
 
 Trainer::Trainer(const RunConfig& cfg, const std::string& run_dir) : Trainer(cfg, run_dir, true) {}
 Trainer::~Trainer() = default;
 
-std::unique_ptr<Trainer> Trainer::open(const std::string& run_dir) {
+std::unique_ptr<Trainer> Trainer::open(const std::string& run_dir, const std::string& checkpoint) {
   std::string cfg_path = run_dir + "/config.yaml";
   if (!file_exists(cfg_path))
     throw Error(run_dir + ": not a run directory (no config.yaml; create one with `dgrl train`)");
   RunConfig cfg = load_config(cfg_path, {});
   std::unique_ptr<Trainer> t(new Trainer(cfg, run_dir, false));
-  t->load_latest();
+  t->load_latest(checkpoint);
   return t;
 }
 
@@ -180,11 +190,22 @@ std::unique_ptr<Trainer> Trainer::resume(const std::string& run_dir, long long t
     t->cfg_.train.total_steps = total_steps;
     write_file_atomic(run_dir + "/config.yaml", config_to_yaml(t->cfg_));
   }
-  t->truncate_metrics();
+  t->truncate_logs();
   return t;
 }
 
-void Trainer::truncate_metrics() {
+void Trainer::open_tensorboard(bool fresh) {
+  const std::string tb_dir = dir_ + "/tb";
+  if (fresh || tb_file_.empty()) {
+    tb_ = std::make_unique<EventWriter>(tb_dir);
+    tb_file_ = tb_->filename();
+    tb_t0_ = unix_time_now();
+  } else {
+    tb_ = std::make_unique<EventWriter>(tb_dir, tb_file_);
+  }
+}
+
+void Trainer::truncate_logs() {
   // Drop metric rows written after the checkpoint, so the resumed run appends exactly once, and
   // any partial row (a write cut short by a kill or a full disk has fewer columns).
   std::string csv = read_file(dir_ + "/metrics.csv");
@@ -203,20 +224,54 @@ void Trainer::truncate_metrics() {
     kept += line + "\n";
   }
   write_file_atomic(dir_ + "/metrics.csv", kept);
+
+  // the TensorBoard file, rebuilt from the kept rows (a run from before tb/ existed gets one)
+  tb_.reset();
+  if (tb_file_.empty()) {
+    open_tensorboard(true);
+    tb_.reset();
+  }
+  std::string events = tfrecord(encode_file_version_event(tb_t0_));
+  std::istringstream rows(kept);
+  std::getline(rows, line);  // header
+  while (std::getline(rows, line)) {
+    std::vector<double> row;
+    std::istringstream cells(line);
+    std::string cell;
+    while (std::getline(cells, cell, ',')) row.push_back(std::atof(cell.c_str()));
+    static const size_t elapsed = static_cast<size_t>(
+        std::find(kMetricColumns.begin(), kMetricColumns.end(), "time/elapsed_s") -
+        kMetricColumns.begin());
+    if (row.size() != kMetricColumns.size()) continue;
+    events += tfrecord(encode_scalars_event(row_scalars(row), static_cast<int64_t>(row[0]),
+                                            tb_t0_ + row[elapsed]));
+  }
+  make_dirs(dir_ + "/tb");
+  write_file_atomic(dir_ + "/tb/" + tb_file_, events);
+  open_tensorboard(false);
 }
 
-void Trainer::load_latest() {
-  std::string latest = dir_ + "/checkpoints/latest";
-  if (!file_exists(latest))
-    throw Error(dir_ + ": no checkpoint yet (checkpoints/latest is missing); start the run again");
-  std::string name = read_file(latest);
-  while (!name.empty() && (name.back() == '\n' || name.back() == ' ')) name.pop_back();
+void Trainer::load_latest(const std::string& chosen) {
   const std::string cdir = dir_ + "/checkpoints";
+  std::string name = chosen;
+  if (name.empty()) {
+    std::string latest = cdir + "/latest";
+    if (!file_exists(latest))
+      throw Error(dir_ +
+                  ": no checkpoint yet (checkpoints/latest is missing); start the run again");
+    name = read_file(latest);
+    while (!name.empty() && (name.back() == '\n' || name.back() == ' ')) name.pop_back();
+  } else if (!file_exists(cdir + "/" + name)) {
+    std::string have;
+    for (const auto& f : checkpoint_files(cdir)) have += (have.empty() ? "" : ", ") + f;
+    throw Error(cdir + "/" + name + ": no such checkpoint (have: " + have + ")");
+  }
   std::string path = cdir + "/" + name;
   Checkpoint ck;
   try {
     ck = read_checkpoint(path);
   } catch (const Error& bad) {
+    if (!chosen.empty()) throw;  // an explicitly chosen checkpoint is not swapped for another
     // A damaged newest checkpoint (truncated, flipped bytes) falls back to the newest older one
     // that reads cleanly; the damaged file is left as it is for inspection.
     std::vector<std::string> files = checkpoint_files(cdir);
@@ -237,7 +292,8 @@ void Trainer::load_latest() {
   }
   if (ck.config_hash != config_hash(cfg_))
     throw Error(path + ": checkpoint was written with another config than " + dir_ +
-                "/config.yaml (was config.yaml edited?)");
+                "/config.yaml (was config.yaml edited, or was the run made by a dgrl version "
+                "with other config keys? resume it with that version)");
   for (const char* s : {"learner", "replay", "graph", "state"})
     if (!ck.sections.count(s))
       throw Error(path + ": checkpoint has no '" + std::string(s) + "' section");
@@ -256,6 +312,8 @@ void Trainer::load_latest() {
     roll_episodes_ = st.at("roll_episodes");
     roll_successes_ = st.at("roll_successes");
     rollbacks_ = st.value("rollbacks", 0);
+    tb_file_ = st.value("tb_file", std::string());
+    tb_t0_ = st.value("tb_t0", 0.0);
     explore_rng_.set_state(st.at("explore_rng"));
     sample_rng_.set_state(st.at("sample_rng"));
     env_->set_rng_state(st.at("env_rng"));
@@ -287,6 +345,8 @@ void Trainer::checkpoint() {
                        {"roll_episodes", roll_episodes_},
                        {"roll_successes", roll_successes_},
                        {"rollbacks", rollbacks_},
+                       {"tb_file", tb_file_},
+                       {"tb_t0", tb_t0_},
                        {"explore_rng", explore_rng_.state()},
                        {"sample_rng", sample_rng_.state()},
                        {"env_rng", env_->rng_state()},
@@ -304,6 +364,7 @@ void Trainer::checkpoint() {
   char name[64];
   std::snprintf(name, sizeof(name), "ckpt_%012lld.bin", step_);
   std::string cdir = dir_ + "/checkpoints";
+  if (tb_) tb_->flush();
   write_checkpoint(cdir + "/" + name, ck);
   write_file_atomic(cdir + "/latest", std::string(name) + "\n");
   write_file_atomic(dir_ + "/graph.json", ck.sections["graph"]);
@@ -325,7 +386,8 @@ void Trainer::rebuild_graph() {
   }
 }
 
-EvalResult Trainer::evaluate(const std::string& high_level, int episodes) {
+EvalResult Trainer::evaluate(const std::string& high_level, int episodes,
+                             std::vector<EpisodeTrace>* traces) {
   auto env = build_env(cfg_);
   auto hl = make_high_level(high_level, graph_, *agent_, cfg_.planner);
   EvalResult r;
@@ -348,16 +410,32 @@ EvalResult Trainer::evaluate(const std::string& high_level, int episodes) {
     int t = 0;
     bool success = false;
     double dist = 0;
+    EpisodeTrace* trace = nullptr;
+    long long searches_seen = 0;
+    if (traces) {
+      traces->emplace_back();
+      trace = &traces->back();
+      trace->start = obs.achieved_goal;
+      trace->goal = obs.desired_goal;
+      if (const PlannerStats* ps = hl->stats()) searches_seen = ps->searches;
+    }
     while (true) {
       Subgoal sg = hl->subgoal(obs);
+      if (trace && hl->stats() && hl->stats()->searches != searches_seen) {
+        searches_seen = hl->stats()->searches;
+        if (const std::vector<int>* plan = hl->plan(); plan && !plan->empty())
+          trace->plans.push_back(*plan);
+      }
       agent_->act(obs.observation.data(), sg, action.data());
       res = env->step(action);
       ++t;
       obs = res.obs;
       dist = res.info.distance;
       if (res.info.is_success) success = true;
+      if (trace) trace->achieved.push_back(obs.achieved_goal);
       if (res.terminated || res.truncated) break;
     }
+    if (trace) trace->success = success;
     successes += success;
     total_steps += t;
     total_dist += dist;
@@ -411,6 +489,7 @@ void Trainer::eval_and_log() {
   std::string line;
   for (size_t i = 0; i < row.size(); ++i) line += (i ? "," : "") + fmt(row[i]);
   append_line(dir_ + "/metrics.csv", line);
+  if (tb_) tb_->add_scalars(row_scalars(row), step_, tb_t0_ + t_total_);
   roll_episodes_ = roll_successes_ = 0;
 
   double rate = t_total_ > 0 ? step_ / t_total_ : 0;
@@ -444,7 +523,7 @@ void Trainer::recover(const std::string& what, long long step) {
   // Fresh streams, so the rolled-back run does not replay the exact data that led to the fault.
   explore_rng_ = Rng(derive_seed(cfg_.seed, "explore/rollback" + std::to_string(n)));
   sample_rng_ = Rng(derive_seed(cfg_.seed, "sampling/rollback" + std::to_string(n)));
-  truncate_metrics();
+  truncate_logs();
   std::string note = msg + "; rolled back to the checkpoint at step " + std::to_string(step_) +
                      " (rollback " + std::to_string(n) + " of " + std::to_string(ts.max_rollbacks) +
                      ")";

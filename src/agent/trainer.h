@@ -7,6 +7,7 @@
 //   RUN_DIR/graph.json             the goal graph at the latest checkpoint
 //   RUN_DIR/checkpoints/ckpt_<step>.bin, RUN_DIR/checkpoints/latest
 //   RUN_DIR/final_eval.json        the final evaluation (written when the run completes)
+//   RUN_DIR/tb/events.out.tfevents.* the metrics rows as TensorBoard scalars (same tags)
 //   RUN_DIR/guard.log              non-finite values caught and what was done (only if any)
 #include <functional>
 #include <memory>
@@ -37,6 +38,16 @@ struct EvalResult {
   std::string to_json() const;
 };
 
+class EventWriter;
+
+// One evaluation episode as it happened, for pictures and reports.
+struct EpisodeTrace {
+  Vec start, goal;                      // achieved goal at reset, desired goal
+  std::vector<Vec> achieved;            // achieved goal after each step (start not repeated)
+  std::vector<std::vector<int>> plans;  // graph-node paths of each successful search, in order
+  bool success = false;
+};
+
 struct RunSummary {
   long long steps = 0;
   double wall_seconds = 0;
@@ -50,15 +61,19 @@ class Trainer {
   // Continue the run in run_dir from its latest checkpoint. total_steps, if > 0, replaces the
   // saved total (to extend a finished run).
   static std::unique_ptr<Trainer> resume(const std::string& run_dir, long long total_steps = 0);
-  // Load a run's latest state for evaluation or inspection (no training).
-  static std::unique_ptr<Trainer> open(const std::string& run_dir);
+  // Load a run's latest state (or the checkpoint file named `checkpoint`, e.g.
+  // "ckpt_000000010000.bin") for evaluation or inspection (no training).
+  static std::unique_ptr<Trainer> open(const std::string& run_dir,
+                                       const std::string& checkpoint = "");
   ~Trainer();
 
   // Trains until total_steps, writing metrics, checkpoints and the final evaluation.
   // stop_after_steps > 0 makes it return (after a checkpoint) once that many steps were done in
   // this call, which tests use to simulate an interruption.
   RunSummary run(long long stop_after_steps = 0);
-  EvalResult evaluate(const std::string& high_level, int episodes);
+  // traces, if given, receives one EpisodeTrace per episode.
+  EvalResult evaluate(const std::string& high_level, int episodes,
+                      std::vector<EpisodeTrace>* traces = nullptr);
 
   const RunConfig& config() const { return cfg_; }
   const GoalGraph& graph() const { return graph_; }
@@ -71,10 +86,15 @@ class Trainer {
  private:
   Trainer(const RunConfig& cfg, const std::string& run_dir, bool fresh);
   void checkpoint();
-  void load_latest();
+  // name: a checkpoint file in checkpoints/; empty: the one `latest` names, falling back to
+  // older ones if it is damaged
+  void load_latest(const std::string& name = "");
   void eval_and_log();
   void write_final(const EvalResult& r);
-  void truncate_metrics();
+  // Drops metrics rows after the checkpoint's step (and partial rows), and rewrites the
+  // TensorBoard file from what is left, so both logs hold each step exactly once.
+  void truncate_logs();
+  void open_tensorboard(bool fresh);
   // A guard saw a NaN/Inf at `step`: throws RunStopped, or rolls back to the last checkpoint.
   void recover(const std::string& what, long long step);
 
@@ -87,8 +107,11 @@ class Trainer {
   Rng explore_rng_, sample_rng_;
 
   long long step_ = 0, episodes_ = 0;
-  int rollbacks_ = 0;         // NaN/Inf rollbacks so far in this run (kept in checkpoints)
-  bool fault_fired_ = false;  // train.fault_nan_step fires once per process
+  int rollbacks_ = 0;                // NaN/Inf rollbacks so far in this run (kept in checkpoints)
+  bool fault_fired_ = false;         // train.fault_nan_step fires once per process
+  std::unique_ptr<EventWriter> tb_;  // open while training (not for eval/inspection)
+  std::string tb_file_;              // its name in RUN_DIR/tb (kept in checkpoints)
+  double tb_t0_ = 0;                 // unix time of the run's start: wall_time = t0 + elapsed
   double update_credit_ = 0;
   long long next_eval_ = 0, next_ckpt_ = 0, next_graph_ = 0;
   // rollout statistics since the last metrics row

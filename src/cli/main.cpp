@@ -13,6 +13,7 @@
 
 #include "agent/settings.h"
 #include "agent/trainer.h"
+#include "commands.h"
 #include "core/error.h"
 #include "core/fs.h"
 #include "envs/registry.h"
@@ -280,6 +281,17 @@ int main(int argc, char** argv) {
   benv->add_option("--steps", bench_env_steps, "steps to time");
   benv->add_flag("--json", bench_env_json, "print JSON");
 
+  auto* gexport =
+      graph->add_subcommand("export", "the goal graph as json, dot, graphml, svg or png");
+  cli::GraphExportOptions gx;
+  gexport->add_option("run_dir", gx.run_dir, "run directory")->required();
+  gexport->add_option("--format", gx.format, "json | dot | graphml | svg | png")->required();
+  gexport->add_option("--out", gx.out, "output file")->required();
+  gexport->add_option("--checkpoint", gx.checkpoint, "checkpoint step or file (default: latest)");
+  gexport->add_option("--plan", gx.plan_episode,
+                      "draw this evaluation episode's plan and trajectory (svg/png)");
+  gexport->add_option("--color-group", gx.color_group, "code group that colours the nodes");
+
   auto* envs = app.add_subcommand("envs", "list the registered tasks and their protocols");
   bool envs_json = false;
   envs->add_flag("--json", envs_json, "print JSON");
@@ -298,6 +310,7 @@ int main(int argc, char** argv) {
     if (*train) return cmd_train(config, overrides, out, resume, help_config);
     if (*eval) return cmd_eval(eval_dir, episodes, eval_hl, eval_json);
     if (*gstats) return cmd_graph_stats(graph_dir, graph_json);
+    if (*gexport) return cli::graph_export(gx);
     if (*bupdate)
       return cmd_bench_update(hidden, batch, obs_dim, goal_dim, act_dim, iters, bench_bottleneck,
                               bench_json);

@@ -13,6 +13,7 @@
 #include "core/fs.h"
 #include "learning/threads.h"
 #include "test_util.h"
+#include "viz/tensorboard.h"
 
 namespace dgrl {
 namespace {
@@ -58,6 +59,22 @@ std::vector<std::string> learning_rows(const std::string& dir) {
     for (size_t i = 0; std::getline(cells, cell, ','); ++i)
       if (kMetricColumns[i].rfind("time/", 0) != 0) kept += cell + ",";
     rows.push_back(kept);
+  }
+  return rows;
+}
+
+// The TensorBoard scalars of a run without the time/ tags: one "step: tag=value ..." per event.
+std::vector<std::string> tensorboard_rows(const std::string& dir) {
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(dir + "/tb")) files.push_back(e.path().string());
+  EXPECT_EQ(files.size(), 1u);
+  std::vector<std::string> rows;
+  long long last_step = -1;
+  for (const ScalarEvent& ev : read_scalar_events(files.at(0))) {
+    if (ev.tag.rfind("time/", 0) == 0) continue;
+    if (ev.step != last_step) rows.push_back(std::to_string(ev.step) + ":");
+    last_step = ev.step;
+    rows.back() += " " + ev.tag + "=" + std::to_string(ev.simple_value);
   }
   return rows;
 }
@@ -110,6 +127,9 @@ TEST(Trainer, ResumeAfterInterruptionMatchesAnUninterruptedRun) {
   }
   { sb = Trainer::resume(b)->run(); }
   EXPECT_EQ(learning_rows(a), learning_rows(b));
+  // the TensorBoard file holds the same rows, each step once, after the resume too
+  EXPECT_EQ(tensorboard_rows(a), tensorboard_rows(b));
+  EXPECT_EQ(tensorboard_rows(a).size(), learning_rows(a).size() - 1);
   EXPECT_EQ(sa.final_eval.success_rate, sb.final_eval.success_rate);
   EXPECT_EQ(sa.final_eval.mean_steps, sb.final_eval.mean_steps);
   // the learners behave bit-identically (the archives themselves may number tensors differently)

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "viz/xml.h"
+#include "core/xml.h"
 
 namespace dgrl {
 namespace {

@@ -1,4 +1,4 @@
-#include "viz/xml.h"
+#include "core/xml.h"
 
 namespace dgrl {
 

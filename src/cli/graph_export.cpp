@@ -1,0 +1,85 @@
+// dgrl graph export: the goal graph of a run as JSON, DOT, GraphML, SVG (over the maze, with an
+// evaluation episode's plan and trajectory) or PNG.
+#include "viz/graph_export.h"
+
+#include <cstdio>
+#include <cstdlib>
+
+#include "agent/trainer.h"
+#include "commands.h"
+#include "core/error.h"
+#include "core/fs.h"
+#include "viz/graph_dot.h"
+#include "viz/graph_svg.h"
+
+namespace dgrl::cli {
+
+std::string checkpoint_name(const std::string& s) {
+  if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos) return s;
+  char name[64];
+  std::snprintf(name, sizeof(name), "ckpt_%012lld.bin", std::atoll(s.c_str()));
+  return name;
+}
+
+void run_tool(const std::string& cmd, const std::string& what, const std::string& fix) {
+  int rc = std::system((cmd + " >/dev/null 2>&1").c_str());
+  if (rc != 0) throw Error(what + " failed (exit " + std::to_string(rc) + "); " + fix);
+}
+
+int graph_export(const GraphExportOptions& o) {
+  const char* formats[] = {"json", "dot", "graphml", "svg", "png"};
+  bool known = false;
+  for (const char* f : formats) known = known || o.format == f;
+  if (!known)
+    throw Error("command line: --format '" + o.format + "' is unknown (valid: json, dot, " +
+                "graphml, svg, png)");
+  if (o.out.empty()) throw Error("command line: dgrl graph export needs --out FILE");
+  auto t = Trainer::open(o.run_dir, checkpoint_name(o.checkpoint));
+  const GoalGraph& g = t->graph();
+  std::string text;
+  if (o.format == "json") {
+    text = g.to_json();
+  } else if (o.format == "dot") {
+    text = graph_to_dot(g);
+  } else if (o.format == "graphml") {
+    text = graph_to_graphml(g);
+  } else {
+    SvgOptions opt;
+    opt.color_group = o.color_group;
+    opt.title = t->config().env + " / " + t->config().high_level + " at step " +
+                std::to_string(t->steps()) + ": " + std::to_string(g.num_nodes()) + " nodes, " +
+                std::to_string(g.num_edges()) + " edges; colour = code group " +
+                std::to_string(o.color_group);
+    if (o.plan_episode >= 0) {
+      std::vector<EpisodeTrace> traces;
+      EvalResult r = t->evaluate("graph", o.plan_episode + 1, &traces);
+      const EpisodeTrace& tr = traces.back();
+      if (!tr.plans.empty()) opt.plan = tr.plans.front();
+      if (tr.start.size() >= 2) opt.start = std::array<double, 2>{tr.start[0], tr.start[1]};
+      if (tr.goal.size() >= 2) opt.goal = std::array<double, 2>{tr.goal[0], tr.goal[1]};
+      opt.trajectory.push_back({tr.start[0], tr.start[1]});
+      for (const Vec& a : tr.achieved)
+        if (a.size() >= 2) opt.trajectory.push_back({a[0], a[1]});
+      opt.title += "; evaluation episode " + std::to_string(o.plan_episode) + " (" +
+                   (tr.success ? "success" : "failure") + ", " +
+                   std::to_string(tr.achieved.size()) + " steps, " +
+                   std::to_string(tr.plans.size()) + " plans; first plan highlighted)";
+      (void)r;
+    }
+    text = graph_to_svg(g, t->env().maze(), opt);
+  }
+  if (o.format != "png") {
+    write_file_atomic(o.out, text);
+  } else {
+    const std::string svg = o.out + ".svg.tmp";
+    write_file_atomic(svg, text);
+    run_tool("rsvg-convert -f png -o '" + o.out + "' '" + svg + "'", "rsvg-convert (svg -> png)",
+             "install librsvg2-bin (scripts/install-deps.sh), or use --format svg");
+    std::remove(svg.c_str());
+  }
+  std::printf("wrote %s (%s, %d nodes, %d edges)\n", o.out.c_str(), o.format.c_str(), g.num_nodes(),
+              g.num_edges());
+  return 0;
+}
+
+}  // namespace dgrl::cli
