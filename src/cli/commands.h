@@ -4,6 +4,10 @@
 #include <string>
 #include <vector>
 
+namespace dgrl {
+class Trainer;
+}
+
 namespace dgrl::cli {
 
 struct GraphExportOptions {
@@ -15,11 +19,54 @@ struct GraphExportOptions {
   int color_group = 0;     // code group that colours the nodes (svg/png)
 };
 int graph_export(const GraphExportOptions& o);
+// The SVG picture of a run's graph over its maze; plan_episode >= 0 runs that evaluation
+// episode with the graph planner and draws its first plan and its trajectory.
+std::string graph_picture(Trainer& t, int plan_episode, int color_group);
 
 // Turns "12000" into "ckpt_000000012000.bin"; a file name is returned as it is.
 std::string checkpoint_name(const std::string& step_or_name);
 
 // Runs `cmd` through the shell; throws dgrl::Error naming `what` and the fix if it fails.
 void run_tool(const std::string& cmd, const std::string& what, const std::string& fix);
+
+}  // namespace dgrl::cli
+
+namespace dgrl::cli {
+
+// Run directories grouped by their config with the seed left out: one curve group per config,
+// one series per seed. Labels name the keys whose values differ between groups.
+struct RunGroup {
+  std::string label;
+  std::vector<std::string> dirs;
+};
+std::vector<RunGroup> group_runs(const std::vector<std::string>& run_dirs);
+
+// dgrl plot: metric against env steps for run directories, mean + 95% CI (+ IQM) over seeds.
+struct PlotCommand {
+  std::vector<std::string> run_dirs;
+  std::string metric = "eval/success_rate";
+  std::string out;  // .svg or .png
+  std::string title;
+};
+int plot(const PlotCommand& c);
+// The SVG of `metric` for groups (what plot writes), for reports and sweeps.
+std::string plot_groups_svg(const std::vector<RunGroup>& groups, const std::string& metric,
+                            const std::string& title);
+
+// dgrl sweep SWEEP.yaml --jobs N (the file format is in sweep.cpp's header comment).
+int sweep(const std::string& sweep_file, int jobs, const std::string& dgrl_exe);
+
+}  // namespace dgrl::cli
+
+namespace dgrl::cli {
+
+// dgrl report: one self-contained HTML page for run directories.
+struct ReportCommand {
+  std::vector<std::string> run_dirs;
+  std::string out;
+  std::string title = "dgrl report";
+  int plan_episode = 0;  // evaluation episode whose plan each graph picture shows (-1: none)
+};
+int report(const ReportCommand& c);
 
 }  // namespace dgrl::cli

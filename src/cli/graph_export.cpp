@@ -26,6 +26,34 @@ void run_tool(const std::string& cmd, const std::string& what, const std::string
   if (rc != 0) throw Error(what + " failed (exit " + std::to_string(rc) + "); " + fix);
 }
 
+std::string graph_picture(Trainer& t, int plan_episode, int color_group) {
+  const GoalGraph& g = t.graph();
+  SvgOptions opt;
+  opt.color_group = color_group;
+  opt.title = t.config().env + ", " + t.config().high_level + ", step " +
+              std::to_string(t.steps()) + ": " + std::to_string(g.num_nodes()) + " nodes, " +
+              std::to_string(g.num_edges()) + " edges, colour = code group " +
+              std::to_string(color_group);
+  if (plan_episode >= 0 && g.num_nodes() > 0) {
+    std::vector<EpisodeTrace> traces;
+    t.evaluate("graph", plan_episode + 1, &traces);
+    const EpisodeTrace& tr = traces.back();
+    if (!tr.plans.empty()) opt.plan = tr.plans.front();
+    if (tr.start.size() >= 2) {
+      opt.start = std::array<double, 2>{tr.start[0], tr.start[1]};
+      opt.trajectory.push_back({tr.start[0], tr.start[1]});
+    }
+    if (tr.goal.size() >= 2) opt.goal = std::array<double, 2>{tr.goal[0], tr.goal[1]};
+    for (const Vec& a : tr.achieved)
+      if (a.size() >= 2) opt.trajectory.push_back({a[0], a[1]});
+    opt.title += "; eval episode " + std::to_string(plan_episode) + ": " +
+                 (tr.success ? "success" : "failure") + " in " +
+                 std::to_string(tr.achieved.size()) + " steps, first of " +
+                 std::to_string(tr.plans.size()) + " plans shown";
+  }
+  return graph_to_svg(g, t.env().maze(), opt);
+}
+
 int graph_export(const GraphExportOptions& o) {
   const char* formats[] = {"json", "dot", "graphml", "svg", "png"};
   bool known = false;
@@ -44,29 +72,7 @@ int graph_export(const GraphExportOptions& o) {
   } else if (o.format == "graphml") {
     text = graph_to_graphml(g);
   } else {
-    SvgOptions opt;
-    opt.color_group = o.color_group;
-    opt.title = t->config().env + " / " + t->config().high_level + " at step " +
-                std::to_string(t->steps()) + ": " + std::to_string(g.num_nodes()) + " nodes, " +
-                std::to_string(g.num_edges()) + " edges; colour = code group " +
-                std::to_string(o.color_group);
-    if (o.plan_episode >= 0) {
-      std::vector<EpisodeTrace> traces;
-      EvalResult r = t->evaluate("graph", o.plan_episode + 1, &traces);
-      const EpisodeTrace& tr = traces.back();
-      if (!tr.plans.empty()) opt.plan = tr.plans.front();
-      if (tr.start.size() >= 2) opt.start = std::array<double, 2>{tr.start[0], tr.start[1]};
-      if (tr.goal.size() >= 2) opt.goal = std::array<double, 2>{tr.goal[0], tr.goal[1]};
-      opt.trajectory.push_back({tr.start[0], tr.start[1]});
-      for (const Vec& a : tr.achieved)
-        if (a.size() >= 2) opt.trajectory.push_back({a[0], a[1]});
-      opt.title += "; evaluation episode " + std::to_string(o.plan_episode) + " (" +
-                   (tr.success ? "success" : "failure") + ", " +
-                   std::to_string(tr.achieved.size()) + " steps, " +
-                   std::to_string(tr.plans.size()) + " plans; first plan highlighted)";
-      (void)r;
-    }
-    text = graph_to_svg(g, t->env().maze(), opt);
+    text = graph_picture(*t, o.plan_episode, o.color_group);
   }
   if (o.format != "png") {
     write_file_atomic(o.out, text);

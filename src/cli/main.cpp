@@ -2,6 +2,7 @@
 // run directory that cannot be written) becomes one line on stderr and exit code 2; a run
 // stopped by a guard (RunStopped: NaN/Inf) gives exit code 3.
 #include <ATen/Parallel.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -223,6 +224,15 @@ int cmd_envs(bool json) {
   return 0;
 }
 
+// This executable's path, for child processes (sweep).
+std::string self_exe(const char* argv0) {
+  char buf[4096];
+  ssize_t n = ::readlink("/proc/self/exe", buf, sizeof(buf) - 1);
+  if (n <= 0) return argv0;
+  buf[n] = 0;
+  return buf;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -292,6 +302,28 @@ int main(int argc, char** argv) {
                       "draw this evaluation episode's plan and trajectory (svg/png)");
   gexport->add_option("--color-group", gx.color_group, "code group that colours the nodes");
 
+  auto* plotc = app.add_subcommand("plot", "learning curves of runs, mean and 95% CI over seeds");
+  cli::PlotCommand pc;
+  plotc->add_option("run_dirs", pc.run_dirs, "run directories (grouped by config, seeds pooled)")
+      ->required();
+  plotc->add_option("--metric", pc.metric, "metrics.csv column (default eval/success_rate)");
+  plotc->add_option("--out", pc.out, "FILE.svg or FILE.png")->required();
+  plotc->add_option("--title", pc.title, "plot title (default: the metric)");
+
+  auto* reportc = app.add_subcommand("report", "one self-contained HTML page for run directories");
+  cli::ReportCommand rc;
+  reportc->add_option("run_dirs", rc.run_dirs, "run directories")->required();
+  reportc->add_option("--out", rc.out, "FILE.html")->required();
+  reportc->add_option("--title", rc.title, "page title");
+  reportc->add_option("--plan", rc.plan_episode,
+                      "evaluation episode whose plan is drawn (-1: none)");
+
+  auto* sweepc = app.add_subcommand("sweep", "seeds x overrides, N runs at a time, aggregated");
+  std::string sweep_file;
+  int sweep_jobs = 1;
+  sweepc->add_option("sweep_file", sweep_file, "SWEEP.yaml")->required();
+  sweepc->add_option("--jobs", sweep_jobs, "runs at a time (each pinned to one thread)");
+
   auto* envs = app.add_subcommand("envs", "list the registered tasks and their protocols");
   bool envs_json = false;
   envs->add_flag("--json", envs_json, "print JSON");
@@ -311,6 +343,9 @@ int main(int argc, char** argv) {
     if (*eval) return cmd_eval(eval_dir, episodes, eval_hl, eval_json);
     if (*gstats) return cmd_graph_stats(graph_dir, graph_json);
     if (*gexport) return cli::graph_export(gx);
+    if (*plotc) return cli::plot(pc);
+    if (*reportc) return cli::report(rc);
+    if (*sweepc) return cli::sweep(sweep_file, sweep_jobs, self_exe(argv[0]));
     if (*bupdate)
       return cmd_bench_update(hidden, batch, obs_dim, goal_dim, act_dim, iters, bench_bottleneck,
                               bench_json);

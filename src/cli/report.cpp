@@ -1,0 +1,102 @@
+// dgrl report: resolved configs, curves, graph pictures with plans, codebook usage, the compare
+// table and any rendered media of run directories, on one self-contained HTML page.
+#include "viz/report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "agent/trainer.h"
+#include "commands.h"
+#include "core/error.h"
+#include "core/fs.h"
+#include "viz/plot.h"
+
+namespace dgrl::cli {
+namespace {
+
+std::string fmt2(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.2f", v);
+  return buf;
+}
+
+// RUN_DIR/media/*.png|*.mp4 (what `dgrl render` writes), in name order.
+void collect_media(const std::string& dir, const std::string& run, ReportInput* in) {
+  const std::string media = dir + "/media";
+  if (!std::filesystem::is_directory(media)) return;
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(media)) files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const auto& p : files) {
+    const std::string ext = p.extension().string();
+    if (ext == ".png")
+      in->images.push_back({run + ": " + p.filename().string(), read_file(p.string()), ""});
+    else if (ext == ".mp4")
+      in->videos.push_back({run + ": " + p.filename().string(), read_file(p.string()), ""});
+  }
+}
+
+}  // namespace
+
+int report(const ReportCommand& c) {
+  if (c.out.empty()) throw Error("command line: dgrl report needs --out FILE.html");
+  std::vector<RunGroup> groups = group_runs(c.run_dirs);
+  ReportInput in;
+  in.title = c.title;
+  in.note = "dgrl report over " + std::to_string(c.run_dirs.size()) + " run directories";
+  for (const auto& dir : c.run_dirs) {
+    auto t = Trainer::open(dir);
+    ReportRun r;
+    r.name = std::filesystem::path(dir).filename().string();
+    if (r.name.empty()) r.name = dir;
+    r.dir = dir;
+    r.config_yaml = read_file(dir + "/config.yaml");
+    if (file_exists(dir + "/final_eval.json"))
+      r.final_eval = nlohmann::json::parse(read_file(dir + "/final_eval.json"));
+    r.graph_svg = graph_picture(*t, c.plan_episode, 0);
+    r.graph_caption = "goal graph at step " + std::to_string(t->steps()) +
+                      " over the maze; the pink line is the planner's first path in evaluation "
+                      "episode " +
+                      std::to_string(c.plan_episode) + ", the dark line the agent's trajectory";
+    VQStats vs = t->agent().vq_stats();
+    for (size_t k = 0; k < vs.used_codes.size(); ++k)
+      r.codebook.push_back(
+          {"group " + std::to_string(k) + " (perplexity " + fmt2(vs.perplexity[k]) + ")",
+           vs.used_codes[k], t->agent().settings().vq.codes});
+    in.runs.push_back(std::move(r));
+    collect_media(dir, in.runs.back().name, &in);
+  }
+  for (const char* metric : {"eval/success_rate", "rollout/success_rate", "graph/nodes",
+                             "vq/perplexity", "train/critic_loss"})
+    in.curves.push_back({metric, plot_groups_svg(groups, metric, metric)});
+  // groups over seeds: final success mean and 95% CI
+  in.compare_table.push_back({"group", "seeds", "final success (mean)", "95% CI", "per seed"});
+  for (const RunGroup& g : groups) {
+    std::vector<double> v;
+    for (const auto& d : g.dirs)
+      if (file_exists(d + "/final_eval.json"))
+        v.push_back(nlohmann::json::parse(read_file(d + "/final_eval.json"))
+                        .at("success_rate")
+                        .get<double>());
+    double mean = 0, var = 0;
+    for (double x : v) mean += x / v.size();
+    for (double x : v) var += (x - mean) * (x - mean);
+    std::string ci = "-", per;
+    if (v.size() >= 2) {
+      double half = t_critical_95(static_cast<int>(v.size()) - 1) *
+                    std::sqrt(var / (v.size() - 1) / v.size());
+      ci = "[" + fmt2(mean - half) + ", " + fmt2(mean + half) + "]";
+    }
+    for (double x : v) per += (per.empty() ? "" : ", ") + fmt2(x);
+    in.compare_table.push_back({g.label, std::to_string(v.size()), v.empty() ? "-" : fmt2(mean), ci,
+                                per.empty() ? "-" : per});
+  }
+  write_file_atomic(c.out, report_html(in));
+  std::printf("wrote %s (%zu runs, %zu groups, %zu images, %zu videos)\n", c.out.c_str(),
+              in.runs.size(), groups.size(), in.images.size(), in.videos.size());
+  return 0;
+}
+
+}  // namespace dgrl::cli
