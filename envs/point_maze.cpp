@@ -6,57 +6,17 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <mutex>
 #include <sstream>
 
 #include "core/error.h"
+#include "envs/mujoco_util.h"
 
 namespace dgrl {
 namespace {
 
-// Shortest text that reads back as the same double, so the MJCF walls match the MazeSpec walls
-// that the planner and point_free() use.
-std::string num(double v) {
-  char buf[32];
-  for (int prec = 6; prec <= 17; ++prec) {
-    std::snprintf(buf, sizeof buf, "%.*g", prec, v);
-    if (std::strtod(buf, nullptr) == v) break;
-  }
-  return buf;
-}
+std::string num(double v) { return mj_num(v); }
 
 std::string xy(const std::array<double, 2>& p) { return "(" + num(p[0]) + ", " + num(p[1]) + ")"; }
-
-// XML attribute values come from free-text maze names; keep them well-formed.
-std::string xml_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
-// mj_loadXML goes through MuJoCo's global XML parser state; serialise it so envs can be built
-// from several threads.
-std::mutex& load_mutex() {
-  static std::mutex m;
-  return m;
-}
 
 }  // namespace
 
@@ -172,23 +132,7 @@ PointMazeEnv::PointMazeEnv(MazeSpec maze, PointMazeProtocol protocol)
   spec_.protocol = describe_protocol(maze_, protocol_);
 
   mjcf_ = build_mjcf(maze_, name.empty() ? maze_.name : name);
-  {
-    // mjVFS holds fixed arrays of 2000 names (~2 MB): keep it off the stack.
-    auto vfs = std::make_unique<mjVFS>();
-    mj_defaultVFS(vfs.get());
-    const char* file = "point_maze.xml";
-    if (mj_makeEmptyFileVFS(vfs.get(), file, static_cast<int>(mjcf_.size())) != 0)
-      throw Error(name + ": cannot create MuJoCo VFS file for the generated MJCF");
-    int id = mj_findFileVFS(vfs.get(), file);
-    std::copy(mjcf_.begin(), mjcf_.end(), static_cast<char*>(vfs->filedata[id]));
-    char err[1024] = {0};
-    {
-      std::lock_guard<std::mutex> lock(load_mutex());
-      model_.reset(mj_loadXML(file, vfs.get(), err, sizeof err));
-    }
-    mj_deleteVFS(vfs.get());
-    if (!model_) throw Error(name + ": MuJoCo rejected the generated MJCF: " + err);
-  }
+  model_.reset(load_mjcf(mjcf_, name.empty() ? maze_.name : name));
   data_.reset(mj_makeData(model_.get()));
   if (!data_) throw Error(name + ": MuJoCo could not allocate mjData");
 }

@@ -1,8 +1,11 @@
 #include "envs/registry.h"
 
+#include <algorithm>
 #include <cstdlib>
 
 #include "core/error.h"
+#include "envs/ant_maze.h"
+#include "envs/ant_tasks.h"
 #include "envs/point_maze.h"
 
 #ifndef DGRL_MAZE_DIR
@@ -67,15 +70,37 @@ std::unique_ptr<GoalEnv> make_pointmaze_large(const EnvOptions& options) {
   return std::make_unique<PointMazeEnv>(std::move(maze), std::move(p));
 }
 
+// The Ant tasks: maze file plus the per-task table of envs/ant_tasks.cpp (blocks, chasm and the
+// named protocols).
+std::unique_ptr<GoalEnv> make_ant(const std::string& name, const EnvOptions& options) {
+  MazeSpec maze = task_maze(name, options);
+  AntTaskSetup s = ant_task_setup(name, options.protocol, maze);
+  return std::make_unique<AntMazeEnv>(std::move(maze), std::move(s.extras), std::move(s.protocol));
+}
+
 }  // namespace
 
 std::unique_ptr<GoalEnv> make_env(const std::string& name, const EnvOptions& options) {
+  const auto& ants = ant_task_names();
+  if (std::find(ants.begin(), ants.end(), name) != ants.end()) return make_ant(name, options);
+  if (name != "pointmaze-u" && name != "pointmaze-large")
+    throw Error("unknown env '" + name + "' (valid: " + valid_names() + ")");
+  if (!options.protocol.empty()) {
+    throw Error(name + ": has a single protocol, got protocol '" + options.protocol +
+                "' (leave it empty)");
+  }
   if (name == "pointmaze-u") return make_pointmaze_u(options);
-  if (name == "pointmaze-large") return make_pointmaze_large(options);
-  throw Error("unknown env '" + name + "' (valid: " + valid_names() + ")");
+  return make_pointmaze_large(options);
 }
 
-std::vector<std::string> env_names() { return {"pointmaze-u", "pointmaze-large"}; }
+std::vector<std::string> env_names() {
+  std::vector<std::string> names = {"pointmaze-u", "pointmaze-large"};
+  const auto& ants = ant_task_names();
+  names.insert(names.end(), ants.begin(), ants.end());
+  return names;
+}
+
+std::vector<std::string> env_protocols(const std::string& name) { return ant_protocols(name); }
 
 std::string maze_dir() {
   const char* env = std::getenv("DGRL_MAZE_DIR");

@@ -359,9 +359,15 @@ TEST(PointMaze, MovedEnvKeepsWorking) {
 }
 
 TEST(Registry, NamesAndUnknown) {
-  EXPECT_EQ(env_names(), (std::vector<std::string>{"pointmaze-u", "pointmaze-large"}));
+  const std::vector<std::string> names = {
+      "pointmaze-u",    "pointmaze-large", "antmaze",       "antmaze-sparse", "antpush",
+      "antfall",        "ant-u",           "ant-s",         "ant-pi",         "ant-omega",
+      "antmaze-medium", "antmaze-large",   "antmaze-giant", "antmaze-complex"};
+  EXPECT_EQ(env_names(), names);
+  std::string valid;
+  for (const auto& n : names) valid += (valid.empty() ? "" : ", ") + n;
   EXPECT_EQ(error_of([] { make_env("ant-maze"); }),
-            "unknown env 'ant-maze' (valid: pointmaze-u, pointmaze-large)");
+            "unknown env 'ant-maze' (valid: " + valid + ")");
   for (const auto& n : env_names()) {
     auto env = make_env(n);
     EXPECT_EQ(env->spec().name, n);

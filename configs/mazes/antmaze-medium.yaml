@@ -1,0 +1,20 @@
+# OGBench's medium maze (antmaze-medium) at OGBench's maze unit 4. The first grid line is row 0,
+# the LOWEST y, matching OGBench's maze_map whose row index i maps to y. With origin_cell [1, 1]
+# the centre of cell (i, j) is (4j - 4, 4i - 4), as OGBench's ij_to_xy.
+# S marks OGBench's first task start (1, 1). G marks the other goal cells of OGBench's five
+# evaluation tasks (row, col): (1,1)->(6,6), (6,1)->(1,6), (5,3)->(4,2), (6,5)->(6,1),
+# (2,6)->(1,1) (the last goal is the S cell). The task list lives in envs/ant_tasks.cpp.
+# Wall height is not in the anchors; 2 m is this project's choice (the ant cannot climb it).
+name: antmaze-medium
+cell_size: 4.0
+wall_height: 2.0
+origin_cell: [1, 1]
+grid: |
+  ########
+  #S.##.G#
+  #..#...#
+  ##...###
+  #.G#...#
+  #.#..#.#
+  #G..#.G#
+  ########
