@@ -387,7 +387,7 @@ void Trainer::rebuild_graph() {
 }
 
 EvalResult Trainer::evaluate(const std::string& high_level, int episodes,
-                             std::vector<EpisodeTrace>* traces) {
+                             std::vector<EpisodeTrace>* traces, const StepHook& on_step) {
   auto env = build_env(cfg_);
   auto hl = make_high_level(high_level, graph_, *agent_, cfg_.planner);
   EvalResult r;
@@ -433,6 +433,7 @@ EvalResult Trainer::evaluate(const std::string& high_level, int episodes,
       dist = res.info.distance;
       if (res.info.is_success) success = true;
       if (trace) trace->achieved.push_back(obs.achieved_goal);
+      if (on_step) on_step(*env, sg, ep, t);
       if (res.terminated || res.truncated) break;
     }
     if (trace) trace->success = success;

@@ -71,9 +71,11 @@ class Trainer {
   // stop_after_steps > 0 makes it return (after a checkpoint) once that many steps were done in
   // this call, which tests use to simulate an interruption.
   RunSummary run(long long stop_after_steps = 0);
-  // traces, if given, receives one EpisodeTrace per episode.
+  // traces, if given, receives one EpisodeTrace per episode; on_step, if given, is called after
+  // every env step with the evaluation env (e.g. to render it) and the subgoal that was chased.
+  using StepHook = std::function<void(GoalEnv& env, const Subgoal& subgoal, int episode, int t)>;
   EvalResult evaluate(const std::string& high_level, int episodes,
-                      std::vector<EpisodeTrace>* traces = nullptr);
+                      std::vector<EpisodeTrace>* traces = nullptr, const StepHook& on_step = {});
 
   const RunConfig& config() const { return cfg_; }
   const GoalGraph& graph() const { return graph_; }
