@@ -8,6 +8,8 @@ ConfigSchema make_schema(RunConfig* c) {
   ConfigSchema s;
   s.add("env", &c->env, "task name (see `dgrl envs`)");
   s.add("maze_file", &c->maze_file, "override the task's maze file (empty: the task's own)");
+  s.add("env_protocol", &c->env_protocol,
+        "named protocol of the task, e.g. antmaze: hrac | dhrl (empty: the task's default)");
   s.add("seed", &c->seed, "one seed for env, sampling, networks and planner", 0, 1LL << 62);
   s.add("high_level", &c->high_level, "high level over the same low level", {"graph", "none"});
 

@@ -37,9 +37,10 @@ struct TrainSettings {
 };
 
 struct RunConfig {
-  std::string env = "pointmaze-u";   // task name (see `dgrl envs`)
-  std::string maze_file;             // override the task's maze file (empty: the task's own)
-  long long seed = 0;                // drives env, sampling, networks and planner
+  std::string env = "pointmaze-u";  // task name (see `dgrl envs`)
+  std::string maze_file;            // override the task's maze file (empty: the task's own)
+  std::string env_protocol;  // named protocol of the task (see `dgrl envs`); empty: its default
+  long long seed = 0;        // drives env, sampling, networks and planner
   std::string high_level = "graph";  // graph | none
   TrainSettings train;
   LowLevelSettings low;

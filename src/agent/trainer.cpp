@@ -69,6 +69,7 @@ std::string fmt(double v) {
 std::unique_ptr<GoalEnv> build_env(const RunConfig& cfg) {
   EnvOptions o;
   o.maze_file = cfg.maze_file;
+  o.protocol = cfg.env_protocol;
   return make_env(cfg.env, o);
 }
 

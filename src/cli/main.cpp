@@ -201,26 +201,63 @@ int cmd_bench_env(const std::string& name, long long steps, bool json) {
 }
 
 int cmd_envs(bool json) {
+  // one entry per task and named protocol (the default first), so every variant is listed
   nlohmann::json arr = nlohmann::json::array();
   for (const auto& name : env_names()) {
-    auto env = make_env(name);
-    const EnvSpec& s = env->spec();
-    arr.push_back({{"name", name},
-                   {"obs_dim", s.obs_dim},
-                   {"goal_dim", s.goal_dim},
-                   {"act_dim", s.act_dim},
-                   {"max_episode_steps", s.max_episode_steps},
-                   {"success_threshold", s.success_threshold},
-                   {"reward", s.sparse_reward ? "sparse" : "dense"},
-                   {"protocol", s.protocol}});
+    std::vector<std::string> protocols = env_protocols(name);
+    if (protocols.empty()) protocols.push_back("");
+    for (size_t k = 0; k < protocols.size(); ++k) {
+      EnvOptions o;
+      o.protocol = protocols[k];
+      auto env = make_env(name, o);
+      const EnvSpec& s = env->spec();
+      arr.push_back({{"name", name},
+                     {"protocol_name", protocols[k].empty() ? "default" : protocols[k]},
+                     {"default", k == 0},
+                     {"obs_dim", s.obs_dim},
+                     {"goal_dim", s.goal_dim},
+                     {"act_dim", s.act_dim},
+                     {"max_episode_steps", s.max_episode_steps},
+                     {"success_threshold", s.success_threshold},
+                     {"reward", s.sparse_reward ? "sparse" : "dense"},
+                     {"protocol", s.protocol}});
+    }
   }
   if (json) {
     std::cout << arr.dump(2) << "\n";
   } else {
     for (const auto& e : arr)
-      std::printf("%-18s %s\n", e["name"].get<std::string>().c_str(),
+      std::printf("%-16s %-14s %s\n", e["name"].get<std::string>().c_str(),
+                  e["protocol_name"].get<std::string>().c_str(),
                   e["protocol"].get<std::string>().c_str());
   }
+  return 0;
+}
+
+int cmd_envs_show(const std::string& name, const std::string& protocol, bool xml) {
+  EnvOptions o;
+  o.protocol = protocol;
+  auto env = make_env(name, o);
+  if (xml) {
+    std::string x = env->mjcf();
+    if (x.empty()) throw Error("env " + name + ": has no MJCF (not a MuJoCo env)");
+    std::cout << x;
+    if (x.back() != '\n') std::cout << "\n";
+    return 0;
+  }
+  const EnvSpec& s = env->spec();
+  nlohmann::json j = {{"name", name},
+                      {"obs_dim", s.obs_dim},
+                      {"goal_dim", s.goal_dim},
+                      {"act_dim", s.act_dim},
+                      {"max_episode_steps", s.max_episode_steps},
+                      {"success_threshold", s.success_threshold},
+                      {"reward", s.sparse_reward ? "sparse" : "dense"},
+                      {"goal_low", s.goal_low},
+                      {"goal_high", s.goal_high},
+                      {"protocols", env_protocols(name)},
+                      {"protocol", s.protocol}};
+  std::cout << j.dump(2) << "\n";
   return 0;
 }
 
@@ -327,6 +364,12 @@ int main(int argc, char** argv) {
   auto* envs = app.add_subcommand("envs", "list the registered tasks and their protocols");
   bool envs_json = false;
   envs->add_flag("--json", envs_json, "print JSON");
+  auto* envs_show = envs->add_subcommand("show", "one task: its spec, or its generated MJCF");
+  std::string show_name, show_protocol;
+  bool show_xml = false;
+  envs_show->add_option("name", show_name, "task name")->required();
+  envs_show->add_option("--protocol", show_protocol, "named protocol (default: the task's)");
+  envs_show->add_flag("--xml", show_xml, "print the generated MJCF");
 
   // A file-size limit (ulimit -f) then fails a write with EFBIG, which is reported like a full
   // disk, instead of killing the process in the middle of a file.
@@ -350,6 +393,7 @@ int main(int argc, char** argv) {
       return cmd_bench_update(hidden, batch, obs_dim, goal_dim, act_dim, iters, bench_bottleneck,
                               bench_json);
     if (*benv) return cmd_bench_env(bench_env_name, bench_env_steps, bench_env_json);
+    if (*envs_show) return cmd_envs_show(show_name, show_protocol, show_xml);
     if (*envs) return cmd_envs(envs_json);
   } catch (const RunStopped& e) {
     std::fprintf(stderr, "\nerror: %s\n", e.what());

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 
 #include "core/fs.h"
@@ -135,6 +136,18 @@ TEST(Cli, EnvsListsTasksWithProtocols) {
   ASSERT_EQ(r.code, 0) << r.out;
   auto j = nlohmann::json::parse(r.out);
   ASSERT_GE(j.size(), 2u);
+  std::set<std::string> names;
+  for (const auto& e : j) names.insert(e["name"].get<std::string>());
+  for (const char* task : {"pointmaze-u", "pointmaze-large", "antmaze", "antmaze-sparse", "antpush",
+                           "antfall", "ant-u", "ant-s", "ant-pi", "ant-omega", "antmaze-medium",
+                           "antmaze-large", "antmaze-giant", "antmaze-complex"})
+    EXPECT_TRUE(names.count(task)) << task;
+  Result x = run("envs show antpush --xml");
+  ASSERT_EQ(x.code, 0) << x.out;
+  EXPECT_EQ(x.out.rfind("<mujoco model=\"antpush\">", 0), 0u) << x.out.substr(0, 200);
+  Result bad = run("envs show antmaze --protocol nope");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("valid: hrac, dhrl"), std::string::npos) << bad.out;
   for (const auto& e : j) {
     EXPECT_GT(e["max_episode_steps"].get<int>(), 0);
     EXPECT_GT(e["success_threshold"].get<double>(), 0);
