@@ -16,6 +16,21 @@ printf 'cell_size: 4\ngrid: |\n  #####\n  #...#\n  #####\n' >"$tmp/nostart.yaml"
 printf 'cell_size: 4\ngrid: |\n  #####\n  #S#G#\n  #####\n' >"$tmp/unreach.yaml"
 printf 'cell_size: 4\ngrid: |\n  #####\n  #S.x#\n  #####\n' >"$tmp/symbol.yaml"
 mkdir -p "$tmp/notrun"
+# a real tiny run, then damaged copies of it
+tiny="total_steps=600 train.warmup_steps=200 train.eval_interval=300 train.eval_episodes=1
+  train.final_eval_episodes=1 train.checkpoint_interval=300 train.graph_interval=200
+  low.td3.hidden=16 low.td3.batch_size=16 planner.min_nodes=2 replay.capacity=5000"
+# shellcheck disable=SC2086
+$dgrl train $cfg $tiny train.keep_checkpoints=1 --out "$tmp/run" >/dev/null 2>&1
+for d in trunc flipped edited version; do cp -r "$tmp/run" "$tmp/$d"; done
+ck() { echo "$1/checkpoints/$(cat "$1/checkpoints/latest")"; }
+truncate -s 5000 "$(ck "$tmp/trunc")"
+printf '\x00' | dd of="$(ck "$tmp/flipped")" bs=1 seek=3000 conv=notrunc status=none
+sed -i 's/^seed: 0/seed: 5/' "$tmp/edited/config.yaml"
+printf '\x09' | dd of="$(ck "$tmp/version")" bs=1 seek=8 conv=notrunc status=none
+printf 'config: %s\nout: %s/sw\nseeds: [0]\ngrid:\n  low.td3.gama: [0.9]\n' "$cfg" "$tmp" \
+  >"$tmp/sweep.yaml"
+printf 'config: %s\nseeds: [0]\nworkers: 2\n' "$cfg" >"$tmp/sweep_key.yaml"
 cases=(
   "train $cfg nosuch.key=1 --out $tmp/r"
   "train $cfg low.td3.gamma=abc --out $tmp/r"
@@ -41,6 +56,24 @@ cases=(
   "graph stats /nonexistent_run"
   "bench update --iters 0"
   "frobnicate"
+  "train $cfg --out /proc/dgrl_run"
+  "train $cfg env_protocol=xyz --out $tmp/r"
+  "train $cfg env=antmaze env_protocol=xyz --out $tmp/r"
+  "train $cfg planner.time_limit_ms=-1 --out $tmp/r"
+  "train $cfg train.on_nonfinite=ignore --out $tmp/r"
+  "train --resume $tmp/trunc"
+  "train --resume $tmp/flipped"
+  "train --resume $tmp/edited"
+  "eval $tmp/version"
+  "graph export $tmp/run --format bmp --out $tmp/g.bmp"
+  "graph export $tmp/run --format svg --checkpoint 123 --out $tmp/g.svg"
+  "plot $tmp/run --metric eval/nope --out $tmp/p.svg"
+  "plot $tmp/run --out $tmp/p.jpg"
+  "sweep $tmp/sweep.yaml"
+  "sweep $tmp/sweep_key.yaml"
+  "sweep /nonexistent_sweep.yaml"
+  "envs show antmaze --protocol nope"
+  "envs show nosuchtask"
 )
 echo "| command | exit | message |"
 echo "|---|---|---|"

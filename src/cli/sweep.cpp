@@ -133,7 +133,13 @@ int sweep(const std::string& file, int jobs, const std::string& exe) {
       r.overrides = common;
       r.overrides.insert(r.overrides.end(), combo.begin(), combo.end());
       r.overrides.push_back("seed=" + seed);
-      load_config(config, r.overrides);  // validate every run before any starts
+      try {
+        load_config(config, r.overrides);  // validate every run before any starts
+      } catch (const Error& e) {
+        std::string m = e.what();
+        if (m.rfind("command line: ", 0) == 0) m = m.substr(14);
+        throw Error(file + ": run " + r.name + ": " + m);
+      }
       runs.push_back(std::move(r));
     }
   make_dirs(out);
