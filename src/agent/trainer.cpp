@@ -53,11 +53,30 @@ double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-std::string config_hash(const RunConfig& cfg) {
-  // total_steps may change on resume (to extend a run); everything else must match
+// What a checkpoint remembers of the config: "key=value" of the keys the run's config.yaml sets,
+// so a config.yaml edited after the run started is caught, while keys added by a later dgrl
+// version (absent from an older run's file, so at their defaults) do not orphan older runs.
+// total_steps may change on resume (to extend a run) and is left out.
+std::string config_hash(const RunConfig& cfg, std::vector<std::string> keys) {
+  RunConfig c = cfg;
+  ConfigSchema schema = make_schema(&c);
+  std::sort(keys.begin(), keys.end());
+  std::string text;
+  for (const auto& k : keys)
+    if (k != "total_steps" && schema.has(k)) text += k + "=" + schema.get(k) + "\n";
+  return "v2:" + std::to_string(fnv1a64(text));
+}
+
+// The hash of checkpoints written before config_hash above: the whole resolved config.yaml text.
+std::string legacy_config_hash(const RunConfig& cfg) {
   RunConfig c = cfg;
   c.train.total_steps = 0;
   return std::to_string(fnv1a64(config_to_yaml(c)));
+}
+
+std::vector<std::string> all_keys(const RunConfig& cfg) {
+  RunConfig c = cfg;
+  return make_schema(&c).keys();
 }
 
 std::string fmt(double v) {
@@ -149,6 +168,7 @@ Trainer::Trainer(const RunConfig& cfg, const std::string& run_dir, bool fresh)
       graph_(2, cfg.graph),
       explore_rng_(derive_seed(cfg.seed, "explore")),
       sample_rng_(derive_seed(cfg.seed, "sampling")) {
+  hash_keys_ = all_keys(cfg_);  // a new run's config.yaml sets every key; open() narrows this
   env_ = build_env(cfg_);
   const EnvSpec& spec = env_->spec();
   graph_ = GoalGraph(spec.goal_dim, cfg_.graph);
@@ -181,6 +201,7 @@ std::unique_ptr<Trainer> Trainer::open(const std::string& run_dir, const std::st
     throw Error(run_dir + ": not a run directory (no config.yaml; create one with `dgrl train`)");
   RunConfig cfg = load_config(cfg_path, {});
   std::unique_ptr<Trainer> t(new Trainer(cfg, run_dir, false));
+  t->hash_keys_ = ConfigSchema::keys_in_yaml(read_file(cfg_path), cfg_path);
   t->load_latest(checkpoint);
   return t;
 }
@@ -190,6 +211,7 @@ std::unique_ptr<Trainer> Trainer::resume(const std::string& run_dir, long long t
   if (total_steps > 0 && total_steps != t->cfg_.train.total_steps) {
     t->cfg_.train.total_steps = total_steps;
     write_file_atomic(run_dir + "/config.yaml", config_to_yaml(t->cfg_));
+    t->hash_keys_ = all_keys(t->cfg_);  // the rewritten file sets every key of this version
   }
   t->truncate_logs();
   return t;
@@ -291,10 +313,10 @@ void Trainer::load_latest(const std::string& chosen) {
     }
     if (!found) throw;
   }
-  if (ck.config_hash != config_hash(cfg_))
+  if (ck.config_hash != config_hash(cfg_, hash_keys_) && ck.config_hash != legacy_config_hash(cfg_))
     throw Error(path + ": checkpoint was written with another config than " + dir_ +
-                "/config.yaml (was config.yaml edited, or was the run made by a dgrl version "
-                "with other config keys? resume it with that version)");
+                "/config.yaml (was config.yaml edited after the run started? restore it, or start "
+                "a new run with the edited config)");
   for (const char* s : {"learner", "replay", "graph", "state"})
     if (!ck.sections.count(s))
       throw Error(path + ": checkpoint has no '" + std::string(s) + "' section");
@@ -357,7 +379,7 @@ void Trainer::checkpoint() {
                        {"time", {t_env_, t_update_, t_plan_, t_graph_, t_eval_, t_total_}}};
   Checkpoint ck;
   ck.step = step_;
-  ck.config_hash = config_hash(cfg_);
+  ck.config_hash = config_hash(cfg_, hash_keys_);
   ck.sections["learner"] = agent_->save();
   ck.sections["replay"] = replay_->serialize();
   ck.sections["graph"] = graph_.to_json();

@@ -101,6 +101,7 @@ class Trainer {
   void recover(const std::string& what, long long step);
 
   RunConfig cfg_;
+  std::vector<std::string> hash_keys_;  // config keys the checkpoints' config hash covers
   std::string dir_;
   std::unique_ptr<GoalEnv> env_;
   std::unique_ptr<ReplayBuffer> replay_;

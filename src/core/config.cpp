@@ -259,6 +259,28 @@ std::string ConfigSchema::get(const std::string& key) const {
 
 std::vector<std::string> ConfigSchema::keys() const { return order_; }
 
+std::vector<std::string> ConfigSchema::keys_in_yaml(const std::string& text,
+                                                    const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw Error(source + ": line " + std::to_string(e.mark.line + 1) +
+                ": YAML syntax error: " + e.msg);
+  }
+  std::vector<std::pair<std::string, YAML::Node>> leaves;
+  if (root.IsMap()) {
+    try {
+      flatten(root, "", &leaves);
+    } catch (const Error& e) {
+      throw Error(source + ": " + e.what());
+    }
+  }
+  std::vector<std::string> out;
+  for (const auto& kv : leaves) out.push_back(kv.first);
+  return out;
+}
+
 std::string ConfigSchema::to_yaml() const {
   // Emit keys grouped by their dotted prefix, in registration order of first appearance.
   YAML::Emitter out;

@@ -39,6 +39,8 @@ class ConfigSchema {
   // "key (type, default/current): doc" lines, for `dgrl train --help-config`.
   std::string describe() const;
   std::vector<std::string> keys() const;
+  // The dotted keys a YAML text sets (its leaves), whether or not a schema knows them.
+  static std::vector<std::string> keys_in_yaml(const std::string& text, const std::string& source);
 
  private:
   struct Field {
