@@ -81,6 +81,8 @@ PlanResult best_first(const GoalGraph& g, int from, int to, double scale,
     }
     for (int e : g.out_edges(u)) {
       if (!g.usable(e)) continue;
+      if (limits.blocked && e < static_cast<int>(limits.blocked->size()) && (*limits.blocked)[e])
+        continue;
       const GraphEdge& edge = g.edge(e);
       const int v = edge.to;
       if (closed[v]) continue;

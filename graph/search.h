@@ -24,6 +24,9 @@ struct PlanResult {
 struct SearchLimits {
   long long max_expansions = 0;
   double time_limit_s = 0;
+  // Edges to ignore on top of the unusable ones (blocked[e] != 0), e.g. edges a geometry check
+  // rejected; null or shorter than num_edges(): none beyond its size.
+  const std::vector<char>* blocked = nullptr;
 };
 
 // from / to are node indices; an index outside [0, num_nodes) gives kUnknownStart / kUnknownGoal.

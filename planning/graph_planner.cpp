@@ -1,8 +1,10 @@
 #include "planning/graph_planner.h"
 
 #include <chrono>
+#include <cmath>
 
 #include "core/error.h"
+#include "planning/motion_planner.h"
 
 namespace dgrl {
 
@@ -12,6 +14,10 @@ GraphPlanner::GraphPlanner(const GoalGraph& graph, PlannerSettings settings)
     throw Error("planner.search: unknown value '" + settings_.search +
                 "' (expected one of {astar, dijkstra})");
   if (settings_.max_expansions < 0) throw Error("planner.max_expansions: must be >= 0");
+  if (settings_.geometry != "none" && settings_.geometry != "maze" &&
+      settings_.geometry != "occupancy")
+    throw Error("planner.geometry: unknown value '" + settings_.geometry +
+                "' (expected one of {none, maze, occupancy})");
   if (!(settings_.time_limit_ms >= 0)) throw Error("planner.time_limit_ms: must be >= 0");
 }
 
@@ -22,6 +28,9 @@ void GraphPlanner::reset(const CodeTuple& goal_code, const double* goal) {
   since_progress_ = 0;
   planned_this_episode_ = false;
   goal_node_ = -1;
+  // the graph may have been rebuilt since the last episode: edge verdicts start over
+  blocked_.assign(graph_.num_edges(), 0);
+  edge_state_.assign(graph_.num_edges(), 0);
   if (graph_.num_nodes() < settings_.min_nodes) return;
   goal_node_ = graph_.find(goal_code);
   if (goal_node_ < 0) goal_node_ = graph_.nearest_node(goal);
@@ -32,8 +41,18 @@ void GraphPlanner::plan(int from) {
   SearchLimits limits;
   limits.max_expansions = settings_.max_expansions;
   limits.time_limit_s = settings_.time_limit_ms / 1000.0;
+  limits.blocked = &blocked_;
   const double scale = settings_.search == "astar" ? graph_.heuristic_scale() : 0.0;
   PlanResult r = search(graph_, from, goal_node_, scale, limits);
+  // blocking edges only raises costs, so the heuristic stays admissible on the re-searches
+  for (int k = 0; r && geometry_ && k < settings_.max_geometry_replans; ++k) {
+    int bad = first_rejected_edge(r.path);
+    if (bad < 0) break;
+    blocked_[graph_.find_edge(r.path[bad], r.path[bad + 1])] = 1;
+    r = search(graph_, from, goal_node_, scale, limits);
+    stats_.expanded += r.expanded;
+  }
+  if (r && geometry_ && first_rejected_edge(r.path) >= 0) r = PlanResult{};
   stats_.search_seconds +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ++stats_.searches;
@@ -56,6 +75,35 @@ void GraphPlanner::plan(int from) {
     int e = graph_.find_edge(path_[i - 1], path_[i]);
     prefix_cost_[i] = prefix_cost_[i - 1] + graph_.edge(e).cost;
   }
+}
+
+int GraphPlanner::first_rejected_edge(const std::vector<int>& path) {
+  if (edge_state_.size() < static_cast<size_t>(graph_.num_edges())) {
+    edge_state_.resize(graph_.num_edges(), 0);
+    blocked_.resize(graph_.num_edges(), 0);
+  }
+  for (size_t i = 0; i + 1 < path.size(); ++i) {
+    const int e = graph_.find_edge(path[i], path[i + 1]);
+    if (edge_state_[e] == 0) {
+      ++stats_.edge_checks;
+      const std::vector<double>&a = graph_.node(path[i]).mean_goal,
+            &b = graph_.node(path[i + 1]).mean_goal;
+      bool stands = true;
+      if (a.size() >= 2 && geometry_->free(a[0], a[1]) && geometry_->free(b[0], b[1]) &&
+          !geometry_->motion_free(a[0], a[1], b[0], b[1])) {
+        ++stats_.motion_plans;
+        MotionSettings ms;
+        ms.time_limit = settings_.motion_time_limit_ms / 1000.0;
+        MotionPlan mp = plan_motion(*geometry_, {a[0], a[1]}, {b[0], b[1]}, ms);
+        const double straight = std::hypot(b[0] - a[0], b[1] - a[1]);
+        stands = mp && mp.length <= settings_.geodesic_slack * straight + 1e-9;
+      }
+      edge_state_[e] = stands ? 1 : 2;
+      if (!stands) ++stats_.edges_blocked;
+    }
+    if (edge_state_[e] == 2) return static_cast<int>(i);
+  }
+  return -1;
 }
 
 PlannerDecision GraphPlanner::step(const CodeTuple& current, const double* achieved) {

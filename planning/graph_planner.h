@@ -10,12 +10,18 @@
 //   - hands out the farthest path node whose path cost from the agent's node is <= horizon (at
 //     least the next node), so the low level chases waypoints a few steps ahead;
 //   - hands out the goal itself once the agent is at the goal node, or when no path exists.
+// With a Geometry (set_geometry), every edge of a found path is checked between its nodes'
+// prototypes: it stands if the disc sweep along the segment is free, or if OMPL finds an exact
+// motion no longer than geodesic_slack times the segment (a corner the straight line clips);
+// otherwise the edge is blocked for the episode and the search runs again. Prototypes inside an
+// obstacle (a code straddling a wall) cannot be judged and their edges stand.
 #include <string>
 #include <vector>
 
 #include "core/code_tuple.h"
 #include "graph/goal_graph.h"
 #include "graph/search.h"
+#include "planning/geometry.h"
 
 namespace dgrl {
 
@@ -27,6 +33,15 @@ struct PlannerSettings {
   long long max_expansions = 0;  // node expansions per search (0: no limit)
   double time_limit_ms = 50;     // wall time per search (0: no limit); far above what graphs of
                                  // replay size need (< 1 ms), so it only guards huge graphs
+  // Geometry check of planned edges: none | maze (FCL on the task's MazeSpec walls) |
+  // occupancy (FCL on an OctoMap of the goals replay visited). Built by the trainer.
+  std::string geometry = "none";
+  double geometry_radius = 0.1;       // disc radius of the check (world units)
+  double occupancy_resolution = 0.5;  // OctoMap voxel size for geometry=occupancy
+  double geodesic_slack = 1.5;        // OMPL motion may be this many times the segment's length
+                                      // (a clipped corner is ~1.0-1.2; going around a wall more)
+  double motion_time_limit_ms = 20;   // OMPL time per edge whose straight segment is blocked
+  int max_geometry_replans = 8;       // searches per plan() with blocked edges before giving up
 };
 
 struct PlannerDecision {
@@ -37,12 +52,15 @@ struct PlannerDecision {
 };
 
 struct PlannerStats {
-  long long searches = 0;     // searches run (first plan + replans)
-  long long replans = 0;      // searches after the first in an episode
-  long long failures = 0;     // searches that found no path
-  long long limited = 0;      // of those, searches stopped by max_expansions / time_limit_ms
-  double search_seconds = 0;  // total wall time in search
-  long long expanded = 0;     // nodes expanded in total
+  long long searches = 0;       // searches run (first plan + replans)
+  long long replans = 0;        // searches after the first in an episode
+  long long failures = 0;       // searches that found no path
+  long long limited = 0;        // of those, searches stopped by max_expansions / time_limit_ms
+  long long edge_checks = 0;    // path edges checked against the geometry (cached per episode)
+  long long motion_plans = 0;   // of those, OMPL queries (straight segment blocked)
+  long long edges_blocked = 0;  // edges the geometry rejected
+  double search_seconds = 0;    // total wall time in search
+  long long expanded = 0;       // nodes expanded in total
 };
 
 class GraphPlanner {
@@ -54,6 +72,8 @@ class GraphPlanner {
   // One decision for the agent's current code and achieved goal.
   PlannerDecision step(const CodeTuple& current, const double* achieved);
 
+  // Check path edges against `geometry` (null: no check). It must outlive the planner.
+  void set_geometry(const Geometry* geometry) { geometry_ = geometry; }
   const std::vector<int>& path() const { return path_; }
   int goal_node() const { return goal_node_; }
   const PlannerStats& stats() const { return stats_; }
@@ -69,6 +89,12 @@ class GraphPlanner {
   int since_progress_ = 0;
   bool planned_this_episode_ = false;
   SearchStatus last_status_ = SearchStatus::kUnreachable;
+  const Geometry* geometry_ = nullptr;
+  std::vector<char> blocked_;     // per edge: rejected by the geometry this episode
+  std::vector<char> edge_state_;  // per edge: 0 unchecked, 1 stands, 2 rejected
+
+  // index in path_ of the first edge the geometry rejects, or -1
+  int first_rejected_edge(const std::vector<int>& path);
   PlannerStats stats_;
 
   void plan(int from);

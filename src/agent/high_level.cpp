@@ -11,8 +11,10 @@ Subgoal FlatController::subgoal(const GoalObs& obs) {
 }
 
 GraphController::GraphController(const GoalGraph& graph, const LowLevelAgent& agent,
-                                 PlannerSettings settings)
-    : graph_(graph), agent_(agent), planner_(graph, std::move(settings)) {}
+                                 PlannerSettings settings, const Geometry* geometry)
+    : graph_(graph), agent_(agent), planner_(graph, std::move(settings)) {
+  planner_.set_geometry(geometry);
+}
 
 void GraphController::reset(const GoalObs& obs) {
   planner_.reset(agent_.encode(obs.desired_goal.data()), obs.desired_goal.data());
@@ -36,9 +38,10 @@ Subgoal GraphController::subgoal(const GoalObs& obs) {
 std::unique_ptr<HighLevelController> make_high_level(const std::string& name,
                                                      const GoalGraph& graph,
                                                      const LowLevelAgent& agent,
-                                                     const PlannerSettings& settings) {
+                                                     const PlannerSettings& settings,
+                                                     const Geometry* geometry) {
   if (name == "none") return std::make_unique<FlatController>();
-  if (name == "graph") return std::make_unique<GraphController>(graph, agent, settings);
+  if (name == "graph") return std::make_unique<GraphController>(graph, agent, settings, geometry);
   throw Error("high_level: unknown value '" + name + "' (expected one of {graph, none})");
 }
 

@@ -36,7 +36,8 @@ class FlatController : public HighLevelController {
 class GraphController : public HighLevelController {
  public:
   // graph and agent must outlive the controller; the graph must not change during an episode
-  GraphController(const GoalGraph& graph, const LowLevelAgent& agent, PlannerSettings settings);
+  GraphController(const GoalGraph& graph, const LowLevelAgent& agent, PlannerSettings settings,
+                  const Geometry* geometry = nullptr);
   std::string name() const override { return "graph"; }
   void reset(const GoalObs& obs) override;
   Subgoal subgoal(const GoalObs& obs) override;
@@ -50,10 +51,12 @@ class GraphController : public HighLevelController {
   GraphPlanner planner_;
 };
 
-// name: "graph" | "none"; throws dgrl::Error for anything else
+// name: "graph" | "none"; throws dgrl::Error for anything else. geometry (may be null) checks the
+// graph planner's edges.
 std::unique_ptr<HighLevelController> make_high_level(const std::string& name,
                                                      const GoalGraph& graph,
                                                      const LowLevelAgent& agent,
-                                                     const PlannerSettings& settings);
+                                                     const PlannerSettings& settings,
+                                                     const Geometry* geometry = nullptr);
 
 }  // namespace dgrl

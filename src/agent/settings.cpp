@@ -92,6 +92,19 @@ ConfigSchema make_schema(RunConfig* c) {
   s.add("planner.max_expansions", &p.max_expansions, "node expansions per search (0: no limit)", 0,
         1LL << 40);
   s.add("planner.time_limit_ms", &p.time_limit_ms, "wall time per search (0: no limit)", 0, 1e7);
+  s.add("planner.geometry", &p.geometry, "check planned edges against this geometry",
+        {"none", "maze", "occupancy"});
+  s.add("planner.geometry_radius", &p.geometry_radius, "disc radius of the geometry check", 0, 100);
+  s.add("planner.occupancy_resolution", &p.occupancy_resolution,
+        "OctoMap voxel size for geometry=occupancy", 0.01, 100);
+  s.add("planner.geodesic_slack", &p.geodesic_slack,
+        "an edge whose straight line is blocked stands if OMPL's path is at most this times "
+        "longer",
+        1, 100);
+  s.add("planner.motion_time_limit_ms", &p.motion_time_limit_ms, "OMPL time per blocked edge", 0.1,
+        1e5);
+  s.add("planner.max_geometry_replans", &p.max_geometry_replans,
+        "searches per plan with blocked edges", 0, 10000);
   return s;
 }
 

@@ -17,6 +17,7 @@
 #include "core/error.h"
 #include "core/fs.h"
 #include "envs/registry.h"
+#include "planning/motion_planner.h"
 #include "viz/tensorboard.h"
 
 namespace dgrl {
@@ -176,6 +177,13 @@ Trainer::Trainer(const RunConfig& cfg, const std::string& run_dir, bool fresh)
   agent_ = std::make_unique<LowLevelAgent>(spec, effective_low(cfg_), cfg_.seed);
   // a throwaway planner validates the planner settings now rather than at the first episode
   GraphPlanner{graph_, cfg_.planner};
+  set_motion_seed(derive_seed(cfg_.seed, "motion"));  // OMPL's process-wide seed (first wins)
+  if (cfg_.planner.geometry == "maze") {
+    if (!env_->maze())
+      throw Error("planner.geometry=maze: env " + cfg_.env +
+                  " has no maze; use planner.geometry=occupancy or none");
+    geometry_ = maze_geometry(*env_->maze(), cfg_.planner.geometry_radius);
+  }
   env_->reset(derive_seed(cfg_.seed, "env"), ResetMode::kTrain);
   next_eval_ = cfg_.train.eval_interval;
   next_ckpt_ = cfg_.train.checkpoint_interval;
@@ -401,18 +409,36 @@ void Trainer::checkpoint() {
 void Trainer::rebuild_graph() {
   graph_.clear();
   std::vector<CodeTuple> codes;
+  std::vector<double> visited;
+  const int gd = env_->spec().goal_dim;
   for (int i = 0; i < replay_->num_episodes(); ++i) {
     int T = replay_->episode_steps(i);
     const double* ag = replay_->episode_achieved(i);
     agent_->encode_batch(ag, T + 1, &codes);
     graph_.observe_episode(codes, ag);
+    if (cfg_.planner.geometry == "occupancy") visited.insert(visited.end(), ag, ag + (T + 1) * gd);
+  }
+  // the occupancy map is learned from the same replay, so it is rebuilt with the graph
+  if (cfg_.planner.geometry == "occupancy" && !visited.empty()) {
+    Rect b;
+    if (const MazeSpec* m = env_->maze()) {
+      b = m->bounds();
+    } else {
+      const EnvSpec& s = env_->spec();
+      b = {s.goal_low[0], s.goal_low[1], s.goal_high[0], s.goal_high[1]};
+    }
+    OccupancySettings os;
+    os.resolution = cfg_.planner.occupancy_resolution;
+    os.radius = cfg_.planner.geometry_radius;
+    geometry_ =
+        occupancy_geometry(visited.data(), static_cast<int>(visited.size() / gd), gd, b, os);
   }
 }
 
 EvalResult Trainer::evaluate(const std::string& high_level, int episodes,
                              std::vector<EpisodeTrace>* traces, const StepHook& on_step) {
   auto env = build_env(cfg_);
-  auto hl = make_high_level(high_level, graph_, *agent_, cfg_.planner);
+  auto hl = make_high_level(high_level, graph_, *agent_, cfg_.planner, geometry_.get());
   EvalResult r;
   r.env = cfg_.env;
   r.high_level = high_level;
@@ -563,7 +589,7 @@ RunSummary Trainer::run(long long stop_after_steps) {
   const TrainSettings& ts = cfg_.train;
   const EnvSpec& spec = env_->spec();
   const int ad = spec.act_dim;
-  auto hl = make_high_level(cfg_.high_level, graph_, *agent_, cfg_.planner);
+  auto hl = make_high_level(cfg_.high_level, graph_, *agent_, cfg_.planner, geometry_.get());
   const long long started_at = step_;
   EpisodeRecord ep;
   Vec action(ad);
@@ -639,6 +665,8 @@ RunSummary Trainer::run(long long stop_after_steps) {
       if (step_ >= next_graph_) {
         auto tg = Clock::now();
         rebuild_graph();
+        // a rebuilt occupancy map replaces the geometry the controller points to
+        hl = make_high_level(cfg_.high_level, graph_, *agent_, cfg_.planner, geometry_.get());
         t_graph_ += since(tg);
         while (next_graph_ <= step_) next_graph_ += ts.graph_interval;
       }
@@ -660,7 +688,7 @@ RunSummary Trainer::run(long long stop_after_steps) {
       }
     } catch (const NonFinite& nf) {
       recover(nf.what, nf.step);
-      hl = make_high_level(cfg_.high_level, graph_, *agent_, cfg_.planner);
+      hl = make_high_level(cfg_.high_level, graph_, *agent_, cfg_.planner, geometry_.get());
       total_at_start = t_total_;
       run_t0 = Clock::now();
     }

@@ -19,6 +19,7 @@
 #include "graph/goal_graph.h"
 #include "learning/low_level.h"
 #include "learning/replay_buffer.h"
+#include "planning/geometry.h"
 
 namespace dgrl {
 
@@ -84,6 +85,7 @@ class Trainer {
   long long steps() const { return step_; }
   // Rebuilds the goal graph from every achieved goal in replay with the current encoder.
   void rebuild_graph();
+  const Geometry* geometry() const { return geometry_.get(); }
 
  private:
   Trainer(const RunConfig& cfg, const std::string& run_dir, bool fresh);
@@ -107,6 +109,7 @@ class Trainer {
   std::unique_ptr<ReplayBuffer> replay_;
   std::unique_ptr<LowLevelAgent> agent_;
   GoalGraph graph_;
+  std::unique_ptr<Geometry> geometry_;  // planner.geometry (null for none)
   Rng explore_rng_, sample_rng_;
 
   long long step_ = 0, episodes_ = 0;

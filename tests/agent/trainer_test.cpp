@@ -242,6 +242,27 @@ TEST(Trainer, CorruptNewestCheckpointFallsBackToTheOlderOne) {
   EXPECT_NE(err.find(newest), std::string::npos) << err;
 }
 
+TEST(Trainer, GeometryCheckedPlannerTrainsAndEvaluates) {
+  pin_compute_threads();
+  for (const char* geometry : {"maze", "occupancy"}) {
+    std::string dir = fresh_dir(std::string("geometry_") + geometry);
+    RunConfig c = tiny_config();
+    c.planner.geometry = geometry;
+    Trainer t(c, dir);
+    RunSummary s = t.run();
+    EXPECT_EQ(s.steps, 1200);
+    ASSERT_NE(t.geometry(), nullptr) << geometry;
+    EXPECT_EQ(t.geometry()->name(), geometry);
+    // the eval start is free in the walls map; the learned map knows it once visited
+    if (std::string(geometry) == "maze") {
+      EXPECT_TRUE(t.geometry()->free(0, 0));
+    }
+    EXPECT_FALSE(t.geometry()->free(0, 4)) << geometry;  // inside the wall in both
+    EvalResult r = t.evaluate("graph", 2);
+    EXPECT_EQ(r.episodes, 2);
+  }
+}
+
 TEST(Trainer, OpenRejectsWhatIsNotARun) {
   std::string dir = fresh_dir("notarun");
   fs::create_directories(dir);

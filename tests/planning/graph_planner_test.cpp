@@ -104,3 +104,46 @@ TEST(GraphPlanner, BadSettingsAreErrors) {
 
 }  // namespace
 }  // namespace dgrl
+
+namespace dgrl {
+namespace {
+
+// U-maze cells (configs/mazes/pointmaze-u.yaml) around the wall at y in [2, 6], x <= 6.
+TEST(GraphPlanner, GeometryBlocksEdgesThroughWallsButKeepsCornerCuts) {
+  MazeSpec m =
+      parse_maze("cell_size: 4\ngrid: |\n  #####\n  #S..#\n  ###.#\n  #G..#\n  #####\n", "u");
+  GoalGraph g(2);
+  const double pts[7][2] = {{0, 0}, {4, 0}, {8, 0}, {8, 4}, {8, 8}, {4, 8}, {0, 8}};
+  for (int i = 0; i < 7; ++i) g.add_node({i}, pts[i]);
+  for (int i = 0; i + 1 < 7; ++i) g.add_edge_observation({i}, {i + 1}, 4);
+  g.add_edge_observation({0}, {6}, 1);  // a "teleport" through the wall: cheapest, and wrong
+  g.add_edge_observation({1}, {3}, 5);  // (4,0) -> (8,4) clips the wall's corner at (6, 2)
+  PlannerSettings s;
+  s.min_nodes = 2;
+  s.horizon = 0;
+  GraphPlanner blind(g, s);
+  blind.reset({6}, pts[6]);
+  blind.step({0}, pts[0]);
+  EXPECT_EQ(blind.path(), (std::vector<int>{0, 6}));
+
+  auto geom = maze_geometry(m, 0.1);
+  s.geometry = "maze";
+  GraphPlanner checked(g, s);
+  checked.set_geometry(geom.get());
+  checked.reset({6}, pts[6]);
+  PlannerDecision d = checked.step({0}, pts[0]);
+  EXPECT_EQ(d.status, SearchStatus::kFound);
+  EXPECT_EQ(checked.path(), (std::vector<int>{0, 1, 3, 4, 5, 6}));  // corner cut kept
+  EXPECT_EQ(checked.stats().edges_blocked, 1);
+  EXPECT_GE(checked.stats().motion_plans, 2);  // both diagonal edges needed OMPL
+  // with the only way around cut as well, there is no plan: the agent chases the goal
+  g.add_edge_observation({0}, {6}, 1);
+  s.max_geometry_replans = 0;
+  GraphPlanner none_left(g, s);
+  none_left.set_geometry(geom.get());
+  none_left.reset({6}, pts[6]);
+  EXPECT_TRUE(none_left.step({0}, pts[0]).use_goal);
+}
+
+}  // namespace
+}  // namespace dgrl
