@@ -1,0 +1,9 @@
+# dgrl sweep configs/sweeps/pointmaze_u.yaml --jobs 2
+# The graph planner against the flat TD3+HER baseline on PointMaze-U, 3 seeds each.
+config: configs/pointmaze_u.yaml
+out: runs/sweep_pointmaze_u
+seeds: [0, 1, 2]
+overrides: [total_steps=50000]
+grid:
+  high_level: [graph, none]
+metric: eval/success_rate
