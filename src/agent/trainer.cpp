@@ -68,11 +68,12 @@ std::string config_hash(const RunConfig& cfg, std::vector<std::string> keys) {
   return "v2:" + std::to_string(fnv1a64(text));
 }
 
-// The hash of checkpoints written before config_hash above: the whole resolved config.yaml text.
-std::string legacy_config_hash(const RunConfig& cfg) {
+// The hash of checkpoints written before config_hash above: the resolved config.yaml text, which
+// then held exactly the keys the file sets.
+std::string legacy_config_hash(const RunConfig& cfg, const std::vector<std::string>& keys) {
   RunConfig c = cfg;
   c.train.total_steps = 0;
-  return std::to_string(fnv1a64(config_to_yaml(c)));
+  return std::to_string(fnv1a64(make_schema(&c).to_yaml(keys)));
 }
 
 std::vector<std::string> all_keys(const RunConfig& cfg) {
@@ -321,7 +322,8 @@ void Trainer::load_latest(const std::string& chosen) {
     }
     if (!found) throw;
   }
-  if (ck.config_hash != config_hash(cfg_, hash_keys_) && ck.config_hash != legacy_config_hash(cfg_))
+  if (ck.config_hash != config_hash(cfg_, hash_keys_) &&
+      ck.config_hash != legacy_config_hash(cfg_, hash_keys_))
     throw Error(path + ": checkpoint was written with another config than " + dir_ +
                 "/config.yaml (was config.yaml edited after the run started? restore it, or start "
                 "a new run with the edited config)");

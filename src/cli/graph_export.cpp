@@ -30,9 +30,8 @@ std::string graph_picture(Trainer& t, int plan_episode, int color_group) {
   const GoalGraph& g = t.graph();
   SvgOptions opt;
   opt.color_group = color_group;
-  opt.title = t.config().env + ", " + t.config().high_level + ", step " +
-              std::to_string(t.steps()) + ": " + std::to_string(g.num_nodes()) + " nodes, " +
-              std::to_string(g.num_edges()) + " edges, colour = code group " +
+  // the picture's second line gives the node and edge counts
+  opt.title = t.config().env + " at step " + std::to_string(t.steps()) + ", colour: code group " +
               std::to_string(color_group);
   if (plan_episode >= 0 && g.num_nodes() > 0) {
     std::vector<EpisodeTrace> traces;
@@ -48,8 +47,8 @@ std::string graph_picture(Trainer& t, int plan_episode, int color_group) {
       if (a.size() >= 2) opt.trajectory.push_back({a[0], a[1]});
     opt.title += "; eval episode " + std::to_string(plan_episode) + ": " +
                  (tr.success ? "success" : "failure") + " in " +
-                 std::to_string(tr.achieved.size()) + " steps, first of " +
-                 std::to_string(tr.plans.size()) + " plans shown";
+                 std::to_string(tr.achieved.size()) + " steps (first of " +
+                 std::to_string(tr.plans.size()) + " plans)";
   }
   return graph_to_svg(g, t.env().maze(), opt);
 }

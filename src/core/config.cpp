@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iomanip>
 #include <limits>
+#include <set>
 #include <sstream>
 
 #include "core/error.h"
@@ -281,12 +282,16 @@ std::vector<std::string> ConfigSchema::keys_in_yaml(const std::string& text,
   return out;
 }
 
-std::string ConfigSchema::to_yaml() const {
+std::string ConfigSchema::to_yaml() const { return to_yaml(order_); }
+
+std::string ConfigSchema::to_yaml(const std::vector<std::string>& only) const {
   // Emit keys grouped by their dotted prefix, in registration order of first appearance.
+  std::set<std::string> wanted(only.begin(), only.end());
   YAML::Emitter out;
   out << YAML::BeginMap;
   std::vector<std::string> opened;
   for (const auto& key : order_) {
+    if (!wanted.count(key)) continue;
     std::vector<std::string> parts;
     std::stringstream ss(key);
     std::string p;

@@ -36,6 +36,8 @@ class ConfigSchema {
   std::string get(const std::string& key) const;
   // The resolved config as nested YAML, with each field's doc as a comment.
   std::string to_yaml() const;
+  // The same restricted to `only` (keys it names that the schema lacks are ignored).
+  std::string to_yaml(const std::vector<std::string>& only) const;
   // "key (type, default/current): doc" lines, for `dgrl train --help-config`.
   std::string describe() const;
   std::vector<std::string> keys() const;
