@@ -70,3 +70,12 @@ struct ReportCommand {
 int report(const ReportCommand& c);
 
 }  // namespace dgrl::cli
+
+namespace dgrl::cli {
+
+// dgrl bench env: env steps/s under random actions, the same steps as raw mj_step on the env's
+// own model (ratio), and VecEnv env steps/s for each size in vec_sizes with 1 and 2 threads.
+int bench_env(const std::string& name, long long steps, const std::vector<int>& vec_sizes,
+              bool json);
+
+}  // namespace dgrl::cli

@@ -170,36 +170,6 @@ int cmd_bench_update(const std::vector<int>& hidden, int batch, int obs_dim, int
   return 0;
 }
 
-int cmd_bench_env(const std::string& name, long long steps, bool json) {
-  if (steps <= 0) throw Error("command line: --steps must be > 0");
-  auto env = make_env(name);
-  const EnvSpec& spec = env->spec();
-  Rng rng(0);
-  Vec action(spec.act_dim);
-  env->reset(0, ResetMode::kTrain);
-  long long episodes = 0;
-  auto t0 = std::chrono::steady_clock::now();
-  for (long long i = 0; i < steps; ++i) {
-    for (auto& a : action) a = rng.uniform(-1.0, 1.0);
-    StepResult r = env->step(action);
-    if (r.terminated || r.truncated) {
-      env->reset(ResetMode::kTrain);
-      ++episodes;
-    }
-  }
-  double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (json) {
-    nlohmann::json j = {{"env", name},          {"steps", steps},
-                        {"seconds", secs},      {"env_steps_per_s", steps / secs},
-                        {"episodes", episodes}, {"policy", "uniform random"}};
-    std::cout << j.dump(2) << "\n";
-  } else {
-    std::printf("env_steps_per_s %.0f  (%s, %lld random-action steps, resets included)\n",
-                steps / secs, name.c_str(), steps);
-  }
-  return 0;
-}
-
 int cmd_envs(bool json) {
   // one entry per task and named protocol (the default first), so every variant is listed
   nlohmann::json arr = nlohmann::json::array();
@@ -327,6 +297,9 @@ int main(int argc, char** argv) {
   benv->add_option("--env", bench_env_name, "task name");
   benv->add_option("--steps", bench_env_steps, "steps to time");
   benv->add_flag("--json", bench_env_json, "print JSON");
+  std::vector<int> bench_vec;
+  benv->add_option("--vec", bench_vec, "VecEnv sizes to time with 1 and 2 threads, e.g. 1,2,4,8")
+      ->delimiter(',');
 
   auto* gexport =
       graph->add_subcommand("export", "the goal graph as json, dot, graphml, svg or png");
@@ -392,7 +365,7 @@ int main(int argc, char** argv) {
     if (*bupdate)
       return cmd_bench_update(hidden, batch, obs_dim, goal_dim, act_dim, iters, bench_bottleneck,
                               bench_json);
-    if (*benv) return cmd_bench_env(bench_env_name, bench_env_steps, bench_env_json);
+    if (*benv) return cli::bench_env(bench_env_name, bench_env_steps, bench_vec, bench_env_json);
     if (*envs_show) return cmd_envs_show(show_name, show_protocol, show_xml);
     if (*envs) return cmd_envs(envs_json);
   } catch (const RunStopped& e) {
