@@ -38,6 +38,7 @@
 #include "core/goal_env.h"
 #include "core/maze_spec.h"
 #include "core/rng.h"
+#include "envs/mujoco_env.h"
 
 struct mjModel_;
 struct mjData_;
@@ -113,7 +114,7 @@ struct AntMazeProtocol {
   std::string note;  // caveats printed at the end of the protocol string
 };
 
-class AntMazeEnv : public GoalEnv {
+class AntMazeEnv : public GoalEnv, public MujocoEnv {
  public:
   // Physics constants of the HIRO ant (see the header comment).
   static constexpr double kTimestep = 0.02;  // MuJoCo step (s), RK4 integrator
@@ -166,13 +167,16 @@ class AntMazeEnv : public GoalEnv {
 
   const AntMazeProtocol& protocol() const { return protocol_; }
   const AntMazeExtras& extras() const { return extras_; }
-  double dt() const { return kTimestep * kFrameSkip; }
+  double dt() const override { return kTimestep * kFrameSkip; }
   int episode_steps() const { return steps_; }
   // The MuJoCo model and state, for renderers and tests. Changing the state between steps (e.g.
   // teleporting the ant) is allowed; call mj_forward afterwards and observe() to see it.
-  const mjModel_* model() const { return model_.get(); }
-  mjData_* data() { return data_.get(); }
-  const mjData_* data() const { return data_.get(); }
+  const mjModel_* model() const override { return model_.get(); }
+  mjData_* data() override { return data_.get(); }
+  const mjData_* data() const override { return data_.get(); }
+  // MujocoEnv: the tracking camera follows "torso"; the goal is empty before the first reset.
+  std::string agent_body() const override { return "torso"; }
+  Vec desired_goal() const override { return started_ ? goal_ : Vec{}; }
   // Observation of the current state (after a reset).
   GoalObs observe() const;
   // qpos address of a block's first joint, -1 if the block has no such joint (axis 0 x, 1 y, 2 z).

@@ -14,6 +14,7 @@
 #include "core/goal_env.h"
 #include "core/maze_spec.h"
 #include "core/rng.h"
+#include "envs/mujoco_env.h"
 
 struct mjModel_;
 struct mjData_;
@@ -45,7 +46,7 @@ struct PointMazeProtocol {
   TrainStart train_start = TrainStart::kUniformFree;
 };
 
-class PointMazeEnv : public GoalEnv {
+class PointMazeEnv : public GoalEnv, public MujocoEnv {
  public:
   // Physics constants, fixed so that every run of a task sees the same dynamics.
   static constexpr double kTimestep = 0.01;  // MuJoCo step (s), Euler integrator
@@ -87,7 +88,13 @@ class PointMazeEnv : public GoalEnv {
 
   const PointMazeProtocol& protocol() const { return protocol_; }
   // Seconds of simulated time per env step.
-  double dt() const { return kTimestep * kFrameSkip; }
+  double dt() const override { return kTimestep * kFrameSkip; }
+  // MujocoEnv: the model and state (for renderers and tests), the body "point", the goal.
+  const mjModel_* model() const override { return model_.get(); }
+  mjData_* data() override { return data_.get(); }
+  const mjData_* data() const override { return data_.get(); }
+  std::string agent_body() const override { return "point"; }
+  Vec desired_goal() const override { return started_ ? Vec{goal_[0], goal_[1]} : Vec{}; }
   // Steps taken in the current episode.
   int episode_steps() const { return steps_; }
   // The MJCF this env would generate for a maze (used by the constructor and by tools).

@@ -15,6 +15,7 @@
 #include "agent/settings.h"
 #include "agent/trainer.h"
 #include "commands.h"
+#include "render_command.h"
 #include "core/error.h"
 #include "core/fs.h"
 #include "envs/registry.h"
@@ -334,6 +335,11 @@ int main(int argc, char** argv) {
   sweepc->add_option("sweep_file", sweep_file, "SWEEP.yaml")->required();
   sweepc->add_option("--jobs", sweep_jobs, "runs at a time (each pinned to one thread)");
 
+  cli::RenderCommand render_cmd;
+  auto* renderc = cli::add_render_command(app, render_cmd);
+  cli::BenchRenderCommand bench_render_cmd;
+  auto* brender = cli::add_bench_render_command(*bench, bench_render_cmd);
+
   auto* envs = app.add_subcommand("envs", "list the registered tasks and their protocols");
   bool envs_json = false;
   envs->add_flag("--json", envs_json, "print JSON");
@@ -360,6 +366,8 @@ int main(int argc, char** argv) {
     if (*gstats) return cmd_graph_stats(graph_dir, graph_json);
     if (*gexport) return cli::graph_export(gx);
     if (*plotc) return cli::plot(pc);
+    if (*renderc) return cli::render(render_cmd);
+    if (*brender) return cli::bench_render(bench_render_cmd);
     if (*reportc) return cli::report(rc);
     if (*sweepc) return cli::sweep(sweep_file, sweep_jobs, self_exe(argv[0]));
     if (*bupdate)

@@ -4,6 +4,7 @@
 #include <mujoco/mujoco.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -15,6 +16,7 @@
 #include "core/error.h"
 #include "core/rng.h"
 #include "envs/registry.h"
+#include "envs/vec_env.h"
 #include "test_util.h"
 
 namespace dgrl {
@@ -123,6 +125,27 @@ TEST(Render, TopCameraShowsWallsAndTheGoalMarker) {
   EXPECT_GT(g[1], g[2] + 40);
   auto s = pixel(f, w, top_pixel(maze, 0, 0, w, h));  // the start: the ant, not green
   EXPECT_LT(s[1], s[0] + 20);
+}
+
+// The coarse floor grid (RenderSettings::plane_grid) is a speed-up that must not show.
+TEST(Render, CoarseFloorGridLooksTheSame) {
+  auto env = make_env("antmaze");
+  env->reset(0, ResetMode::kEval);
+  for (const char* camera : {"top", "track"}) {
+    RenderSettings fine = small(64, 64, camera);
+    fine.plane_grid = 0;  // the model's 0.1 m grid
+    Renderer a(small(64, 64, camera)), b(fine);
+    std::vector<uint8_t> fa = a.render(*env), fb = b.render(*env);
+    ASSERT_EQ(fa.size(), fb.size());
+    int worst = 0;
+    double sum = 0;
+    for (size_t i = 0; i < fa.size(); ++i) {
+      worst = std::max(worst, std::abs(fa[i] - fb[i]));
+      sum += std::abs(fa[i] - fb[i]);
+    }
+    EXPECT_LE(worst, 8) << camera;  // measured: top 0, track 5 (out of 255)
+    EXPECT_LT(sum / fa.size(), 0.5) << camera;
+  }
 }
 
 TEST(Render, PointMazeAndTrackCamera) {
@@ -341,6 +364,27 @@ TEST(Render, ImageObsEnvAppendsTheFrame) {
               ImageObsEnv e(make_env("pointmaze-u"), bad);
             }).find("valid: top, track"),
             std::string::npos);
+}
+
+// VecEnv steps each copy on the same thread every call, so each copy's renderer (made on its
+// first frame) stays on its thread.
+TEST(Render, ImageObsEnvInAVecEnvWithTwoThreads) {
+  VecEnvSettings vs;
+  vs.num_envs = 2;
+  vs.num_threads = 2;
+  ImageObsSettings s;
+  s.width = 12;
+  s.height = 12;
+  VecEnv vec([&](int) { return std::make_unique<ImageObsEnv>(make_env("pointmaze-u"), s); }, vs);
+  std::vector<GoalObs> o = vec.reset(1, ResetMode::kEval);
+  ASSERT_EQ(o[1].observation.size(), static_cast<size_t>(vec.spec().obs_dim));
+  for (int t = 0; t < 3; ++t) {
+    const std::vector<VecStep>& r = vec.step(std::vector<double>(4, 0.5));
+    for (const VecStep& v : r)
+      EXPECT_EQ(v.next_obs().observation.size(), static_cast<size_t>(vec.spec().obs_dim));
+  }
+  auto& e1 = dynamic_cast<ImageObsEnv&>(vec.env(1));
+  EXPECT_GT(distinct_colours(e1.frame()), 3u);
 }
 
 TEST(Render, MeasureRenderFps) {
