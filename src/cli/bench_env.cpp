@@ -36,22 +36,25 @@ double env_rate(GoalEnv& env, long long steps) {
   return steps / since(t0);
 }
 
-// The same number of env steps as bare mj_step calls (frame_skip each) on a copy of the env's
-// model with the same random controls and a reset per episode: what the physics alone costs.
-double raw_rate(const MujocoEnv& mj, int max_episode_steps, long long steps) {
+// The physics alone: the same number of env steps as bare mj_step calls (frame skip each, random
+// controls) on the env's own model and data, from the env's own reset states (so contacts, and
+// with them the cost, are alike), timing only the mj_step calls.
+double raw_rate(GoalEnv& env, MujocoEnv& mj, long long steps) {
   const mjModel* m = mj.model();
-  mjData* d = mj_makeData(m);
+  mjData* d = mj.data();
   const int skip = std::max(1, static_cast<int>(std::lround(mj.dt() / m->opt.timestep)));
+  const int episode = env.spec().max_episode_steps;
   Rng rng(0);
-  auto t0 = Clock::now();
+  env.reset(0, ResetMode::kTrain);
+  double seconds = 0;
   for (long long i = 0; i < steps; ++i) {
     for (int k = 0; k < m->nu; ++k) d->ctrl[k] = rng.uniform(-1.0, 1.0);
+    auto t0 = Clock::now();
     for (int s = 0; s < skip; ++s) mj_step(m, d);
-    if ((i + 1) % max_episode_steps == 0) mj_resetData(m, d);
+    seconds += since(t0);
+    if ((i + 1) % episode == 0) env.reset(ResetMode::kTrain);
   }
-  double rate = steps / since(t0);
-  mj_deleteData(d);
-  return rate;
+  return steps / seconds;
 }
 
 double vec_rate(const std::string& name, int n, int threads, long long steps) {
@@ -79,7 +82,6 @@ int bench_env(const std::string& name, long long steps, const std::vector<int>& 
   for (int n : vec_sizes)
     if (n < 1) throw Error("command line: --vec sizes must be >= 1");
   auto env = make_env(name);
-  const EnvSpec& spec = env->spec();
   nlohmann::json j = {{"env", name}, {"steps", steps}, {"policy", "uniform random"}};
   // env and raw interleaved, best of 3 each: a busy machine slows both alike, and the best of
   // several runs is the least disturbed
@@ -87,7 +89,7 @@ int bench_env(const std::string& name, long long steps, const std::vector<int>& 
   double rate = 0, raw = 0;
   for (int rep = 0; rep < 3; ++rep) {
     rate = std::max(rate, env_rate(*env, steps));
-    if (mj) raw = std::max(raw, raw_rate(*mj, spec.max_episode_steps, steps));
+    if (mj) raw = std::max(raw, raw_rate(*env, *mj, steps));
   }
   j["env_steps_per_s"] = rate;
   j["repeats"] = 3;
