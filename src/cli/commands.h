@@ -79,3 +79,11 @@ int bench_env(const std::string& name, long long steps, const std::vector<int>& 
               bool json);
 
 }  // namespace dgrl::cli
+
+namespace dgrl::cli {
+
+// dgrl bench plan: graph search time on graphs of the given sizes over a task's maze, FCL checks
+// per second and OMPL queries per second.
+int bench_plan(const std::string& env_name, const std::vector<int>& sizes, int queries, bool json);
+
+}  // namespace dgrl::cli

@@ -15,13 +15,13 @@
 #include "agent/settings.h"
 #include "agent/trainer.h"
 #include "commands.h"
-#include "render_command.h"
 #include "core/error.h"
 #include "core/fs.h"
 #include "envs/registry.h"
 #include "graph/search.h"
 #include "learning/low_level.h"
 #include "learning/threads.h"
+#include "render_command.h"
 
 using namespace dgrl;
 
@@ -335,6 +335,16 @@ int main(int argc, char** argv) {
   sweepc->add_option("sweep_file", sweep_file, "SWEEP.yaml")->required();
   sweepc->add_option("--jobs", sweep_jobs, "runs at a time (each pinned to one thread)");
 
+  auto* bplan = bench->add_subcommand("plan", "graph search time by graph size, geometry checks/s");
+  std::string bplan_env = "antmaze";
+  std::vector<int> bplan_sizes = {100, 1000, 10000};
+  int bplan_queries = 200;
+  bool bplan_json = false;
+  bplan->add_option("--env", bplan_env, "task whose maze the graphs and checks use");
+  bplan->add_option("--nodes", bplan_sizes, "graph sizes, e.g. 100,1000,10000")->delimiter(',');
+  bplan->add_option("--queries", bplan_queries, "searches per size");
+  bplan->add_flag("--json", bplan_json, "print JSON");
+
   cli::RenderCommand render_cmd;
   auto* renderc = cli::add_render_command(app, render_cmd);
   cli::BenchRenderCommand bench_render_cmd;
@@ -368,6 +378,7 @@ int main(int argc, char** argv) {
     if (*plotc) return cli::plot(pc);
     if (*renderc) return cli::render(render_cmd);
     if (*brender) return cli::bench_render(bench_render_cmd);
+    if (*bplan) return cli::bench_plan(bplan_env, bplan_sizes, bplan_queries, bplan_json);
     if (*reportc) return cli::report(rc);
     if (*sweepc) return cli::sweep(sweep_file, sweep_jobs, self_exe(argv[0]));
     if (*bupdate)
