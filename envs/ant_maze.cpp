@@ -623,29 +623,10 @@ StepResult AntMazeEnv::step(const Vec& action) {
   return r;
 }
 
-std::string AntMazeEnv::rng_state() const {
-  return rng_.state() + "|" + std::to_string(eval_episodes_);
-}
+std::string AntMazeEnv::rng_state() const { return env_rng_state(rng_, eval_episodes_); }
 
 void AntMazeEnv::set_rng_state(const std::string& s) {
-  size_t bar = s.rfind('|');
-  const std::string what = protocol_.name + ": rng state: ";
-  if (bar == std::string::npos)
-    throw Error(what + "expected '<engine state>|<eval counter>' (corrupted checkpoint?)");
-  uint64_t counter = 0;
-  try {
-    size_t used = 0;
-    const std::string tail = s.substr(bar + 1);
-    counter = std::stoull(tail, &used);
-    if (used != tail.size() || tail.empty() || tail[0] == '-') throw std::invalid_argument(tail);
-  } catch (const std::exception&) {
-    throw Error(what + "cannot parse the eval counter '" + s.substr(bar + 1) +
-                "' (corrupted checkpoint?)");
-  }
-  Rng r;
-  r.set_state(s.substr(0, bar));
-  rng_ = r;
-  eval_episodes_ = counter;
+  parse_env_rng_state(s, protocol_.name, &rng_, &eval_episodes_);
 }
 
 }  // namespace dgrl

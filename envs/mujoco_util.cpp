@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <memory>
 #include <mutex>
+#include <stdexcept>
 
 #include "core/error.h"
 
@@ -21,6 +22,32 @@ std::mutex& load_mutex() {
 }
 
 }  // namespace
+
+std::string env_rng_state(const Rng& rng, uint64_t eval_episodes) {
+  return rng.state() + "|" + std::to_string(eval_episodes);
+}
+
+void parse_env_rng_state(const std::string& s, const std::string& who, Rng* rng,
+                         uint64_t* eval_episodes) {
+  size_t bar = s.rfind('|');
+  const std::string what = who + ": rng state: ";
+  if (bar == std::string::npos)
+    throw Error(what + "expected '<engine state>|<eval counter>' (corrupted checkpoint?)");
+  uint64_t counter = 0;
+  try {
+    size_t used = 0;
+    const std::string tail = s.substr(bar + 1);
+    counter = std::stoull(tail, &used);
+    if (used != tail.size() || tail.empty() || tail[0] == '-') throw std::invalid_argument(tail);
+  } catch (const std::exception&) {
+    throw Error(what + "cannot parse the eval counter '" + s.substr(bar + 1) +
+                "' (corrupted checkpoint?)");
+  }
+  Rng r;
+  r.set_state(s.substr(0, bar));
+  *rng = r;
+  *eval_episodes = counter;
+}
 
 std::string mj_num(double v) {
   char buf[32];

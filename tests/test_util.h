@@ -2,6 +2,7 @@
 // Helpers shared by the test folders (tests/ is on every test executable's include path).
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "core/error.h"
 
@@ -15,6 +16,24 @@ inline std::string error_of(const std::function<void()>& f) {
     return e.what();
   }
   return "";
+}
+
+// Occurrences of `what` in `text` (overlapping ones too).
+inline int count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+// The text of every element `<tag ...>...</tag>` of an XML/SVG document.
+inline std::vector<std::string> elements(const std::string& xml, const std::string& tag) {
+  std::vector<std::string> out;
+  const std::string open = "<" + tag + " ", close = "</" + tag + ">";
+  for (size_t at = xml.find(open); at != std::string::npos; at = xml.find(open, at + 1)) {
+    const size_t end = xml.find(close, at);
+    out.push_back(end == std::string::npos ? xml.substr(at) : xml.substr(at, end - at));
+  }
+  return out;
 }
 
 }  // namespace dgrl

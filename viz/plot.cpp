@@ -150,6 +150,23 @@ void check_options(const PlotOptions& opt) {
 
 }  // namespace
 
+MeanCI mean_ci95(const std::vector<double>& values) {
+  const int n = static_cast<int>(values.size());
+  MeanCI m{kNaN, kNaN, kNaN, n};
+  if (n == 0) return m;
+  double sum = 0;
+  for (double v : values) sum += v;
+  m.mean = sum / n;
+  if (n >= 2) {
+    double ss = 0;
+    for (double v : values) ss += (v - m.mean) * (v - m.mean);
+    const double half = t_critical_95(n - 1) * std::sqrt(ss / (n - 1)) / std::sqrt(n);
+    m.lo = m.mean - half;
+    m.hi = m.mean + half;
+  }
+  return m;
+}
+
 double t_critical_95(int dof) {
   if (dof < 1)
     throw Error("t_critical_95: dof " + std::to_string(dof) +
@@ -203,22 +220,11 @@ CurveStats curve_stats(const CurveGroup& group) {
         values.push_back(r.y[i] + f * (r.y[i + 1] - r.y[i]));
       }
     }
-    const int n = static_cast<int>(values.size());
-    double mean = 0;
-    for (double v : values) mean += v;
-    mean /= n;
-    double lo = kNaN, hi = kNaN;
-    if (n >= 2) {
-      double ss = 0;
-      for (double v : values) ss += (v - mean) * (v - mean);
-      const double half = t_critical_95(n - 1) * std::sqrt(ss / (n - 1)) / std::sqrt(n);
-      lo = mean - half;
-      hi = mean + half;
-    }
-    st.n.push_back(n);
-    st.mean.push_back(mean);
-    st.lo.push_back(lo);
-    st.hi.push_back(hi);
+    const MeanCI m = mean_ci95(values);
+    st.n.push_back(m.n);
+    st.mean.push_back(m.mean);
+    st.lo.push_back(m.lo);
+    st.hi.push_back(m.hi);
     st.iqm.push_back(iqm(values));
   }
   return st;

@@ -41,6 +41,14 @@ struct CurveStats {
 // beyond (error < 1e-7). Throws dgrl::Error for dof < 1.
 double t_critical_95(int dof);
 
+// Mean of `values` and the 95% Student-t confidence interval of the mean. n = values.size();
+// mean is NaN for no values, lo and hi NaN for fewer than two.
+struct MeanCI {
+  double mean, lo, hi;
+  int n;
+};
+MeanCI mean_ci95(const std::vector<double>& values);
+
 // Interquartile mean: the mean of the middle 50% of the values. Sorted values are laid end to
 // end on [0, n), each one unit wide, and [n/4, 3n/4) is averaged, so a value straddling a
 // quartile counts with the fraction inside (n = 5: weights 0, .75, 1, .75, 0). For n divisible by

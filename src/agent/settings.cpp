@@ -114,11 +114,12 @@ void validate(const RunConfig& c, const std::string& src) {
     throw Error(src + ": train.final_eval_episodes: must be > 0");
 }
 
-RunConfig load_config(const std::string& path, const std::vector<std::string>& overrides) {
+RunConfig load_config(const std::string& path, const std::vector<std::string>& overrides,
+                      const std::string& overrides_source) {
   RunConfig cfg;
   ConfigSchema s = make_schema(&cfg);
   if (!path.empty()) s.load_yaml_file(path);
-  s.apply_overrides(overrides);
+  s.apply_overrides(overrides, overrides_source);
   validate(cfg, path.empty() ? "command line" : path);
   return cfg;
 }

@@ -53,7 +53,9 @@ struct RunConfig {
 ConfigSchema make_schema(RunConfig* cfg);
 // Loads a YAML file plus key=value overrides into a RunConfig (defaults for absent keys) and
 // checks cross-field constraints; throws dgrl::Error naming the file and key.
-RunConfig load_config(const std::string& path, const std::vector<std::string>& overrides);
+// overrides_source names the overrides in errors (a sweep file's run, say).
+RunConfig load_config(const std::string& path, const std::vector<std::string>& overrides,
+                      const std::string& overrides_source = "command line");
 // The resolved config as YAML (what the run directory keeps).
 std::string config_to_yaml(const RunConfig& cfg);
 void validate(const RunConfig& cfg, const std::string& source);

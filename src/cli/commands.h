@@ -26,8 +26,9 @@ std::string graph_picture(Trainer& t, int plan_episode, int color_group);
 // Turns "12000" into "ckpt_000000012000.bin"; a file name is returned as it is.
 std::string checkpoint_name(const std::string& step_or_name);
 
-// Runs `cmd` through the shell; throws dgrl::Error naming `what` and the fix if it fails.
-void run_tool(const std::string& cmd, const std::string& what, const std::string& fix);
+// Writes svg rendered to PNG at path (through rsvg-convert, atomically); throws dgrl::Error
+// naming path and the fix if the tool is missing or fails.
+void write_svg_as_png(const std::string& path, const std::string& svg);
 
 }  // namespace dgrl::cli
 

@@ -86,11 +86,7 @@ int plot(const PlotCommand& c) {
   if (svg) {
     write_file_atomic(c.out, text);
   } else {
-    const std::string tmp = c.out + ".svg.tmp";
-    write_file_atomic(tmp, text);
-    run_tool("rsvg-convert -f png -o '" + c.out + "' '" + tmp + "'", "rsvg-convert (svg -> png)",
-             "install librsvg2-bin (scripts/install-deps.sh), or write .svg");
-    std::remove(tmp.c_str());
+    write_svg_as_png(c.out, text);
   }
   std::printf("wrote %s (%zu groups, %zu runs, metric %s)\n", c.out.c_str(), groups.size(),
               c.run_dirs.size(), c.metric.c_str());

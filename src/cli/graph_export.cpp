@@ -21,9 +21,18 @@ std::string checkpoint_name(const std::string& s) {
   return name;
 }
 
-void run_tool(const std::string& cmd, const std::string& what, const std::string& fix) {
-  int rc = std::system((cmd + " >/dev/null 2>&1").c_str());
-  if (rc != 0) throw Error(what + " failed (exit " + std::to_string(rc) + "); " + fix);
+void write_svg_as_png(const std::string& path, const std::string& svg) {
+  // rsvg-convert writes a temporary next to path, renamed into place only when complete
+  const std::string svg_tmp = path + ".svg.tmp", png_tmp = path + ".png.tmp";
+  write_file_atomic(svg_tmp, svg);
+  int rc = std::system(
+      ("rsvg-convert -f png -o '" + png_tmp + "' '" + svg_tmp + "' >/dev/null 2>&1").c_str());
+  std::remove(svg_tmp.c_str());
+  if (rc != 0 || std::rename(png_tmp.c_str(), path.c_str()) != 0) {
+    std::remove(png_tmp.c_str());
+    throw Error(path + ": rsvg-convert (svg -> png) failed (exit " + std::to_string(rc) +
+                "); install librsvg2-bin (scripts/install-deps.sh), or write an .svg");
+  }
 }
 
 std::string graph_picture(Trainer& t, int plan_episode, int color_group) {
@@ -76,11 +85,7 @@ int graph_export(const GraphExportOptions& o) {
   if (o.format != "png") {
     write_file_atomic(o.out, text);
   } else {
-    const std::string svg = o.out + ".svg.tmp";
-    write_file_atomic(svg, text);
-    run_tool("rsvg-convert -f png -o '" + o.out + "' '" + svg + "'", "rsvg-convert (svg -> png)",
-             "install librsvg2-bin (scripts/install-deps.sh), or use --format svg");
-    std::remove(svg.c_str());
+    write_svg_as_png(o.out, text);
   }
   std::printf("wrote %s (%s, %d nodes, %d edges)\n", o.out.c_str(), o.format.c_str(), g.num_nodes(),
               g.num_edges());

@@ -2,7 +2,6 @@
 // table and any rendered media of run directories, on one self-contained HTML page.
 #include "viz/report.h"
 
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -80,18 +79,11 @@ int report(const ReportCommand& c) {
         v.push_back(nlohmann::json::parse(read_file(d + "/final_eval.json"))
                         .at("success_rate")
                         .get<double>());
-    double mean = 0, var = 0;
-    for (double x : v) mean += x / v.size();
-    for (double x : v) var += (x - mean) * (x - mean);
-    std::string ci = "-", per;
-    if (v.size() >= 2) {
-      double half = t_critical_95(static_cast<int>(v.size()) - 1) *
-                    std::sqrt(var / (v.size() - 1) / v.size());
-      ci = "[" + fmt2(mean - half) + ", " + fmt2(mean + half) + "]";
-    }
+    const MeanCI m = mean_ci95(v);
+    std::string ci = v.size() >= 2 ? "[" + fmt2(m.lo) + ", " + fmt2(m.hi) + "]" : "-", per;
     for (double x : v) per += (per.empty() ? "" : ", ") + fmt2(x);
-    in.compare_table.push_back({g.label, std::to_string(v.size()), v.empty() ? "-" : fmt2(mean), ci,
-                                per.empty() ? "-" : per});
+    in.compare_table.push_back({g.label, std::to_string(v.size()), v.empty() ? "-" : fmt2(m.mean),
+                                ci, per.empty() ? "-" : per});
   }
   write_file_atomic(c.out, report_html(in));
   std::printf("wrote %s (%zu runs, %zu groups, %zu images, %zu videos)\n", c.out.c_str(),

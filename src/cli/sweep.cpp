@@ -133,13 +133,7 @@ int sweep(const std::string& file, int jobs, const std::string& exe) {
       r.overrides = common;
       r.overrides.insert(r.overrides.end(), combo.begin(), combo.end());
       r.overrides.push_back("seed=" + seed);
-      try {
-        load_config(config, r.overrides);  // validate every run before any starts
-      } catch (const Error& e) {
-        std::string m = e.what();
-        if (m.rfind("command line: ", 0) == 0) m = m.substr(14);
-        throw Error(file + ": run " + r.name + ": " + m);
-      }
+      load_config(config, r.overrides, file + ": run " + r.name);  // validate all before any starts
       runs.push_back(std::move(r));
     }
   make_dirs(out);
@@ -219,16 +213,13 @@ int sweep(const std::string& file, int jobs, const std::string& exe) {
   std::string csv = "group,run,final_success_rate\n";
   for (const auto& g : order) {
     const auto& v = finals[g];
-    double mean = 0;
-    for (const auto& p : v) mean += p.second / v.size();
-    double var = 0;
-    for (const auto& p : v) var += (p.second - mean) * (p.second - mean);
+    std::vector<double> rates;
+    for (const auto& p : v) rates.push_back(p.second);
+    const MeanCI m95 = mean_ci95(rates);
     std::string ci = "-";
     if (v.size() >= 2) {
-      double half = t_critical_95(static_cast<int>(v.size()) - 1) *
-                    std::sqrt(var / (v.size() - 1) / v.size());
       char buf[64];
-      std::snprintf(buf, sizeof(buf), "[%.2f, %.2f]", mean - half, mean + half);
+      std::snprintf(buf, sizeof(buf), "[%.2f, %.2f]", m95.lo, m95.hi);
       ci = buf;
     }
     std::string per;
@@ -239,7 +230,7 @@ int sweep(const std::string& file, int jobs, const std::string& exe) {
       csv += g + "," + p.first + "," + buf + "\n";
     }
     char m[32];
-    std::snprintf(m, sizeof(m), "%.2f", mean);
+    std::snprintf(m, sizeof(m), "%.2f", m95.mean);
     md += "| " + g + " | " + std::to_string(v.size()) + " | " + (v.empty() ? "-" : m) + " | " + ci +
           " | " + per + " |\n";
   }

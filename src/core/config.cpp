@@ -243,12 +243,13 @@ void ConfigSchema::load_yaml_file(const std::string& path) {
   load_yaml_text(ss.str(), path);
 }
 
-void ConfigSchema::apply_overrides(const std::vector<std::string>& overrides) {
+void ConfigSchema::apply_overrides(const std::vector<std::string>& overrides,
+                                   const std::string& source) {
   for (const auto& o : overrides) {
     auto eq = o.find('=');
     if (eq == std::string::npos || eq == 0)
-      throw Error("command line: override '" + o + "' is not of the form key=value");
-    set(o.substr(0, eq), o.substr(eq + 1), "command line");
+      throw Error(source + ": override '" + o + "' is not of the form key=value");
+    set(o.substr(0, eq), o.substr(eq + 1), source);
   }
 }
 

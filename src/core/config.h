@@ -29,8 +29,9 @@ class ConfigSchema {
   // Applies every leaf of a YAML file (nested maps become dotted keys).
   void load_yaml_file(const std::string& path);
   void load_yaml_text(const std::string& text, const std::string& source);
-  // Applies "key=value" strings.
-  void apply_overrides(const std::vector<std::string>& overrides);
+  // Applies "key=value" strings; `source` names where they came from in errors.
+  void apply_overrides(const std::vector<std::string>& overrides,
+                       const std::string& source = "command line");
 
   bool has(const std::string& key) const { return fields_.count(key) != 0; }
   std::string get(const std::string& key) const;

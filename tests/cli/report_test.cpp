@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <png.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -45,7 +46,9 @@ int distinct_colours(const std::string& path) {
 class Report : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    root_ = (fs::temp_directory_path() / "dgrl_report_test").string();
+    // ctest runs each test in its own process, in parallel: one directory per process
+    root_ =
+        (fs::temp_directory_path() / ("dgrl_report_test_" + std::to_string(::getpid()))).string();
     fs::remove_all(root_);
     const std::string tiny =
         "total_steps=1200 train.warmup_steps=300 train.eval_interval=400 train.eval_episodes=2 "
@@ -57,12 +60,16 @@ class Report : public ::testing::Test {
       auto [rc, out] =
           sh(dgrl() + "train " + DGRL_SOURCE_DIR + "/configs/pointmaze_u.yaml " + tiny +
              " high_level=" + hl + " seed=" + seed + " --out " + root_ + "/" + name);
-      ASSERT_EQ(rc, 0) << out;
+      if (rc != 0) {
+        setup_error_ = out;  // reported by each test: a failure here must fail, not skip, them
+        return;
+      }
     }
   }
-  static std::string root_;
+  void SetUp() override { ASSERT_EQ(setup_error_, "") << "training the runs failed"; }
+  static std::string root_, setup_error_;
 };
-std::string Report::root_;
+std::string Report::root_, Report::setup_error_;
 
 TEST_F(Report, PageLoadsInChromiumWithItsSections) {
   if (sh("command -v chromium").first != 0) GTEST_SKIP() << "chromium is not installed";
@@ -76,7 +83,7 @@ TEST_F(Report, PageLoadsInChromiumWithItsSections) {
   ASSERT_EQ(drc, 0) << dom;
   for (const char* id : {"summary", "curves", "graphs", "codebook", "configs"})
     EXPECT_NE(dom.find("<section id=\"" + std::string(id) + "\""), std::string::npos) << id;
-  EXPECT_NE(dom.find("class=\"node\""), std::string::npos);  // graph pictures came through
+  EXPECT_NE(dom.find("class=\"node\""), std::string::npos);    // graph pictures came through
   EXPECT_NE(dom.find("high_level=graph"), std::string::npos);  // the compare table's groups
   const std::string png = root_ + "/report.png";
   auto [src, sout] = sh("timeout 120 " + flags + "--screenshot=" + png + " file://" + html);
@@ -104,8 +111,8 @@ TEST_F(Report, PlotAndGraphExportsAgreeWithGraphStats) {
   }
   if (sh("command -v dot").first != 0) GTEST_SKIP() << "graphviz is not installed";
   // Graphviz reads both exports, and their node and edge counts match graph stats
-  auto [drc, counts] = sh("gvpr 'BEG_G { printf(\"%d %d\\n\", nNodes($G), nEdges($G)); }' " +
-                          root_ + "/graph.dot");
+  auto [drc, counts] =
+      sh("gvpr 'BEG_G { printf(\"%d %d\\n\", nNodes($G), nEdges($G)); }' " + root_ + "/graph.dot");
   ASSERT_EQ(drc, 0) << counts;
   auto [mrc, mcounts] = sh("graphml2gv " + root_ + "/graph.graphml 2>/dev/null | gvpr " +
                            "'BEG_G { printf(\"%d %d\\n\", nNodes($G), nEdges($G)); }'");

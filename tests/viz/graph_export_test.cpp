@@ -6,15 +6,10 @@
 #include <vector>
 
 #include "core/xml.h"
+#include "test_util.h"
 
 namespace dgrl {
 namespace {
-
-int count(const std::string& text, const std::string& what) {
-  int n = 0;
-  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
-  return n;
-}
 
 // three nodes, three edges: one plain, one with an overridden cost, one pruned
 GoalGraph small_graph() {

@@ -10,23 +10,6 @@
 namespace dgrl {
 namespace {
 
-int count(const std::string& text, const std::string& what) {
-  int n = 0;
-  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
-  return n;
-}
-
-// The text of every element `<tag ...>...</tag>` (tag with children, as circles and lines here).
-std::vector<std::string> elements(const std::string& svg, const std::string& tag) {
-  std::vector<std::string> out;
-  const std::string open = "<" + tag + " ", close = "</" + tag + ">";
-  for (size_t at = svg.find(open); at != std::string::npos; at = svg.find(open, at + 1)) {
-    const size_t end = svg.find(close, at);
-    out.push_back(end == std::string::npos ? svg.substr(at) : svg.substr(at, end - at));
-  }
-  return out;
-}
-
 // U-maze in world coordinates: cell size 4, origin at the start cell
 const char* const kU =
     "name: u\n"

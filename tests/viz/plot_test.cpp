@@ -12,23 +12,6 @@
 namespace dgrl {
 namespace {
 
-int count(const std::string& text, const std::string& what) {
-  int n = 0;
-  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
-  return n;
-}
-
-// The text of every element `<tag ...>...</tag>`.
-std::vector<std::string> elements(const std::string& svg, const std::string& tag) {
-  std::vector<std::string> out;
-  const std::string open = "<" + tag + " ", close = "</" + tag + ">";
-  for (size_t at = svg.find(open); at != std::string::npos; at = svg.find(open, at + 1)) {
-    const size_t end = svg.find(close, at);
-    out.push_back(end == std::string::npos ? svg.substr(at) : svg.substr(at, end - at));
-  }
-  return out;
-}
-
 TEST(Iqm, MiddleHalfOfEightValues) {
   EXPECT_DOUBLE_EQ(iqm({1, 2, 3, 4, 5, 6, 7, 8}), 4.5);         // mean of 3..6
   EXPECT_DOUBLE_EQ(iqm({8, 1, 7, 2, 6, 3, 5, 4}), 4.5);         // order does not matter

@@ -11,12 +11,6 @@
 namespace dgrl {
 namespace {
 
-int count(const std::string& text, const std::string& what) {
-  int n = 0;
-  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
-  return n;
-}
-
 // The text between `<section id="ID">` and its `</section>` ("" if there is none).
 std::string section(const std::string& html, const std::string& id) {
   const size_t at = html.find("<section id=\"" + id + "\">");
