@@ -21,7 +21,8 @@ std::string fmt2(double v) {
   return buf;
 }
 
-// RUN_DIR/media/*.png|*.mp4 (what `dgrl render` writes), in name order.
+// RUN_DIR/media/*.png|*.mp4, in name order: put renders there to see them in the report, e.g.
+// `dgrl render RUN_DIR --out RUN_DIR/media/eval.mp4` (dgrl render writes only where --out says).
 void collect_media(const std::string& dir, const std::string& run, ReportInput* in) {
   const std::string media = dir + "/media";
   if (!std::filesystem::is_directory(media)) return;
