@@ -1,10 +1,9 @@
 #pragma once
-// The DGRL low level: a goal-conditioned TD3 (twin critics, target policy smoothing, delayed actor)
-// whose goal input is the quantized embedding z_q of the goal (bottleneck = true), or the
-// normalized goal itself (bottleneck = false: the plain TD3+HER baseline). The goal encoder and
-// FactorizedVQ are trained as an autoencoder (reconstruction + commitment loss) on the goals of
-// each batch, and optionally through the critic (VQSettings::critic_grad).
-// Torch-free facade (pimpl): callers pass plain arrays in world units.
+// The DGRL low level: a goal-conditioned learner whose goal input is the quantized embedding z_q
+// of the goal (bottleneck = true), or the normalized goal itself (bottleneck = false: the plain
+// +HER baselines). The goal encoder and FactorizedVQ are trained as an autoencoder
+// (reconstruction + commitment loss) on the goals of each batch, and optionally through the
+// critic (VQSettings::critic_grad).
 #include <memory>
 #include <string>
 #include <vector>
@@ -18,10 +17,12 @@
 namespace dgrl {
 
 struct LowLevelSettings {
+  std::string algo = "td3";     // td3 | sac | ris (see make_low_level)
   bool bottleneck = true;       // condition the policy on z_q (DGRL) rather than the raw goal
   bool train_quantizer = true;  // train encoder + VQ in update(); must be true when bottleneck
   TD3Settings td3;
   VQSettings vq;
+  RISSettings ris;
 };
 
 // What the low level is asked to reach.
@@ -49,36 +50,52 @@ struct VQStats {
   std::vector<double> perplexity;  // per group
 };
 
+// The low-level learner behind every high level: a goal-conditioned policy over raw
+// observations and goals in world units, plus the goal encoder + FactorizedVQ whose codes are the
+// goal graph's nodes. Implementations: TD3Agent (learning/td3_agent.h, algo "td3") and RISAgent
+// (learning/ris_agent.h, algos "sac" and "ris"). Torch-free: callers pass plain arrays.
 class LowLevelAgent {
  public:
-  LowLevelAgent(const EnvSpec& spec, const LowLevelSettings& settings, uint64_t seed);
-  ~LowLevelAgent();
-  LowLevelAgent(const LowLevelAgent&) = delete;
-  LowLevelAgent& operator=(const LowLevelAgent&) = delete;
+  virtual ~LowLevelAgent() = default;
 
-  const LowLevelSettings& settings() const;
+  virtual const LowLevelSettings& settings() const = 0;
   // Deterministic action in [-1, 1]^act_dim for a raw observation and a subgoal.
-  void act(const double* obs, const Subgoal& subgoal, double* action) const;
-  // Code tuple of one goal / of n goals (row-major n x goal_dim). Needs bottleneck or a trained
-  // quantizer; the quantizer is always trained, so this works for both settings.
+  virtual void act(const double* obs, const Subgoal& subgoal, double* action) const = 0;
+  // Deterministic actions for n raw observations (n x obs_dim) and n goals in world units
+  // (n x goal_dim) into actions (n x act_dim): HIRO's off-policy correction asks for many at once.
+  virtual void act_batch(const float* obs, const float* goals, int n, float* actions) const = 0;
+  // Code tuples of n goals (row-major n x goal_dim). The quantizer is always trained, so this
+  // works with and without the bottleneck.
+  virtual void encode_batch(const double* goals, int n, std::vector<CodeTuple>* out) const = 0;
   CodeTuple encode(const double* goal) const;
-  void encode_batch(const double* goals, int n, std::vector<CodeTuple>* out) const;
   // Decoder's goal-space prototype of a code tuple (world units).
-  Vec decode(const CodeTuple& code) const;
-  // One TD3 + VQ update on a sampled batch.
-  UpdateStats update(const Batch& batch, Rng& rng);
-  VQStats vq_stats() const;
-  long long updates() const;
+  virtual Vec decode(const CodeTuple& code) const = 0;
+  // Estimated steps from each of n observations to its goal, from the critic: for a sparse
+  // 0/-1 reward V = -(1 - gamma^d) / (1 - gamma) is inverted to d; for a dense -distance reward
+  // -V * (1 - gamma) is the distance's discounted average. SoRB-style graph edge costs use it.
+  virtual void distance_batch(const float* obs, const float* goals, int n, float* out) const = 0;
+  // One update on a sampled batch (RISAgent also needs the batch's candidate fields).
+  virtual UpdateStats update(const Batch& batch, Rng& rng) = 0;
+  // true when update() needs Batch::cand_obs / cand_goal (ReplayBuffer::sample_candidates)
+  virtual bool wants_candidates() const { return false; }
+  virtual VQStats vq_stats() const = 0;
+  virtual long long updates() const = 0;
 
   // Exact learner state (networks, target networks, optimizer moments, codebooks, counters).
   // Optimizer options (learning rates) come from the settings, which the run directory keeps,
   // since libtorch does not restore them from an archive.
-  std::string save() const;
-  void load(const std::string& bytes, const std::string& source);
-
- private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
+  virtual std::string save() const = 0;
+  virtual void load(const std::string& bytes, const std::string& source) = 0;
 };
+
+// Steps-to-go estimate of a state value v under discount gamma: for a sparse 0/-1 reward
+// v = -(1 - gamma^d) / (1 - gamma) is inverted to d (capped at 1e4 steps when v is at or past the
+// horizon's floor); for a dense -distance reward, -v * (1 - gamma) (the discounted average
+// distance, in world units rather than steps).
+double value_to_steps(double v, double gamma, bool sparse);
+
+// The learner named by settings.algo; throws dgrl::Error for an unknown name.
+std::unique_ptr<LowLevelAgent> make_low_level(const EnvSpec& spec, const LowLevelSettings& settings,
+                                              uint64_t seed);
 
 }  // namespace dgrl

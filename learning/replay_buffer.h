@@ -38,6 +38,10 @@ struct Batch {
   std::vector<float> goal;           // n x goal_dim, world units (the learner encodes it)
   std::vector<float> action;         // n x act_dim
   std::vector<float> reward;         // n
+  // Subgoal candidates (RIS): n stored observations and their achieved goals, drawn uniformly
+  // from replay independently of the transitions; filled by ReplayBuffer::sample_candidates.
+  std::vector<float> cand_obs;   // n x obs_dim, raw
+  std::vector<float> cand_goal;  // n x goal_dim, world units
 };
 
 class ReplayBuffer {
@@ -53,6 +57,9 @@ class ReplayBuffer {
   const double* episode_achieved(int i) const;
   long long transitions() const { return transitions_; }
   long long episodes_added() const { return added_; }
+  // fills out->cand_obs / cand_goal with out->n uniformly sampled stored (observation, achieved
+  // goal) pairs
+  void sample_candidates(Rng& rng, Batch* out) const;
   // uniformly sampled stored achieved goals (n x goal_dim)
   void sample_achieved(int n, Rng& rng, std::vector<float>* out) const;
 

@@ -47,4 +47,18 @@ struct AgentDims {
   int act_dim = 0;
 };
 
+// RISAgent (learning/ris_agent.h, algos "sac" and "ris"). The actor/critic hidden sizes, their
+// learning rates, gamma, tau, batch size and clip_target come from TD3Settings, which both
+// learners share; policy_delay, target_noise and action_l2 are TD3-only.
+struct RISSettings {
+  double alpha = 0.1;      // ris: weight of KL(pi || prior policy) in the actor loss (RIS: 0.1)
+  double lambda = 0.1;     // ris: temperature of the subgoal advantage weights softmax(A / lambda)
+  int n_ensemble = 10;     // ris: subgoals drawn from pi_H per state to form the prior policy
+  double epsilon = 1e-16;  // ris: added to the prior density before its log
+  double high_lr = 1e-4;   // ris: Adam learning rate of the high-level policy pi_H
+  std::vector<int> high_hidden{256, 256};  // ris: pi_H hidden sizes
+  double value_clip = 100;  // ris: V clamped to [-value_clip, 0] in the subgoal costs (RIS: 100)
+  double sac_init_alpha = 1.0;  // sac: initial entropy temperature (log_alpha = 0, as SAC's code)
+};
+
 }  // namespace dgrl

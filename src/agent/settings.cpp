@@ -11,7 +11,8 @@ ConfigSchema make_schema(RunConfig* c) {
   s.add("env_protocol", &c->env_protocol,
         "named protocol of the task, e.g. antmaze: hrac | dhrl (empty: the task's default)");
   s.add("seed", &c->seed, "one seed for env, sampling, networks and planner", 0, 1LL << 62);
-  s.add("high_level", &c->high_level, "high level over the same low level", {"graph", "none"});
+  s.add("high_level", &c->high_level, "high level over the same low level",
+        {"graph", "learned", "none"});
 
   TrainSettings& t = c->train;
   s.add("total_steps", &t.total_steps, "environment steps of the whole run", 1, 1LL << 40);
@@ -36,6 +37,8 @@ ConfigSchema make_schema(RunConfig* c) {
         1LL << 40);
 
   LowLevelSettings& l = c->low;
+  s.add("low.algo", &l.algo, "low-level learner: TD3+HER, SAC+HER, or RIS's imagined subgoals",
+        {"td3", "sac", "ris"});
   s.add("low.bottleneck", &l.bottleneck,
         "condition the low level on z_q (DGRL) instead of the goal");
   s.add("low.train_quantizer", &l.train_quantizer,
@@ -68,6 +71,20 @@ ConfigSchema make_schema(RunConfig* c) {
         "never)",
         0, 1 << 30);
   s.add("low.vq.critic_grad", &v.critic_grad, "also train the encoder through the critic loss");
+  RISSettings& ri = l.ris;
+  s.add("low.ris.alpha", &ri.alpha, "ris: weight of the KL to the prior policy in the actor loss",
+        0, 1e4);
+  s.add("low.ris.lambda", &ri.lambda, "ris: temperature of the subgoal advantage weights", 1e-6,
+        1e6);
+  s.add("low.ris.n_ensemble", &ri.n_ensemble, "ris: subgoals per state forming the prior policy", 1,
+        1000);
+  s.add("low.ris.epsilon", &ri.epsilon, "ris: added to the prior density before its log", 0, 1);
+  s.add("low.ris.high_lr", &ri.high_lr, "ris: high-level policy Adam learning rate", 1e-7, 1);
+  s.add("low.ris.high_hidden", &ri.high_hidden, "ris: high-level policy hidden sizes");
+  s.add("low.ris.value_clip", &ri.value_clip, "ris: V clamped to [-value_clip, 0] in subgoal costs",
+        1e-6, 1e9);
+  s.add("low.ris.sac_init_alpha", &ri.sac_init_alpha, "sac: initial entropy temperature", 1e-8,
+        1e4);
 
   ReplaySettings& r = c->replay;
   s.add("replay.capacity", &r.capacity, "transitions kept", 1000, 1LL << 34);
@@ -105,11 +122,53 @@ ConfigSchema make_schema(RunConfig* c) {
         1e5);
   s.add("planner.max_geometry_replans", &p.max_geometry_replans,
         "searches per plan with blocked edges", 0, 10000);
+
+  HRACSettings& h = c->hrac;
+  s.add("hrac.k", &h.k, "env steps per manager subgoal (manager_propose_freq)", 1, 10000);
+  s.add("hrac.scale", &h.scale, "subgoal bound on goal dims 0-1 (world units)", 1e-6, 1e6);
+  s.add("hrac.scale_extra", &h.scale_extra, "subgoal bound on goal dims >= 2", 1e-6, 1e6);
+  s.add("hrac.hidden", &h.hidden, "manager actor and critic hidden sizes");
+  s.add("hrac.actor_lr", &h.actor_lr, "manager actor Adam learning rate", 1e-7, 1);
+  s.add("hrac.critic_lr", &h.critic_lr, "manager critic Adam learning rate", 1e-7, 1);
+  s.add("hrac.critic_weight_decay", &h.critic_weight_decay, "manager critic weight decay", 0, 1);
+  s.add("hrac.gamma", &h.gamma, "manager discount per proposal", 0, 0.9999);
+  s.add("hrac.tau", &h.tau, "manager target Polyak factor", 0, 1);
+  s.add("hrac.batch_size", &h.batch_size, "manager transitions per update", 1, 1 << 16);
+  s.add("hrac.policy_delay", &h.policy_delay, "manager critic updates per actor update", 1, 100);
+  s.add("hrac.target_noise", &h.target_noise, "target smoothing noise (fraction of scale)", 0, 10);
+  s.add("hrac.target_noise_clip", &h.target_noise_clip, "its clip (fraction of scale)", 0, 10);
+  s.add("hrac.explore_noise", &h.explore_noise, "proposal exploration std (world units)", 0, 1e6);
+  s.add("hrac.reward_scale", &h.reward_scale, "manager reward = this x sum of env rewards", 0, 1e6);
+  s.add("hrac.buffer", &h.buffer, "manager transitions kept", 1, 1LL << 32);
+  s.add("hrac.updates_per_proposal", &h.updates_per_proposal, "manager updates per k env steps", 0,
+        1000);
+  s.add("hrac.correction", &h.correction, "HIRO off-policy correction of replayed subgoals");
+  s.add("hrac.correction_samples", &h.correction_samples, "Gaussian correction candidates", 0,
+        1000);
+  s.add("hrac.adjacency", &h.adjacency, "train the adjacency network and constrain the manager");
+  s.add("hrac.adj_hidden", &h.adj_hidden, "adjacency network hidden size (3 layers)", 1, 1 << 16);
+  s.add("hrac.adj_embedding", &h.adj_embedding, "adjacency embedding size", 1, 1 << 16);
+  s.add("hrac.adj_lr", &h.adj_lr, "adjacency network Adam learning rate", 1e-7, 1);
+  s.add("hrac.adj_epochs", &h.adj_epochs, "epochs per adjacency (re)training", 1, 10000);
+  s.add("hrac.adj_batch", &h.adj_batch, "pairs per adjacency step", 2, 1 << 16);
+  s.add("hrac.adj_pairs_per_epoch", &h.adj_pairs_per_epoch, "pairs per adjacency epoch", 2,
+        1 << 28);
+  s.add("hrac.adj_interval", &h.adj_interval, "training states between adjacency trainings", 1,
+        1LL << 40);
+  s.add("hrac.adj_cell", &h.adj_cell, "grid cell that discretizes goals for adjacency labels", 1e-6,
+        1e6);
+  s.add("hrac.adj_max_cells", &h.adj_max_cells, "cells the adjacency matrix holds", 2, 20000);
+  s.add("hrac.adj_margin_pos", &h.adj_margin_pos, "contrastive margin of adjacent pairs", 0, 1e6);
+  s.add("hrac.adj_margin_neg", &h.adj_margin_neg, "contrastive margin of non-adjacent pairs", 0,
+        1e6);
+  s.add("hrac.adj_coeff", &h.adj_coeff, "weight of the adjacency constraint on the manager", 0,
+        1e6);
   return s;
 }
 
 void validate(const RunConfig& c, const std::string& src) {
   if (c.low.td3.hidden.empty()) throw Error(src + ": low.td3.hidden: must list at least one size");
+  if (c.hrac.hidden.empty()) throw Error(src + ": hrac.hidden: must list at least one size");
   if (c.train.final_eval_episodes <= 0)
     throw Error(src + ": train.final_eval_episodes: must be > 0");
 }

@@ -6,6 +6,7 @@
 
 #include "core/config.h"
 #include "graph/goal_graph.h"
+#include "learning/hrac.h"
 #include "learning/low_level.h"
 #include "planning/graph_planner.h"
 
@@ -41,12 +42,13 @@ struct RunConfig {
   std::string maze_file;            // override the task's maze file (empty: the task's own)
   std::string env_protocol;  // named protocol of the task (see `dgrl envs`); empty: its default
   long long seed = 0;        // drives env, sampling, networks and planner
-  std::string high_level = "graph";  // graph | none
+  std::string high_level = "graph";  // graph | learned (HRAC's manager) | none
   TrainSettings train;
   LowLevelSettings low;
   ReplaySettings replay;
   GraphSettings graph;
   PlannerSettings planner;
+  HRACSettings hrac;  // the learned high level (high_level: learned)
 };
 
 // Binds every field of `cfg` to its dotted key, with ranges.

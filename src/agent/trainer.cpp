@@ -175,7 +175,9 @@ Trainer::Trainer(const RunConfig& cfg, const std::string& run_dir, bool fresh)
   const EnvSpec& spec = env_->spec();
   graph_ = GoalGraph(spec.goal_dim, cfg_.graph);
   replay_ = std::make_unique<ReplayBuffer>(spec, cfg_.replay);
-  agent_ = std::make_unique<LowLevelAgent>(spec, effective_low(cfg_), cfg_.seed);
+  agent_ = make_low_level(spec, effective_low(cfg_), cfg_.seed);
+  if (cfg_.high_level == "learned")
+    manager_ = std::make_unique<HRACManager>(spec, cfg_.hrac, cfg_.seed);
   // a throwaway planner validates the planner settings now rather than at the first episode
   GraphPlanner{graph_, cfg_.planner};
   set_motion_seed(derive_seed(cfg_.seed, "motion"));  // OMPL's process-wide seed (first wins)
@@ -331,6 +333,11 @@ void Trainer::load_latest(const std::string& chosen) {
     if (!ck.sections.count(s))
       throw Error(path + ": checkpoint has no '" + std::string(s) + "' section");
   agent_->load(ck.sections["learner"], path);
+  if (manager_) {
+    if (!ck.sections.count("manager"))
+      throw Error(path + ": checkpoint has no 'manager' section (high_level=learned)");
+    manager_->load(ck.sections["manager"], path);
+  }
   replay_->deserialize(ck.sections["replay"], path);
   graph_ = GoalGraph::from_json(ck.sections["graph"], path);
   nlohmann::json st;
@@ -391,6 +398,7 @@ void Trainer::checkpoint() {
   ck.step = step_;
   ck.config_hash = config_hash(cfg_, hash_keys_);
   ck.sections["learner"] = agent_->save();
+  if (manager_) ck.sections["manager"] = manager_->save();
   ck.sections["replay"] = replay_->serialize();
   ck.sections["graph"] = graph_.to_json();
   ck.sections["state"] = st.dump();
@@ -440,7 +448,8 @@ void Trainer::rebuild_graph() {
 EvalResult Trainer::evaluate(const std::string& high_level, int episodes,
                              std::vector<EpisodeTrace>* traces, const StepHook& on_step) {
   auto env = build_env(cfg_);
-  auto hl = make_high_level(high_level, graph_, *agent_, cfg_.planner, geometry_.get());
+  auto hl =
+      make_high_level(high_level, graph_, *agent_, cfg_.planner, geometry_.get(), manager_.get());
   EvalResult r;
   r.env = cfg_.env;
   r.high_level = high_level;
@@ -591,7 +600,8 @@ RunSummary Trainer::run(long long stop_after_steps) {
   const TrainSettings& ts = cfg_.train;
   const EnvSpec& spec = env_->spec();
   const int ad = spec.act_dim;
-  auto hl = make_high_level(cfg_.high_level, graph_, *agent_, cfg_.planner, geometry_.get());
+  auto hl = make_high_level(cfg_.high_level, graph_, *agent_, cfg_.planner, geometry_.get(),
+                            manager_.get(), &explore_rng_);
   const long long started_at = step_;
   EpisodeRecord ep;
   Vec action(ad);
@@ -611,6 +621,8 @@ RunSummary Trainer::run(long long stop_after_steps) {
       bool success = false;
       while (true) {
         if (step_ < ts.warmup_steps) {
+          // a learned high level records every step, the random ones included
+          if (hl->learns()) hl->subgoal(obs);
           for (auto& a : action) a = explore_rng_.uniform(-1.0, 1.0);
         } else {
           auto tp = Clock::now();
@@ -633,6 +645,9 @@ RunSummary Trainer::run(long long stop_after_steps) {
         }
         check_step_finite(res, step_ + 1);
         ++step_;
+        const bool episode_end =
+            (res.terminated && ts.end_on_success) || res.truncated || step_ >= ts.total_steps;
+        hl->observe(action, res.reward, res.obs, res.terminated, episode_end);
         obs = res.obs;
         ep.actions.insert(ep.actions.end(), action.begin(), action.end());
         ep.obs.insert(ep.obs.end(), obs.observation.begin(), obs.observation.end());
@@ -645,6 +660,7 @@ RunSummary Trainer::run(long long stop_after_steps) {
           auto tu = Clock::now();
           while (update_credit_ >= 1.0) {
             replay_->sample(cfg_.low.td3.batch_size, sample_rng_, &batch);
+            if (agent_->wants_candidates()) replay_->sample_candidates(sample_rng_, &batch);
             last_update_ = agent_->update(batch, sample_rng_);
             if (!last_update_.nonfinite.empty())
               throw NonFinite{last_update_.nonfinite + " in low-level update " +
@@ -652,10 +668,17 @@ RunSummary Trainer::run(long long stop_after_steps) {
                               step_};
             update_credit_ -= 1.0;
           }
+          if (manager_ && step_ % cfg_.hrac.k == 0)
+            for (int u = 0; u < cfg_.hrac.updates_per_proposal; ++u) {
+              last_manager_ = manager_->update(*agent_, sample_rng_);
+              if (!last_manager_.nonfinite.empty())
+                throw NonFinite{last_manager_.nonfinite + " in manager update " +
+                                    std::to_string(manager_->updates() + 1),
+                                step_};
+            }
           t_update_ += since(tu);
         }
-        if ((res.terminated && ts.end_on_success) || res.truncated || step_ >= ts.total_steps)
-          break;
+        if (episode_end) break;
       }
       replay_->add(ep);
       ++episodes_;
@@ -664,11 +687,18 @@ RunSummary Trainer::run(long long stop_after_steps) {
       t_total_ = total_at_start + since(run_t0);
 
       // periodic work happens between episodes, so a checkpoint never splits an episode
+      if (manager_ && manager_->adjacency_due()) {
+        auto ta = Clock::now();
+        ManagerStats as = manager_->train_adjacency(sample_rng_);
+        if (!as.nonfinite.empty()) throw NonFinite{as.nonfinite, step_};
+        t_update_ += since(ta);
+      }
       if (step_ >= next_graph_) {
         auto tg = Clock::now();
         rebuild_graph();
         // a rebuilt occupancy map replaces the geometry the controller points to
-        hl = make_high_level(cfg_.high_level, graph_, *agent_, cfg_.planner, geometry_.get());
+        hl = make_high_level(cfg_.high_level, graph_, *agent_, cfg_.planner, geometry_.get(),
+                             manager_.get(), &explore_rng_);
         t_graph_ += since(tg);
         while (next_graph_ <= step_) next_graph_ += ts.graph_interval;
       }
@@ -690,7 +720,8 @@ RunSummary Trainer::run(long long stop_after_steps) {
       }
     } catch (const NonFinite& nf) {
       recover(nf.what, nf.step);
-      hl = make_high_level(cfg_.high_level, graph_, *agent_, cfg_.planner, geometry_.get());
+      hl = make_high_level(cfg_.high_level, graph_, *agent_, cfg_.planner, geometry_.get(),
+                           manager_.get(), &explore_rng_);
       total_at_start = t_total_;
       run_t0 = Clock::now();
     }

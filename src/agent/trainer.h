@@ -17,6 +17,7 @@
 #include "agent/settings.h"
 #include "core/goal_env.h"
 #include "graph/goal_graph.h"
+#include "learning/hrac.h"
 #include "learning/low_level.h"
 #include "learning/replay_buffer.h"
 #include "planning/geometry.h"
@@ -86,6 +87,8 @@ class Trainer {
   // Rebuilds the goal graph from every achieved goal in replay with the current encoder.
   void rebuild_graph();
   const Geometry* geometry() const { return geometry_.get(); }
+  // the learned high level, or null when the run was trained with another high level
+  const HRACManager* manager() const { return manager_.get(); }
 
  private:
   Trainer(const RunConfig& cfg, const std::string& run_dir, bool fresh);
@@ -110,6 +113,8 @@ class Trainer {
   std::unique_ptr<LowLevelAgent> agent_;
   GoalGraph graph_;
   std::unique_ptr<Geometry> geometry_;  // planner.geometry (null for none)
+  std::unique_ptr<HRACManager> manager_;  // the learned high level (high_level: learned)
+  ManagerStats last_manager_;
   Rng explore_rng_, sample_rng_;
 
   long long step_ = 0, episodes_ = 0;

@@ -20,6 +20,7 @@
 #include "envs/registry.h"
 #include "graph/search.h"
 #include "learning/low_level.h"
+#include "learning/td3_agent.h"
 #include "learning/threads.h"
 #include "render_command.h"
 
@@ -131,7 +132,7 @@ int cmd_bench_update(const std::vector<int>& hidden, int batch, int obs_dim, int
   s.train_quantizer = bottleneck;
   s.td3.hidden = hidden;
   s.td3.batch_size = batch;
-  LowLevelAgent agent(spec, s, 0);
+  TD3Agent agent(spec, s, 0);
   Rng rng(0);
   Batch b;
   b.n = batch;
@@ -264,8 +265,8 @@ int main(int argc, char** argv) {
   bool eval_json = false;
   eval->add_option("run_dir", eval_dir, "run directory")->required();
   eval->add_option("--episodes", episodes, "evaluation episodes")->check(CLI::Range(1, 1000000));
-  eval->add_option("--high-level", eval_hl, "graph | none (default: the run's)")
-      ->check(CLI::IsMember({"graph", "none"}));
+  eval->add_option("--high-level", eval_hl, "graph | learned | none (default: the run's)")
+      ->check(CLI::IsMember({"graph", "learned", "none"}));
   eval->add_flag("--json", eval_json, "print JSON");
 
   auto* graph = app.add_subcommand("graph", "inspect a run's goal graph");

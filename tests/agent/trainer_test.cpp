@@ -263,6 +263,54 @@ TEST(Trainer, GeometryCheckedPlannerTrainsAndEvaluates) {
   }
 }
 
+RunConfig tiny_learned_config() {
+  RunConfig c = tiny_config();
+  c.high_level = "learned";
+  c.hrac.k = 5;
+  c.hrac.scale = 4;
+  c.hrac.hidden = {32, 32};
+  c.hrac.batch_size = 16;
+  c.hrac.adj_hidden = 16;
+  c.hrac.adj_epochs = 2;
+  c.hrac.adj_pairs_per_epoch = 256;
+  c.hrac.adj_interval = 500;
+  c.hrac.correction_samples = 4;
+  return c;
+}
+
+TEST(Trainer, LearnedHighLevelResumesExactlyAndEvaluatesUnderEveryHighLevel) {
+  pin_compute_threads();
+  std::string a = fresh_dir("learned_straight"), b = fresh_dir("learned_interrupted");
+  RunSummary sa, sb;
+  { sa = Trainer(tiny_learned_config(), a).run(); }
+  {
+    Trainer t(tiny_learned_config(), b);
+    t.run(/*stop_after_steps=*/500);
+  }
+  { sb = Trainer::resume(b)->run(); }
+  EXPECT_EQ(learning_rows(a), learning_rows(b));
+  EXPECT_EQ(sa.final_eval.high_level, "learned");
+  EXPECT_EQ(sa.final_eval.mean_steps, sb.final_eval.mean_steps);
+  EXPECT_EQ(sa.final_eval.mean_final_distance, sb.final_eval.mean_final_distance);
+  auto ta = Trainer::open(a), tb = Trainer::open(b);
+  ASSERT_NE(ta->manager(), nullptr);
+  EXPECT_GT(ta->manager()->transitions(), 1200 / 5 - 10);  // one per k steps (partials included)
+  EXPECT_TRUE(ta->manager()->adjacency_trained());         // 1200 states > adj_interval
+  EXPECT_GT(ta->manager()->updates(), 0);
+  double obs[4] = {1, 2, 0, 0}, goal[2] = {0, 8};
+  EXPECT_EQ(ta->manager()->propose(obs, goal, nullptr), tb->manager()->propose(obs, goal, nullptr));
+  // the same low level under each high level
+  for (const char* hl : {"learned", "graph", "none"}) {
+    EvalResult r = ta->evaluate(hl, 2);
+    EXPECT_EQ(r.high_level, hl);
+    EXPECT_EQ(r.episodes, 2);
+  }
+  // a run trained with the graph planner has no learned high level to evaluate
+  std::string g = fresh_dir("graph_only");
+  { Trainer(tiny_config(), g).run(); }
+  EXPECT_THROW(Trainer::open(g)->evaluate("learned", 1), Error);
+}
+
 TEST(Trainer, OpenRejectsWhatIsNotARun) {
   std::string dir = fresh_dir("notarun");
   fs::create_directories(dir);

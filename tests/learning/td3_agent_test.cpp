@@ -1,5 +1,5 @@
-// LowLevelAgent: seeded construction, exact save/load of the whole learner, and codes/prototypes.
-#include "learning/low_level.h"
+// TD3Agent: seeded construction, exact save/load of the whole learner, and codes/prototypes.
+#include "learning/td3_agent.h"
 
 #include <gtest/gtest.h>
 
@@ -52,10 +52,10 @@ Batch random_batch(Rng& rng, int n) {
   return b;
 }
 
-TEST(LowLevelAgent, SameSeedSameUpdates) {
+TEST(TD3Agent, SameSeedSameUpdates) {
   pin_compute_threads();
   for (bool bottleneck : {true, false}) {
-    LowLevelAgent a(spec2d(), tiny(bottleneck), 11), b(spec2d(), tiny(bottleneck), 11);
+    TD3Agent a(spec2d(), tiny(bottleneck), 11), b(spec2d(), tiny(bottleneck), 11);
     Rng ra(1), rb(1), data(2);
     for (int i = 0; i < 5; ++i) {
       Batch batch = random_batch(data, 16);
@@ -66,13 +66,13 @@ TEST(LowLevelAgent, SameSeedSameUpdates) {
   }
 }
 
-TEST(LowLevelAgent, SaveLoadContinuesBitForBit) {
+TEST(TD3Agent, SaveLoadContinuesBitForBit) {
   pin_compute_threads();
-  LowLevelAgent a(spec2d(), tiny(true), 5);
+  TD3Agent a(spec2d(), tiny(true), 5);
   Rng ra(1), data(2);
   for (int i = 0; i < 7; ++i) a.update(random_batch(data, 16), ra);
   std::string img = a.save();
-  LowLevelAgent b(spec2d(), tiny(true), 999);  // other init, overwritten by load
+  TD3Agent b(spec2d(), tiny(true), 999);  // other init, overwritten by load
   b.load(img, "test");
   EXPECT_EQ(b.updates(), a.updates());
   Rng rb = ra;
@@ -92,9 +92,9 @@ TEST(LowLevelAgent, SaveLoadContinuesBitForBit) {
   EXPECT_EQ(act_a[1], act_b[1]);
 }
 
-TEST(LowLevelAgent, NonFiniteUpdatesAreReportedAndNotApplied) {
+TEST(TD3Agent, NonFiniteUpdatesAreReportedAndNotApplied) {
   pin_compute_threads();
-  LowLevelAgent a(spec2d(), tiny(true), 5);
+  TD3Agent a(spec2d(), tiny(true), 5);
   Rng ra(1), data(2);
   for (int i = 0; i < 3; ++i) EXPECT_EQ(a.update(random_batch(data, 16), ra).nonfinite, "");
   const long long updates = a.updates();
@@ -119,18 +119,18 @@ TEST(LowLevelAgent, NonFiniteUpdatesAreReportedAndNotApplied) {
   EXPECT_EQ(a.update(random_batch(data, 16), ra).nonfinite, "");  // and it goes on
 }
 
-TEST(LowLevelAgent, LoadRejectsAnotherArchitecture) {
-  LowLevelAgent a(spec2d(), tiny(true), 5);
+TEST(TD3Agent, LoadRejectsAnotherArchitecture) {
+  TD3Agent a(spec2d(), tiny(true), 5);
   LowLevelSettings other = tiny(true);
   other.td3.hidden = {64};
-  LowLevelAgent b(spec2d(), other, 5);
+  TD3Agent b(spec2d(), other, 5);
   EXPECT_THROW(b.load(a.save(), "ckpt"), Error);
   EXPECT_THROW(b.load("garbage", "ckpt"), Error);
 }
 
-TEST(LowLevelAgent, CodesAreStableAndPrototypesDecode) {
+TEST(TD3Agent, CodesAreStableAndPrototypesDecode) {
   pin_compute_threads();
-  LowLevelAgent a(spec2d(), tiny(true), 3);
+  TD3Agent a(spec2d(), tiny(true), 3);
   Rng r(1), data(2);
   for (int i = 0; i < 30; ++i) a.update(random_batch(data, 16), r);
   double g[2] = {1.5, -2.0};

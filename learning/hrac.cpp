@@ -1,0 +1,613 @@
+#include "learning/hrac.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include "core/error.h"
+#include "learning/nets.h"
+
+namespace dgrl {
+
+namespace {
+
+bool all_finite(const torch::Tensor& t) { return torch::isfinite(t).all().item<bool>(); }
+
+bool grads_finite(const torch::optim::Optimizer& opt) {
+  torch::NoGradGuard no_grad;
+  double total = 0;
+  for (const auto& group : opt.param_groups())
+    for (const auto& p : group.params())
+      if (p.grad().defined()) total += p.grad().sum().item<double>();
+  return std::isfinite(total);
+}
+
+torch::Tensor rows_of(const std::vector<float>& v, const std::vector<int64_t>& idx, int cols) {
+  auto all = torch::from_blob(const_cast<float*>(v.data()),
+                              {static_cast<int64_t>(v.size() / std::max(cols, 1)), cols});
+  return all.index_select(0, torch::tensor(idx)).clone();
+}
+
+void put_vec(torch::serialize::OutputArchive& ar, const std::string& key,
+             const std::vector<float>& v) {
+  ar.write(
+      key,
+      torch::from_blob(const_cast<float*>(v.data()), {static_cast<int64_t>(v.size())}).clone());
+}
+
+void get_vec(torch::serialize::InputArchive& ar, const std::string& key, std::vector<float>* v) {
+  torch::Tensor t;
+  ar.read(key, t);
+  t = t.contiguous();
+  if (t.numel() != static_cast<int64_t>(v->size()))
+    throw c10::Error({__func__, __FILE__, __LINE__}, key + " has another size");
+  std::copy(t.data_ptr<float>(), t.data_ptr<float>() + t.numel(), v->begin());
+}
+
+}  // namespace
+
+struct HRACManager::Impl {
+  EnvSpec spec;
+  HRACSettings s;
+  int od, gd, ad, k;
+  Vec scale;
+  torch::Tensor scale_t;                 // 1 x gd
+  torch::Tensor goal_center, goal_half;  // 1 x gd
+  torch::Tensor obs_offset, obs_scale;   // 1 x od
+  torch::nn::Sequential actor{nullptr}, actor_t{nullptr};
+  torch::nn::Sequential q1{nullptr}, q2{nullptr}, q1_t{nullptr}, q2_t{nullptr};
+  torch::nn::Sequential psi{nullptr};
+  std::unique_ptr<torch::optim::Adam> actor_opt, critic_opt, psi_opt;
+  long long updates = 0;
+  double last_actor_loss = 0, last_adj_loss = 0, last_adjacency_loss = 0;
+  long long adjacency_trainings = 0;
+
+  // manager replay: a ring of `cap` segments, float32
+  long long cap = 0, added = 0;
+  std::vector<float> r_obs0, r_goal, r_sg, r_ag0, r_agend, r_obsend, r_obs, r_act, r_rew, r_term,
+      r_steps;
+
+  // adjacency: grid cells seen so far, their symmetric k-step adjacency, pending trajectories
+  std::map<std::vector<int64_t>, int> cell_index;
+  std::vector<float> cell_center;  // cells x gd (world units)
+  std::vector<uint8_t> adj;        // max_cells x max_cells
+  std::vector<float> pending;      // achieved goals of pending trajectories, concatenated
+  std::vector<float> pending_len;  // their lengths
+  long long pending_states = 0;
+
+  Impl(const EnvSpec& sp, const HRACSettings& st, uint64_t seed) : spec(sp), s(st) {
+    od = spec.obs_dim;
+    gd = spec.goal_dim;
+    ad = spec.act_dim;
+    k = s.k;
+    torch::manual_seed(derive_seed(seed, "hrac/networks"));
+    scale.assign(gd, s.scale);
+    for (int i = 2; i < gd; ++i) scale[i] = s.scale_extra;
+    scale_t = to_tensor(scale.data(), 1, gd);
+    std::vector<double> c(gd), h(gd);
+    for (int i = 0; i < gd; ++i) {
+      c[i] = 0.5 * (spec.goal_low[i] + spec.goal_high[i]);
+      h[i] = std::max(1e-6, 0.5 * (spec.goal_high[i] - spec.goal_low[i]));
+    }
+    goal_center = to_tensor(c.data(), 1, gd);
+    goal_half = to_tensor(h.data(), 1, gd);
+    obs_offset = to_tensor(spec.obs_offset.data(), 1, od);
+    obs_scale = to_tensor(spec.obs_scale.data(), 1, od);
+    actor = make_mlp(od + gd, s.hidden, gd);
+    actor_t = make_mlp(od + gd, s.hidden, gd);
+    q1 = make_mlp(od + 2 * gd, s.hidden, 1);
+    q2 = make_mlp(od + 2 * gd, s.hidden, 1);
+    q1_t = make_mlp(od + 2 * gd, s.hidden, 1);
+    q2_t = make_mlp(od + 2 * gd, s.hidden, 1);
+    hard_update(*actor_t, *actor);
+    hard_update(*q1_t, *q1);
+    hard_update(*q2_t, *q2);
+    psi = make_mlp(gd, {s.adj_hidden, s.adj_hidden, s.adj_hidden}, s.adj_embedding);
+    actor_opt = std::make_unique<torch::optim::Adam>(actor->parameters(),
+                                                     torch::optim::AdamOptions(s.actor_lr));
+    std::vector<torch::Tensor> cp = q1->parameters();
+    for (auto& p : q2->parameters()) cp.push_back(p);
+    critic_opt = std::make_unique<torch::optim::Adam>(
+        cp, torch::optim::AdamOptions(s.critic_lr).weight_decay(s.critic_weight_decay));
+    psi_opt = std::make_unique<torch::optim::Adam>(psi->parameters(),
+                                                   torch::optim::AdamOptions(s.adj_lr));
+    cap = std::max<long long>(1, s.buffer);
+    adj.assign(static_cast<size_t>(s.adj_max_cells) * s.adj_max_cells, 0);
+  }
+
+  torch::Tensor norm_obs(const torch::Tensor& o) const { return (o - obs_offset) / obs_scale; }
+  torch::Tensor norm_goal(const torch::Tensor& g) const { return (g - goal_center) / goal_half; }
+  // relative subgoal in world units from normalized obs and goal
+  torch::Tensor pi(torch::nn::Sequential& net, const torch::Tensor& on, const torch::Tensor& gn) {
+    return torch::tanh(net->forward(torch::cat({on, gn}, 1))) * scale_t;
+  }
+  torch::Tensor critic_in(const torch::Tensor& on, const torch::Tensor& gn,
+                          const torch::Tensor& sg) const {
+    return torch::cat({on, gn, sg / scale_t}, 1);
+  }
+  long long size() const { return std::min(added, cap); }
+
+  void grow_replay() {
+    // the ring's arrays grow with use, so a short run does not pay for the whole capacity
+    const size_t n = static_cast<size_t>(size());
+    auto fit = [&](std::vector<float>& v, size_t per) {
+      if (v.size() < n * per)
+        v.resize(std::min<size_t>(std::max(n * per, 2 * v.size()), static_cast<size_t>(cap) * per));
+    };
+    fit(r_obs0, od);
+    fit(r_goal, gd);
+    fit(r_sg, gd);
+    fit(r_ag0, gd);
+    fit(r_agend, gd);
+    fit(r_obsend, od);
+    fit(r_obs, static_cast<size_t>(k) * od);
+    fit(r_act, static_cast<size_t>(k) * ad);
+    fit(r_rew, 1);
+    fit(r_term, 1);
+    fit(r_steps, 1);
+  }
+
+  int cell_of(const float* g, bool create) {
+    std::vector<int64_t> key(gd);
+    for (int i = 0; i < gd; ++i) key[i] = std::llround(g[i] / s.adj_cell);
+    auto it = cell_index.find(key);
+    if (it != cell_index.end()) return it->second;
+    if (!create || static_cast<int>(cell_index.size()) >= s.adj_max_cells) return -1;
+    int id = static_cast<int>(cell_index.size());
+    cell_index.emplace(key, id);
+    for (int i = 0; i < gd; ++i) cell_center.push_back(static_cast<float>(key[i] * s.adj_cell));
+    adj[static_cast<size_t>(id) * s.adj_max_cells + id] = 1;
+    return id;
+  }
+
+  torch::Tensor embed(const torch::Tensor& g_world) { return psi->forward(norm_goal(g_world)); }
+};
+
+HRACManager::HRACManager(const EnvSpec& spec, const HRACSettings& settings, uint64_t seed)
+    : impl_(std::make_unique<Impl>(spec, settings, seed)) {}
+HRACManager::~HRACManager() = default;
+
+const HRACSettings& HRACManager::settings() const { return impl_->s; }
+const Vec& HRACManager::scale() const { return impl_->scale; }
+long long HRACManager::transitions() const { return impl_->size(); }
+long long HRACManager::updates() const { return impl_->updates; }
+bool HRACManager::adjacency_trained() const { return impl_->adjacency_trainings > 0; }
+bool HRACManager::adjacency_due() const {
+  return impl_->s.adjacency && impl_->pending_states >= impl_->s.adj_interval;
+}
+
+Vec HRACManager::propose(const double* obs, const double* goal, Rng* explore) const {
+  torch::NoGradGuard no_grad;
+  Impl& m = *impl_;
+  auto sg =
+      m.pi(m.actor, m.norm_obs(to_tensor(obs, 1, m.od)), m.norm_goal(to_tensor(goal, 1, m.gd)))
+          .contiguous();
+  Vec out(sg.data_ptr<float>(), sg.data_ptr<float>() + m.gd);
+  if (explore)
+    for (int i = 0; i < m.gd; ++i)
+      out[i] = std::clamp(out[i] + m.s.explore_noise * explore->normal(), -m.scale[i], m.scale[i]);
+  return out;
+}
+
+void HRACManager::add_segment(const ManagerSegment& seg) {
+  Impl& m = *impl_;
+  if (seg.steps <= 0 || seg.steps > m.k)
+    throw Error("hrac: segment of " + std::to_string(seg.steps) +
+                " steps (k = " + std::to_string(m.k) + ")");
+  const size_t slot = static_cast<size_t>(m.added % m.cap);
+  ++m.added;
+  m.grow_replay();
+  auto put = [](std::vector<float>& dst, size_t at, const double* src, size_t n) {
+    for (size_t i = 0; i < n; ++i) dst[at + i] = static_cast<float>(src[i]);
+  };
+  const size_t od = m.od, gd = m.gd, ad = m.ad, k = m.k;
+  put(m.r_obs0, slot * od, seg.obs0.data(), od);
+  put(m.r_goal, slot * gd, seg.goal.data(), gd);
+  put(m.r_sg, slot * gd, seg.subgoal.data(), gd);
+  put(m.r_ag0, slot * gd, seg.ag0.data(), gd);
+  put(m.r_agend, slot * gd, seg.ag_end.data(), gd);
+  put(m.r_obsend, slot * od, seg.obs_end.data(), od);
+  std::fill(m.r_obs.begin() + slot * k * od, m.r_obs.begin() + (slot + 1) * k * od, 0.f);
+  std::fill(m.r_act.begin() + slot * k * ad, m.r_act.begin() + (slot + 1) * k * ad, 0.f);
+  put(m.r_obs, slot * k * od, seg.obs.data(), seg.steps * od);
+  put(m.r_act, slot * k * ad, seg.actions.data(), seg.steps * ad);
+  m.r_rew[slot] = static_cast<float>(seg.reward);
+  m.r_term[slot] = seg.terminal ? 1.f : 0.f;
+  m.r_steps[slot] = static_cast<float>(seg.steps);
+}
+
+void HRACManager::add_trajectory(const std::vector<double>& achieved, int count) {
+  Impl& m = *impl_;
+  if (!m.s.adjacency || count <= 0) return;
+  for (size_t i = 0; i < static_cast<size_t>(count) * m.gd; ++i)
+    m.pending.push_back(static_cast<float>(achieved[i]));
+  m.pending_len.push_back(static_cast<float>(count));
+  m.pending_states += count;
+}
+
+ManagerStats HRACManager::update(const LowLevelAgent& low, Rng& rng) {
+  Impl& m = *impl_;
+  const HRACSettings& s = m.s;
+  ManagerStats st;
+  const long long have = m.size();
+  if (have < s.batch_size) return st;
+  const int B = s.batch_size, od = m.od, gd = m.gd, ad = m.ad, k = m.k;
+  std::vector<int64_t> idx(B);
+  for (auto& i : idx) i = static_cast<int64_t>(rng.index(static_cast<uint64_t>(have)));
+  auto obs0 = rows_of(m.r_obs0, idx, od), goal = rows_of(m.r_goal, idx, gd);
+  auto sg = rows_of(m.r_sg, idx, gd), ag0 = rows_of(m.r_ag0, idx, gd);
+  auto agend = rows_of(m.r_agend, idx, gd), obsend = rows_of(m.r_obsend, idx, od);
+  auto rew = rows_of(m.r_rew, idx, 1), term = rows_of(m.r_term, idx, 1);
+
+  if (s.correction) {
+    // Candidates per transition: the stored subgoal, the achieved difference, and Gaussian draws
+    // around the difference; each is scored by how well the current low level reproduces the
+    // stored actions when chasing ag0 + candidate.
+    const int C = 2 + s.correction_samples;
+    std::vector<float> cand(static_cast<size_t>(B) * C * gd);
+    auto sga = sg.contiguous(), diff = (agend - ag0).contiguous();
+    const float* ps = sga.data_ptr<float>();
+    const float* pd = diff.data_ptr<float>();
+    for (int b = 0; b < B; ++b)
+      for (int c = 0; c < C; ++c)
+        for (int i = 0; i < gd; ++i) {
+          double v = c == 0 ? ps[b * gd + i] : pd[b * gd + i];
+          if (c >= 2) v += 0.5 * m.scale[i] * rng.normal();
+          cand[(static_cast<size_t>(b) * C + c) * gd + i] =
+              static_cast<float>(std::clamp(v, -m.scale[i], m.scale[i]));
+        }
+    const size_t rows = static_cast<size_t>(B) * C * k;
+    std::vector<float> in_obs(rows * od), in_goal(rows * gd), out(rows * ad);
+    auto ag0a = ag0.contiguous();
+    const float* pa = ag0a.data_ptr<float>();
+    for (int b = 0; b < B; ++b) {
+      const float* so = &m.r_obs[static_cast<size_t>(idx[b]) * k * od];
+      for (int c = 0; c < C; ++c)
+        for (int t = 0; t < k; ++t) {
+          size_t r = (static_cast<size_t>(b) * C + c) * k + t;
+          std::copy(so + t * od, so + (t + 1) * od, &in_obs[r * od]);
+          for (int i = 0; i < gd; ++i)
+            in_goal[r * gd + i] = pa[b * gd + i] + cand[(static_cast<size_t>(b) * C + c) * gd + i];
+        }
+    }
+    low.act_batch(in_obs.data(), in_goal.data(), static_cast<int>(rows), out.data());
+    std::vector<float> chosen(static_cast<size_t>(B) * gd);
+    int kept = 0;
+    for (int b = 0; b < B; ++b) {
+      const int steps = static_cast<int>(m.r_steps[idx[b]]);
+      const float* sa = &m.r_act[static_cast<size_t>(idx[b]) * k * ad];
+      int best = 0;
+      double best_score = -1e300;
+      for (int c = 0; c < C; ++c) {
+        double score = 0;
+        for (int t = 0; t < steps; ++t) {
+          const float* a = &out[((static_cast<size_t>(b) * C + c) * k + t) * ad];
+          for (int j = 0; j < ad; ++j) score -= (a[j] - sa[t * ad + j]) * (a[j] - sa[t * ad + j]);
+        }
+        if (score > best_score) {
+          best_score = score;
+          best = c;
+        }
+      }
+      kept += best == 0;
+      std::copy(&cand[(static_cast<size_t>(b) * C + best) * gd],
+                &cand[(static_cast<size_t>(b) * C + best + 1) * gd], &chosen[b * gd]);
+    }
+    sg = to_tensor(chosen, B, gd);
+    st.correction_kept = static_cast<double>(kept) / B;
+  }
+
+  auto on = m.norm_obs(obs0), gn = m.norm_goal(goal), onext = m.norm_obs(obsend);
+  torch::Tensor y;
+  {
+    torch::NoGradGuard no_grad;
+    std::vector<float> noise(static_cast<size_t>(B) * gd);
+    for (int b = 0; b < B; ++b)
+      for (int i = 0; i < gd; ++i) {
+        double e = rng.normal() * s.target_noise * m.scale[i];
+        double c = s.target_noise_clip * m.scale[i];
+        noise[b * gd + i] = static_cast<float>(std::clamp(e, -c, c));
+      }
+    auto na = torch::max(
+        torch::min(m.pi(m.actor_t, onext, gn) + to_tensor(noise, B, gd), m.scale_t), -m.scale_t);
+    auto in = m.critic_in(onext, gn, na);
+    auto qt = torch::min(m.q1_t->forward(in), m.q2_t->forward(in));
+    y = rew * s.reward_scale + (1 - term) * s.gamma * qt;
+  }
+  auto in = m.critic_in(on, gn, sg);
+  auto critic_loss =
+      torch::smooth_l1_loss(m.q1->forward(in), y) + torch::smooth_l1_loss(m.q2->forward(in), y);
+  if (!all_finite(critic_loss)) {
+    st.nonfinite = "manager critic loss";
+    return st;
+  }
+  m.critic_opt->zero_grad();
+  critic_loss.backward();
+  if (!grads_finite(*m.critic_opt)) {
+    m.critic_opt->zero_grad();
+    st.nonfinite = "manager critic gradient";
+    return st;
+  }
+  m.critic_opt->step();
+  ++m.updates;
+
+  if (m.updates % s.policy_delay == 0) {
+    auto a = m.pi(m.actor, on, gn);
+    auto actor_loss = -m.q1->forward(m.critic_in(on, gn, a)).mean();
+    torch::Tensor adj_loss;
+    if (s.adjacency && m.adjacency_trainings > 0) {
+      // the subgoal must stay within k steps of the achieved goal in the learned embedding
+      auto d = (m.embed(ag0) - m.embed(ag0 + a)).pow(2).sum(1).add(1e-12).sqrt();
+      adj_loss = torch::relu(d - 0.5 * (s.adj_margin_pos + s.adj_margin_neg)).mean();
+      actor_loss = actor_loss + s.adj_coeff * adj_loss;
+    }
+    m.actor_opt->zero_grad();
+    m.psi_opt->zero_grad();
+    actor_loss.backward();
+    m.psi_opt->zero_grad();  // psi is trained by its own contrastive loss only
+    if (!all_finite(actor_loss) || !grads_finite(*m.actor_opt)) {
+      m.actor_opt->zero_grad();
+      st.nonfinite = all_finite(actor_loss) ? "manager actor gradient" : "manager actor loss";
+      return st;
+    }
+    m.actor_opt->step();
+    m.last_actor_loss = actor_loss.item<double>();
+    m.last_adj_loss = adj_loss.defined() ? adj_loss.item<double>() : 0;
+    soft_update(*m.actor_t, *m.actor, s.tau);
+    soft_update(*m.q1_t, *m.q1, s.tau);
+    soft_update(*m.q2_t, *m.q2, s.tau);
+  }
+  st.critic_loss = critic_loss.item<double>();
+  st.actor_loss = m.last_actor_loss;
+  st.adj_loss = m.last_adj_loss;
+  st.adjacency_loss = m.last_adjacency_loss;
+  st.adjacency_trainings = m.adjacency_trainings;
+  return st;
+}
+
+ManagerStats HRACManager::train_adjacency(Rng& rng) {
+  Impl& m = *impl_;
+  const HRACSettings& s = m.s;
+  ManagerStats st;
+  const int gd = m.gd, M = s.adj_max_cells;
+  // labels: cells within k - 1 steps of each other in one trajectory are adjacent
+  size_t at = 0;
+  std::vector<int> cells;
+  for (float lenf : m.pending_len) {
+    const int len = static_cast<int>(lenf);
+    cells.assign(len, -1);
+    for (int t = 0; t < len; ++t) cells[t] = m.cell_of(&m.pending[(at + t) * gd], true);
+    for (int i = 0; i < len; ++i)
+      for (int j = i + 1; j < std::min(len, i + s.k); ++j)
+        if (cells[i] >= 0 && cells[j] >= 0) {
+          m.adj[static_cast<size_t>(cells[i]) * M + cells[j]] = 1;
+          m.adj[static_cast<size_t>(cells[j]) * M + cells[i]] = 1;
+        }
+    at += len;
+  }
+  m.pending.clear();
+  m.pending_len.clear();
+  m.pending_states = 0;
+  const int n = static_cast<int>(m.cell_index.size());
+  if (n < 2) return st;
+  std::vector<std::pair<int, int>> pos;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      if (i != j && m.adj[static_cast<size_t>(i) * M + j]) pos.emplace_back(i, j);
+  auto centers = to_tensor(m.cell_center, n, gd);
+  const int steps = std::max(1, s.adj_pairs_per_epoch / s.adj_batch);
+  double epoch_loss = 0;
+  for (int e = 0; e < s.adj_epochs; ++e) {
+    epoch_loss = 0;
+    for (int it = 0; it < steps; ++it) {
+      std::vector<int64_t> a(s.adj_batch), b(s.adj_batch);
+      std::vector<float> label(s.adj_batch);
+      for (int r = 0; r < s.adj_batch; ++r) {
+        if (r % 2 == 0 && !pos.empty()) {
+          auto p = pos[rng.index(pos.size())];
+          a[r] = p.first;
+          b[r] = p.second;
+        } else {
+          a[r] = static_cast<int64_t>(rng.index(n));
+          b[r] = static_cast<int64_t>(rng.index(n));
+        }
+        label[r] = m.adj[static_cast<size_t>(a[r]) * M + b[r]] ? 1.f : 0.f;
+      }
+      auto ea = m.embed(centers.index_select(0, torch::tensor(a)));
+      auto eb = m.embed(centers.index_select(0, torch::tensor(b)));
+      auto d = (ea - eb).pow(2).sum(1).add(1e-12).sqrt();
+      auto lab = torch::from_blob(label.data(), {s.adj_batch}).clone();
+      auto loss =
+          (lab * torch::relu(d - s.adj_margin_pos) + (1 - lab) * torch::relu(s.adj_margin_neg - d))
+              .mean();
+      if (!all_finite(loss)) {
+        st.nonfinite = "adjacency loss";
+        return st;
+      }
+      m.psi_opt->zero_grad();
+      loss.backward();
+      if (!grads_finite(*m.psi_opt)) {
+        m.psi_opt->zero_grad();
+        st.nonfinite = "adjacency gradient";
+        return st;
+      }
+      m.psi_opt->step();
+      epoch_loss += loss.item<double>() / steps;
+    }
+  }
+  ++m.adjacency_trainings;
+  m.last_adjacency_loss = epoch_loss;
+  st.adjacency_loss = epoch_loss;
+  st.adjacency_trainings = m.adjacency_trainings;
+  return st;
+}
+
+void HRACManager::adjacency_distance(const double* a, const double* b, int n, double* out) const {
+  torch::NoGradGuard no_grad;
+  Impl& m = *impl_;
+  auto d = (m.embed(to_tensor(a, n, m.gd)) - m.embed(to_tensor(b, n, m.gd)))
+               .pow(2)
+               .sum(1)
+               .sqrt()
+               .contiguous();
+  for (int i = 0; i < n; ++i) out[i] = d.data_ptr<float>()[i];
+}
+
+namespace {
+void save_module(torch::serialize::OutputArchive& ar, const std::string& key,
+                 const torch::nn::Module& m) {
+  torch::serialize::OutputArchive sub;
+  m.save(sub);
+  ar.write(key, sub);
+}
+void load_module(torch::serialize::InputArchive& ar, const std::string& key, torch::nn::Module& m) {
+  torch::serialize::InputArchive sub;
+  ar.read(key, sub);
+  m.load(sub);
+}
+template <typename Opt>
+void save_opt(torch::serialize::OutputArchive& ar, const std::string& key, const Opt& o) {
+  torch::serialize::OutputArchive sub;
+  o.save(sub);
+  ar.write(key, sub);
+}
+template <typename Opt>
+void load_opt(torch::serialize::InputArchive& ar, const std::string& key, Opt& o) {
+  torch::serialize::InputArchive sub;
+  ar.read(key, sub);
+  o.load(sub);
+}
+torch::Tensor i64(long long v) { return torch::tensor(static_cast<int64_t>(v)); }
+}  // namespace
+
+std::string HRACManager::save() const {
+  Impl& m = *impl_;
+  torch::serialize::OutputArchive ar;
+  save_module(ar, "actor", *m.actor);
+  save_module(ar, "actor_t", *m.actor_t);
+  save_module(ar, "q1", *m.q1);
+  save_module(ar, "q2", *m.q2);
+  save_module(ar, "q1_t", *m.q1_t);
+  save_module(ar, "q2_t", *m.q2_t);
+  save_module(ar, "psi", *m.psi);
+  save_opt(ar, "actor_opt", *m.actor_opt);
+  save_opt(ar, "critic_opt", *m.critic_opt);
+  save_opt(ar, "psi_opt", *m.psi_opt);
+  ar.write("updates", i64(m.updates));
+  ar.write("added", i64(m.added));
+  ar.write("adjacency_trainings", i64(m.adjacency_trainings));
+  ar.write("pending_states", i64(m.pending_states));
+  ar.write("losses", torch::tensor(std::vector<double>{m.last_actor_loss, m.last_adj_loss,
+                                                       m.last_adjacency_loss},
+                                   torch::kFloat64));
+  // only the filled part of the ring is written
+  const size_t n = static_cast<size_t>(m.size());
+  auto prefix = [&](const std::vector<float>& v, size_t per) {
+    return std::vector<float>(v.begin(), v.begin() + n * per);
+  };
+  put_vec(ar, "r_obs0", prefix(m.r_obs0, m.od));
+  put_vec(ar, "r_goal", prefix(m.r_goal, m.gd));
+  put_vec(ar, "r_sg", prefix(m.r_sg, m.gd));
+  put_vec(ar, "r_ag0", prefix(m.r_ag0, m.gd));
+  put_vec(ar, "r_agend", prefix(m.r_agend, m.gd));
+  put_vec(ar, "r_obsend", prefix(m.r_obsend, m.od));
+  put_vec(ar, "r_obs", prefix(m.r_obs, static_cast<size_t>(m.k) * m.od));
+  put_vec(ar, "r_act", prefix(m.r_act, static_cast<size_t>(m.k) * m.ad));
+  put_vec(ar, "r_rew", prefix(m.r_rew, 1));
+  put_vec(ar, "r_term", prefix(m.r_term, 1));
+  put_vec(ar, "r_steps", prefix(m.r_steps, 1));
+  put_vec(ar, "cell_center", m.cell_center);
+  put_vec(ar, "pending", m.pending);
+  put_vec(ar, "pending_len", m.pending_len);
+  const int cells = static_cast<int>(m.cell_index.size());
+  std::vector<float> adj_rows;
+  for (int i = 0; i < cells; ++i)
+    for (int j = 0; j < cells; ++j)
+      adj_rows.push_back(m.adj[static_cast<size_t>(i) * m.s.adj_max_cells + j]);
+  put_vec(ar, "adj", adj_rows);
+  std::ostringstream os;
+  ar.save_to(os);
+  return os.str();
+}
+
+void HRACManager::load(const std::string& bytes, const std::string& source) {
+  Impl& m = *impl_;
+  try {
+    torch::serialize::InputArchive ar;
+    std::istringstream is(bytes);
+    ar.load_from(is);
+    load_module(ar, "actor", *m.actor);
+    load_module(ar, "actor_t", *m.actor_t);
+    load_module(ar, "q1", *m.q1);
+    load_module(ar, "q2", *m.q2);
+    load_module(ar, "q1_t", *m.q1_t);
+    load_module(ar, "q2_t", *m.q2_t);
+    load_module(ar, "psi", *m.psi);
+    load_opt(ar, "actor_opt", *m.actor_opt);
+    load_opt(ar, "critic_opt", *m.critic_opt);
+    load_opt(ar, "psi_opt", *m.psi_opt);
+    auto read_int = [&](const std::string& key) {
+      torch::Tensor v;  // a fresh tensor each time: reading into a defined one keeps its dtype
+      ar.read(key, v);
+      return static_cast<long long>(v.item<int64_t>());
+    };
+    m.updates = read_int("updates");
+    m.added = read_int("added");
+    m.adjacency_trainings = read_int("adjacency_trainings");
+    m.pending_states = read_int("pending_states");
+    torch::Tensor losses;
+    ar.read("losses", losses);
+    losses = losses.to(torch::kFloat64).contiguous();
+    if (losses.numel() != 3)
+      throw c10::Error({__func__, __FILE__, __LINE__}, "losses has another size");
+    m.last_actor_loss = losses.data_ptr<double>()[0];
+    m.last_adj_loss = losses.data_ptr<double>()[1];
+    m.last_adjacency_loss = losses.data_ptr<double>()[2];
+    const size_t n = static_cast<size_t>(m.size());
+    auto fill = [&](const std::string& key, std::vector<float>* v, size_t per) {
+      std::vector<float> tmp(n * per);
+      get_vec(ar, key, &tmp);
+      v->assign(std::max(v->size(), n * per), 0.f);
+      std::copy(tmp.begin(), tmp.end(), v->begin());
+    };
+    fill("r_obs0", &m.r_obs0, m.od);
+    fill("r_goal", &m.r_goal, m.gd);
+    fill("r_sg", &m.r_sg, m.gd);
+    fill("r_ag0", &m.r_ag0, m.gd);
+    fill("r_agend", &m.r_agend, m.gd);
+    fill("r_obsend", &m.r_obsend, m.od);
+    fill("r_obs", &m.r_obs, static_cast<size_t>(m.k) * m.od);
+    fill("r_act", &m.r_act, static_cast<size_t>(m.k) * m.ad);
+    fill("r_rew", &m.r_rew, 1);
+    fill("r_term", &m.r_term, 1);
+    fill("r_steps", &m.r_steps, 1);
+    auto read_all = [&](const std::string& key) {
+      torch::Tensor v;
+      ar.read(key, v);
+      v = v.contiguous();
+      return std::vector<float>(v.data_ptr<float>(), v.data_ptr<float>() + v.numel());
+    };
+    std::vector<float> centers = read_all("cell_center");
+    m.pending = read_all("pending");
+    m.pending_len = read_all("pending_len");
+    std::vector<float> adj_rows = read_all("adj");
+    const int cells = static_cast<int>(centers.size() / std::max(m.gd, 1));
+    if (cells > m.s.adj_max_cells || adj_rows.size() != static_cast<size_t>(cells) * cells)
+      throw c10::Error({__func__, __FILE__, __LINE__}, "adjacency matrix has another size");
+    m.cell_index.clear();
+    m.cell_center.clear();
+    std::fill(m.adj.begin(), m.adj.end(), 0);
+    for (int c = 0; c < cells; ++c) m.cell_of(&centers[static_cast<size_t>(c) * m.gd], true);
+    for (int i = 0; i < cells; ++i)
+      for (int j = 0; j < cells; ++j)
+        m.adj[static_cast<size_t>(i) * m.s.adj_max_cells + j] =
+            adj_rows[static_cast<size_t>(i) * cells + j] > 0.5f;
+  } catch (const c10::Error& e) {
+    std::string what = e.what_without_backtrace();
+    throw Error(source + ": HRAC manager state does not match this config (" +
+                what.substr(0, what.find('\n')) + ")");
+  }
+}
+
+}  // namespace dgrl

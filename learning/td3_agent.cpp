@@ -1,0 +1,381 @@
+#include "learning/td3_agent.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "core/error.h"
+#include "learning/nets.h"
+#include "learning/vq.h"
+
+namespace dgrl {
+
+struct TD3Agent::Impl {
+  EnvSpec spec;
+  LowLevelSettings s;
+  int od, gd, ad, feat;
+  torch::Tensor goal_center, goal_half;  // 1 x gd: goal normalization from the spec's bounds
+  torch::Tensor obs_offset, obs_scale;   // 1 x od
+  torch::nn::Sequential encoder{nullptr}, decoder{nullptr};
+  FactorizedVQ vq{nullptr};
+  torch::nn::Sequential actor{nullptr}, actor_t{nullptr};
+  torch::nn::Sequential q1{nullptr}, q2{nullptr}, q1_t{nullptr}, q2_t{nullptr};
+  std::unique_ptr<torch::optim::Adam> actor_opt, critic_opt, ae_opt;
+  long long updates = 0;
+  double last_actor_loss = 0;
+
+  Impl(const EnvSpec& sp, const LowLevelSettings& st, uint64_t seed) : spec(sp), s(st) {
+    od = spec.obs_dim;
+    gd = spec.goal_dim;
+    ad = spec.act_dim;
+    const int zdim = s.vq.groups * s.vq.group_dim;
+    feat = s.bottleneck ? zdim : gd;
+    // Networks are initialised from their own stream; nothing after construction draws from
+    // torch's generator (noise comes from dgrl::Rng), so a checkpoint need not save it.
+    torch::manual_seed(derive_seed(seed, "networks"));
+    std::vector<double> c(gd), h(gd);
+    for (int k = 0; k < gd; ++k) {
+      c[k] = 0.5 * (spec.goal_low[k] + spec.goal_high[k]);
+      h[k] = std::max(1e-6, 0.5 * (spec.goal_high[k] - spec.goal_low[k]));
+    }
+    goal_center = to_tensor(c.data(), 1, gd);
+    goal_half = to_tensor(h.data(), 1, gd);
+    obs_offset = to_tensor(spec.obs_offset.data(), 1, od);
+    obs_scale = to_tensor(spec.obs_scale.data(), 1, od);
+    encoder = make_mlp(gd, s.vq.hidden, zdim);
+    decoder = make_mlp(zdim, s.vq.hidden, gd);
+    vq = FactorizedVQ(s.vq);
+    actor = make_mlp(od + feat, s.td3.hidden, ad);
+    actor_t = make_mlp(od + feat, s.td3.hidden, ad);
+    q1 = make_mlp(od + feat + ad, s.td3.hidden, 1);
+    q2 = make_mlp(od + feat + ad, s.td3.hidden, 1);
+    q1_t = make_mlp(od + feat + ad, s.td3.hidden, 1);
+    q2_t = make_mlp(od + feat + ad, s.td3.hidden, 1);
+    hard_update(*actor_t, *actor);
+    hard_update(*q1_t, *q1);
+    hard_update(*q2_t, *q2);
+    actor_opt = std::make_unique<torch::optim::Adam>(actor->parameters(),
+                                                     torch::optim::AdamOptions(s.td3.actor_lr));
+    std::vector<torch::Tensor> cp = q1->parameters();
+    for (auto& p : q2->parameters()) cp.push_back(p);
+    critic_opt =
+        std::make_unique<torch::optim::Adam>(cp, torch::optim::AdamOptions(s.td3.critic_lr));
+    std::vector<torch::Tensor> ap = encoder->parameters();
+    for (auto& p : decoder->parameters()) ap.push_back(p);
+    ae_opt = std::make_unique<torch::optim::Adam>(ap, torch::optim::AdamOptions(s.vq.lr));
+  }
+
+  torch::Tensor norm_goal(const torch::Tensor& g) const { return (g - goal_center) / goal_half; }
+  torch::Tensor norm_obs(const torch::Tensor& o) const { return (o - obs_offset) / obs_scale; }
+
+  // features of raw goals for the policy (no EMA update)
+  torch::Tensor goal_features(const torch::Tensor& g_raw) {
+    auto gn = norm_goal(g_raw);
+    if (!s.bottleneck) return gn;
+    return vq->forward(encoder->forward(gn), false).z_q;
+  }
+
+  torch::Tensor critic_in(const torch::Tensor& o, const torch::Tensor& f, const torch::Tensor& a) {
+    return torch::cat({o, f, a}, 1);
+  }
+};
+
+namespace {
+
+bool all_finite(const torch::Tensor& t) { return torch::isfinite(t).all().item<bool>(); }
+
+// One reduction over every gradient of an optimizer: a NaN or Inf anywhere (or a float overflow
+// in the sum, which is as unusable) makes the total non-finite. Cheaper than one isfinite per
+// tensor, and it runs once per update.
+bool grads_finite(const torch::optim::Optimizer& opt) {
+  torch::NoGradGuard no_grad;
+  double total = 0;
+  for (const auto& group : opt.param_groups())
+    for (const auto& p : group.params())
+      if (p.grad().defined()) total += p.grad().sum().item<double>();
+  return std::isfinite(total);
+}
+
+void zero_all(torch::optim::Optimizer& a, torch::optim::Optimizer& b) {
+  a.zero_grad();
+  b.zero_grad();
+}
+
+}  // namespace
+
+TD3Agent::TD3Agent(const EnvSpec& spec, const LowLevelSettings& settings, uint64_t seed)
+    : impl_(std::make_unique<Impl>(spec, settings, seed)) {}
+TD3Agent::~TD3Agent() = default;
+
+const LowLevelSettings& TD3Agent::settings() const { return impl_->s; }
+long long TD3Agent::updates() const { return impl_->updates; }
+
+void TD3Agent::act(const double* obs, const Subgoal& subgoal, double* action) const {
+  torch::NoGradGuard no_grad;
+  Impl& m = *impl_;
+  auto o = m.norm_obs(to_tensor(obs, 1, m.od));
+  torch::Tensor f;
+  if (subgoal.is_code && m.s.bottleneck) {
+    auto idx =
+        torch::tensor(std::vector<int64_t>(subgoal.code.begin(), subgoal.code.end())).view({1, -1});
+    f = m.vq->embed(idx);
+  } else {
+    f = m.goal_features(to_tensor(subgoal.goal.data(), 1, m.gd));
+  }
+  auto a = torch::tanh(m.actor->forward(torch::cat({o, f}, 1))).contiguous();
+  const float* p = a.data_ptr<float>();
+  for (int k = 0; k < m.ad; ++k) action[k] = p[k];
+}
+
+void TD3Agent::act_batch(const float* obs, const float* goals, int n, float* actions) const {
+  torch::NoGradGuard no_grad;
+  Impl& m = *impl_;
+  auto o = m.norm_obs(torch::from_blob(const_cast<float*>(obs), {n, m.od}).clone());
+  auto f = m.goal_features(torch::from_blob(const_cast<float*>(goals), {n, m.gd}).clone());
+  auto a = torch::tanh(m.actor->forward(torch::cat({o, f}, 1))).contiguous();
+  std::copy(a.data_ptr<float>(), a.data_ptr<float>() + static_cast<size_t>(n) * m.ad, actions);
+}
+
+void TD3Agent::distance_batch(const float* obs, const float* goals, int n, float* out) const {
+  torch::NoGradGuard no_grad;
+  Impl& m = *impl_;
+  auto o = m.norm_obs(torch::from_blob(const_cast<float*>(obs), {n, m.od}).clone());
+  auto f = m.goal_features(torch::from_blob(const_cast<float*>(goals), {n, m.gd}).clone());
+  auto a = torch::tanh(m.actor->forward(torch::cat({o, f}, 1)));
+  auto in = m.critic_in(o, f, a);
+  auto v = torch::min(m.q1->forward(in), m.q2->forward(in)).view({n}).contiguous();
+  const double g = m.s.td3.gamma;
+  const float* p = v.data_ptr<float>();
+  for (int i = 0; i < n; ++i) out[i] = static_cast<float>(value_to_steps(p[i], g, m.spec.sparse_reward));
+}
+
+void TD3Agent::encode_batch(const double* goals, int n, std::vector<CodeTuple>* out) const {
+  torch::NoGradGuard no_grad;
+  Impl& m = *impl_;
+  out->resize(n);
+  const int G = m.s.vq.groups;
+  const int chunk = 4096;
+  for (int start = 0; start < n; start += chunk) {
+    int b = std::min(chunk, n - start);
+    auto g = m.norm_goal(to_tensor(goals + static_cast<size_t>(start) * m.gd, b, m.gd));
+    auto idx = m.vq->forward(m.encoder->forward(g), false).indices.contiguous();
+    const int64_t* p = idx.data_ptr<int64_t>();
+    for (int i = 0; i < b; ++i) {
+      CodeTuple& c = (*out)[start + i];
+      c.resize(G);
+      for (int k = 0; k < G; ++k) c[k] = static_cast<int32_t>(p[i * G + k]);
+    }
+  }
+}
+
+Vec TD3Agent::decode(const CodeTuple& code) const {
+  torch::NoGradGuard no_grad;
+  Impl& m = *impl_;
+  auto idx = torch::tensor(std::vector<int64_t>(code.begin(), code.end())).view({1, -1});
+  auto g = (m.decoder->forward(m.vq->embed(idx)) * m.goal_half + m.goal_center).contiguous();
+  const float* p = g.data_ptr<float>();
+  return Vec(p, p + m.gd);
+}
+
+UpdateStats TD3Agent::update(const Batch& batch, Rng& rng) {
+  Impl& m = *impl_;
+  const TD3Settings& t = m.s.td3;
+  const int n = batch.n;
+  UpdateStats st;
+  auto obs = m.norm_obs(to_tensor(batch.obs, n, m.od));
+  auto next_obs = m.norm_obs(to_tensor(batch.next_obs, n, m.od));
+  auto act = to_tensor(batch.action, n, m.ad);
+  auto rew = to_tensor(batch.reward, n, 1);
+  auto gn = m.norm_goal(to_tensor(batch.goal, n, m.gd));
+  // Inputs are checked before anything (EMA codebooks included) changes state.
+  if (!all_finite(obs) || !all_finite(next_obs) || !all_finite(act) || !all_finite(rew) ||
+      !all_finite(gn)) {
+    st.nonfinite = "batch input (observation, action, reward or goal)";
+    return st;
+  }
+
+  // Quantizer: autoencoder on this batch's goals, with the EMA codebook step.
+  const bool train_vq = m.s.train_quantizer || m.s.bottleneck;
+  torch::Tensor z, recon, ae_loss;
+  VQOutput q;
+  if (train_vq) {
+    z = m.encoder->forward(gn);
+    if (!all_finite(z)) {
+      st.nonfinite = "goal encoder output";
+      return st;
+    }
+    if (!m.vq->initialized()) m.vq->init_from(z, rng);
+    q = m.vq->forward(z, false);  // the EMA step waits until the losses are known finite
+    recon = torch::mse_loss(m.decoder->forward(q.z_q), gn);
+    ae_loss = recon + q.loss;
+  }
+  torch::Tensor feat;
+  if (m.s.bottleneck)
+    feat = m.s.vq.critic_grad ? q.z_q : q.z_q.detach();
+  else
+    feat = gn;
+  auto feat_d = feat.detach();
+
+  // TD target with clipped target policy smoothing; the noise comes from rng for reproducibility.
+  torch::Tensor y;
+  {
+    torch::NoGradGuard no_grad;
+    std::vector<float> noise(static_cast<size_t>(n) * m.ad);
+    for (auto& v : noise) {
+      double e = rng.normal() * t.target_noise;
+      v = static_cast<float>(std::clamp(e, -t.target_noise_clip, t.target_noise_clip));
+    }
+    auto na = (torch::tanh(m.actor_t->forward(torch::cat({next_obs, feat_d}, 1))) +
+               to_tensor(noise, n, m.ad))
+                  .clamp(-1.0, 1.0);
+    auto in = m.critic_in(next_obs, feat_d, na);
+    auto qt = torch::min(m.q1_t->forward(in), m.q2_t->forward(in));
+    y = rew + t.gamma * qt;
+    if (t.clip_target && m.spec.sparse_reward) y = y.clamp(-1.0 / (1.0 - t.gamma), 0.0);
+  }
+  auto in = m.critic_in(obs, feat, act);
+  auto c1 = m.q1->forward(in);
+  auto c2 = m.q2->forward(in);
+  auto critic_loss = torch::mse_loss(c1, y) + torch::mse_loss(c2, y);
+
+  // A non-finite loss or gradient skips the optimizer steps, so the networks keep their last
+  // finite values and the caller decides (stop or roll back) with the state still usable.
+  if (!all_finite(critic_loss)) st.nonfinite = "critic loss";
+  if (train_vq && st.nonfinite.empty() && !all_finite(ae_loss))
+    st.nonfinite = "quantizer loss (reconstruction + commitment)";
+  if (!st.nonfinite.empty()) return st;
+  zero_all(*m.critic_opt, *m.ae_opt);
+  if (train_vq)
+    (critic_loss + ae_loss).backward();
+  else
+    critic_loss.backward();
+  if (!grads_finite(*m.critic_opt)) st.nonfinite = "critic gradient";
+  if (train_vq && st.nonfinite.empty() && !grads_finite(*m.ae_opt))
+    st.nonfinite = "quantizer gradient";
+  if (!st.nonfinite.empty()) {
+    zero_all(*m.critic_opt, *m.ae_opt);
+    return st;
+  }
+  if (train_vq) {
+    m.vq->ema_update(z, q.indices);
+    m.ae_opt->step();
+  }
+  m.critic_opt->step();
+  ++m.updates;
+
+  if (m.updates % t.policy_delay == 0) {
+    auto a = torch::tanh(m.actor->forward(torch::cat({obs, feat_d}, 1)));
+    auto actor_loss =
+        -m.q1->forward(m.critic_in(obs, feat_d, a)).mean() + t.action_l2 * a.pow(2).mean();
+    m.actor_opt->zero_grad();
+    actor_loss.backward();
+    if (!all_finite(actor_loss) || !grads_finite(*m.actor_opt)) {
+      m.actor_opt->zero_grad();
+      st.nonfinite = all_finite(actor_loss) ? "actor gradient" : "actor loss";
+      return st;
+    }
+    m.actor_opt->step();
+    m.last_actor_loss = actor_loss.item<double>();
+    soft_update(*m.actor_t, *m.actor, t.tau);
+    soft_update(*m.q1_t, *m.q1, t.tau);
+    soft_update(*m.q2_t, *m.q2, t.tau);
+  }
+  if (train_vq && m.s.vq.restart_interval > 0 && m.updates % m.s.vq.restart_interval == 0)
+    st.restarted_codes = m.vq->restart_dead(z, rng);
+
+  st.critic_loss = critic_loss.item<double>();
+  st.actor_loss = m.last_actor_loss;
+  st.q_mean = c1.mean().item<double>();
+  if (train_vq) {
+    st.vq_commit = q.loss.item<double>();
+    st.vq_recon = recon.item<double>();
+  }
+  return st;
+}
+
+VQStats TD3Agent::vq_stats() const {
+  VQStats s;
+  s.used_codes = impl_->vq->used_codes();
+  s.perplexity = impl_->vq->perplexity();
+  return s;
+}
+
+namespace {
+void save_module(torch::serialize::OutputArchive& ar, const std::string& key,
+                 const torch::nn::Module& m) {
+  torch::serialize::OutputArchive sub;
+  m.save(sub);
+  ar.write(key, sub);
+}
+void load_module(torch::serialize::InputArchive& ar, const std::string& key, torch::nn::Module& m) {
+  torch::serialize::InputArchive sub;
+  ar.read(key, sub);
+  m.load(sub);
+}
+template <typename Opt>
+void save_opt(torch::serialize::OutputArchive& ar, const std::string& key, const Opt& o) {
+  torch::serialize::OutputArchive sub;
+  o.save(sub);
+  ar.write(key, sub);
+}
+template <typename Opt>
+void load_opt(torch::serialize::InputArchive& ar, const std::string& key, Opt& o) {
+  torch::serialize::InputArchive sub;
+  ar.read(key, sub);
+  o.load(sub);
+}
+}  // namespace
+
+std::string TD3Agent::save() const {
+  Impl& m = *impl_;
+  torch::serialize::OutputArchive ar;
+  save_module(ar, "encoder", *m.encoder);
+  save_module(ar, "decoder", *m.decoder);
+  save_module(ar, "vq", *m.vq);
+  save_module(ar, "actor", *m.actor);
+  save_module(ar, "actor_t", *m.actor_t);
+  save_module(ar, "q1", *m.q1);
+  save_module(ar, "q2", *m.q2);
+  save_module(ar, "q1_t", *m.q1_t);
+  save_module(ar, "q2_t", *m.q2_t);
+  save_opt(ar, "actor_opt", *m.actor_opt);
+  save_opt(ar, "critic_opt", *m.critic_opt);
+  save_opt(ar, "ae_opt", *m.ae_opt);
+  ar.write("updates", torch::tensor(static_cast<int64_t>(m.updates)));
+  ar.write("last_actor_loss", torch::tensor(m.last_actor_loss, torch::kFloat64));
+  std::ostringstream os;
+  ar.save_to(os);
+  return os.str();
+}
+
+void TD3Agent::load(const std::string& bytes, const std::string& source) {
+  Impl& m = *impl_;
+  try {
+    torch::serialize::InputArchive ar;
+    std::istringstream is(bytes);
+    ar.load_from(is);
+    load_module(ar, "encoder", *m.encoder);
+    load_module(ar, "decoder", *m.decoder);
+    load_module(ar, "vq", *m.vq);
+    load_module(ar, "actor", *m.actor);
+    load_module(ar, "actor_t", *m.actor_t);
+    load_module(ar, "q1", *m.q1);
+    load_module(ar, "q2", *m.q2);
+    load_module(ar, "q1_t", *m.q1_t);
+    load_module(ar, "q2_t", *m.q2_t);
+    load_opt(ar, "actor_opt", *m.actor_opt);
+    load_opt(ar, "critic_opt", *m.critic_opt);
+    load_opt(ar, "ae_opt", *m.ae_opt);
+    torch::Tensor u, l;
+    ar.read("updates", u);
+    ar.read("last_actor_loss", l);
+    m.updates = u.item<int64_t>();
+    m.last_actor_loss = l.item<double>();
+  } catch (const c10::Error& e) {
+    std::string what = e.what_without_backtrace();
+    throw Error(source + ": learner state does not match this config (" +
+                what.substr(0, what.find('\n')) + ")");
+  }
+}
+
+}  // namespace dgrl
