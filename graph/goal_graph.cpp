@@ -16,10 +16,10 @@ using json = nlohmann::json;
 
 constexpr const char* kFormat = "dgrl-goal-graph";
 constexpr int kVersion = 1;
-constexpr const char* kEdgeCostChoices = "one of {mean_steps, min_steps, unit}";
+constexpr const char* kEdgeCostChoices = "one of {mean_steps, min_steps, unit, critic}";
 
 bool known_edge_cost(const std::string& s) {
-  return s == "mean_steps" || s == "min_steps" || s == "unit";
+  return s == "mean_steps" || s == "min_steps" || s == "unit" || s == "critic";
 }
 
 // A user-supplied string shown inside an error message: control characters escaped and long

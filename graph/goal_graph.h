@@ -8,7 +8,11 @@
 // Edge cost (what search minimises) is chosen by GraphSettings::edge_cost:
 //   "mean_steps": the mean observed gap (default; robust to one lucky transition),
 //   "min_steps":  the smallest observed gap,
-//   "unit":       1 per edge (hop count).
+//   "unit":       1 per edge (hop count),
+//   "critic":     SoRB's learned distance: the trainer replaces each edge's cost, after every
+//                 rebuild, by the low-level critic's steps-to-go estimate from a stored
+//                 observation of the source node to the target node's prototype
+//                 (LowLevelAgent::distance_batch); mean_steps until then.
 // set_edge_cost() lets a caller replace a cost, e.g. by a learned distance (SoRB-style -V).
 // The graph is built from plain records (code tuples, doubles), never tensors.
 #include <string>
@@ -21,7 +25,7 @@ namespace dgrl {
 
 struct GraphSettings {
   int window = 5;                        // k: max step gap that makes an edge
-  std::string edge_cost = "mean_steps";  // mean_steps | min_steps | unit
+  std::string edge_cost = "mean_steps";  // mean_steps | min_steps | unit | critic
   int min_edge_count = 1;                // edges seen fewer times are ignored by search
 };
 

@@ -50,6 +50,10 @@ const double* ReplayBuffer::episode_achieved(int i) const {
   return &ag_[static_cast<size_t>(i) * (T_ + 1) * spec_.goal_dim];
 }
 
+const double* ReplayBuffer::episode_obs(int i) const {
+  return &obs_[static_cast<size_t>(i) * (T_ + 1) * spec_.obs_dim];
+}
+
 void ReplayBuffer::sample(int n, Rng& rng, Batch* out) const {
   if (transitions_ == 0) throw Error("replay: sample from an empty buffer");
   const int od = spec_.obs_dim, gd = spec_.goal_dim, ad = spec_.act_dim;

@@ -55,6 +55,8 @@ class ReplayBuffer {
   int num_episodes() const { return static_cast<int>(std::min<long long>(added_, slots_)); }
   int episode_steps(int i) const { return lengths_[i]; }
   const double* episode_achieved(int i) const;
+  // every stored observation of episode slot i, (steps + 1) x obs_dim
+  const double* episode_obs(int i) const;
   long long transitions() const { return transitions_; }
   long long episodes_added() const { return added_; }
   // fills out->cand_obs / cand_goal with out->n uniformly sampled stored (observation, achieved

@@ -83,7 +83,7 @@ std::unique_ptr<Geometry> maze_geometry(const MazeSpec& maze, double radius) {
   if (!(radius >= 0) || !std::isfinite(radius))
     throw Error(maze.source + ": geometry radius must be finite and >= 0, got " +
                 std::to_string(radius));
-  auto scene = std::make_unique<FclScene>("maze", maze.bounds(), radius);
+  auto scene = std::make_unique<FclScene>("map", maze.bounds(), radius);
   // walls are tall enough that the z = 0 query shapes always meet them
   const double h = 2 * std::max(1.0, radius) + 2;
   for (const Rect& w : maze.wall_rects()) {
@@ -133,7 +133,7 @@ std::unique_ptr<Geometry> occupancy_geometry(const double* points, int n, int di
       tree->updateNode(c, visited[static_cast<size_t>(gy) * nx + gx] == 0);
     }
   tree->updateInnerOccupancy();
-  auto scene = std::make_unique<FclScene>("occupancy", bounds, s.radius);
+  auto scene = std::make_unique<FclScene>("octomap", bounds, s.radius);
   scene->add(std::make_shared<fcl::OcTreed>(tree), fcl::Transform3d::Identity());
   scene->finish();
   return scene;

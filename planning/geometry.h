@@ -24,7 +24,7 @@ class Geometry {
   virtual bool motion_free(double ax, double ay, double bx, double by) const = 0;
   virtual Rect bounds() const = 0;
   virtual double radius() const = 0;
-  virtual std::string name() const = 0;  // "maze" or "occupancy"
+  virtual std::string name() const = 0;  // "map" or "octomap"
 };
 
 // Walls of `maze` (wall cells and extra walls) as FCL boxes. radius >= 0.

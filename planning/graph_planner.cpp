@@ -14,10 +14,10 @@ GraphPlanner::GraphPlanner(const GoalGraph& graph, PlannerSettings settings)
     throw Error("planner.search: unknown value '" + settings_.search +
                 "' (expected one of {astar, dijkstra})");
   if (settings_.max_expansions < 0) throw Error("planner.max_expansions: must be >= 0");
-  if (settings_.geometry != "none" && settings_.geometry != "maze" &&
-      settings_.geometry != "occupancy")
-    throw Error("planner.geometry: unknown value '" + settings_.geometry +
-                "' (expected one of {none, maze, occupancy})");
+  const std::string& g = settings_.geometry;
+  if (g != "none" && g != "map" && g != "octomap" && g != "maze" && g != "occupancy")
+    throw Error("planner.geometry: unknown value '" + g +
+                "' (expected one of {none, map, octomap}; maze and occupancy are older names)");
   if (!(settings_.time_limit_ms >= 0)) throw Error("planner.time_limit_ms: must be >= 0");
 }
 
@@ -31,6 +31,10 @@ void GraphPlanner::reset(const CodeTuple& goal_code, const double* goal) {
   // the graph may have been rebuilt since the last episode: edge verdicts start over
   blocked_.assign(graph_.num_edges(), 0);
   edge_state_.assign(graph_.num_edges(), 0);
+  failures_.resize(graph_.num_edges(), 0);
+  if (settings_.prune_after > 0)
+    for (int e = 0; e < graph_.num_edges(); ++e)
+      if (failures_[e] >= settings_.prune_after) blocked_[e] = 1;
   if (graph_.num_nodes() < settings_.min_nodes) return;
   goal_node_ = graph_.find(goal_code);
   if (goal_node_ < 0) goal_node_ = graph_.nearest_node(goal);
@@ -132,6 +136,19 @@ PlannerDecision GraphPlanner::step(const CodeTuple& current, const double* achie
   const bool due = !planned_this_episode_ || since_progress_ > settings_.stuck_steps;
   if (path_.empty() && !due) return d;
   if (due) {
+    if (settings_.prune_after > 0 && planned_this_episode_ &&
+        progress_ + 1 < static_cast<int>(path_.size())) {
+      // the agent stalled on the edge out of the last path node it reached
+      const int e = graph_.find_edge(path_[progress_], path_[progress_ + 1]);
+      if (e >= 0) {
+        failures_.resize(graph_.num_edges(), 0);
+        blocked_.resize(graph_.num_edges(), 0);
+        if (++failures_[e] == settings_.prune_after) {
+          blocked_[e] = 1;
+          ++stats_.edges_pruned;
+        }
+      }
+    }
     plan(cur);
     d.replanned = true;
     d.status = last_status_;

@@ -15,6 +15,9 @@
 // motion no longer than geodesic_slack times the segment (a corner the straight line clips);
 // otherwise the edge is blocked for the episode and the search runs again. Prototypes inside an
 // obstacle (a code straddling a wall) cannot be judged and their edges stand.
+// With prune_after > 0, a replan caused by a lack of progress counts a failure against the edge
+// the agent was on (path node it reached -> next node); at prune_after failures the edge is
+// pruned (SGM) and stays out of every later search of this planner.
 #include <string>
 #include <vector>
 
@@ -33,15 +36,21 @@ struct PlannerSettings {
   long long max_expansions = 0;  // node expansions per search (0: no limit)
   double time_limit_ms = 50;     // wall time per search (0: no limit); far above what graphs of
                                  // replay size need (< 1 ms), so it only guards huge graphs
-  // Geometry check of planned edges: none | maze (FCL on the task's MazeSpec walls) |
-  // occupancy (FCL on an OctoMap of the goals replay visited). Built by the trainer.
+  // Geometry check of planned edges: none | map (FCL on the task's MazeSpec walls; privileged:
+  // the agent is told where the walls are) | octomap (FCL on an OctoMap of the goals replay
+  // visited; nothing privileged). maze and occupancy are accepted as their older names. Built by
+  // the trainer.
   std::string geometry = "none";
   double geometry_radius = 0.1;       // disc radius of the check (world units)
-  double occupancy_resolution = 0.5;  // OctoMap voxel size for geometry=occupancy
+  double occupancy_resolution = 0.5;  // OctoMap voxel size for geometry=octomap
   double geodesic_slack = 1.5;        // OMPL motion may be this many times the segment's length
                                       // (a clipped corner is ~1.0-1.2; going around a wall more)
   double motion_time_limit_ms = 20;   // OMPL time per edge whose straight segment is blocked
   int max_geometry_replans = 8;       // searches per plan() with blocked edges before giving up
+  // SGM-style pruning: an edge the agent failed to traverse (no progress past its source for
+  // stuck_steps) this many times is pruned for the planner's lifetime, i.e. until the graph is
+  // rebuilt (training) or for the whole evaluation; the planner then replans. 0: never prune.
+  int prune_after = 0;
 };
 
 struct PlannerDecision {
@@ -59,6 +68,7 @@ struct PlannerStats {
   long long edge_checks = 0;    // path edges checked against the geometry (cached per episode)
   long long motion_plans = 0;   // of those, OMPL queries (straight segment blocked)
   long long edges_blocked = 0;  // edges the geometry rejected
+  long long edges_pruned = 0;   // edges pruned after failed traversals (prune_after)
   double search_seconds = 0;    // total wall time in search
   long long expanded = 0;       // nodes expanded in total
 };
@@ -92,6 +102,7 @@ class GraphPlanner {
   const Geometry* geometry_ = nullptr;
   std::vector<char> blocked_;     // per edge: rejected by the geometry this episode
   std::vector<char> edge_state_;  // per edge: 0 unchecked, 1 stands, 2 rejected
+  std::vector<int> failures_;     // per edge: failed traversals (kept across episodes)
 
   // index in path_ of the first edge the geometry rejects, or -1
   int first_rejected_edge(const std::vector<int>& path);

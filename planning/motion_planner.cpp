@@ -1,6 +1,7 @@
 #include "planning/motion_planner.h"
 
 #include <ompl/base/MotionValidator.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/geometric/planners/prm/PRMstar.h>
@@ -90,6 +91,8 @@ void validate(const MotionSettings& s, const std::string& source) {
     throw Error(source + ": motion time_limit must be > 0 seconds");
   if (!(s.goal_tolerance > 0) || !std::isfinite(s.goal_tolerance))
     throw Error(source + ": motion goal_tolerance must be > 0");
+  if (!(s.cost_threshold >= 0) || !std::isfinite(s.cost_threshold))
+    throw Error(source + ": motion cost_threshold must be >= 0");
 }
 
 bool set_motion_seed(uint64_t seed) {
@@ -142,6 +145,12 @@ MotionPlan plan_motion(const Geometry& geometry, const std::array<double, 2>& st
     ss.setPlanner(std::make_shared<og::RRTstar>(si));
   else
     ss.setPlanner(std::make_shared<og::PRMstar>(si));
+  if (settings.planner != "rrtconnect" && settings.cost_threshold > 0) {
+    // an optimizing planner stops as soon as its best exact path meets the threshold
+    auto objective = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+    objective->setCostThreshold(ob::Cost(settings.cost_threshold));
+    ss.setOptimizationObjective(objective);
+  }
 
   const ob::PlannerStatus st = ss.solve(settings.time_limit);
   if (st != ob::PlannerStatus::EXACT_SOLUTION || !ss.haveExactSolutionPath()) {
@@ -157,6 +166,18 @@ MotionPlan plan_motion(const Geometry& geometry, const std::array<double, 2>& st
   }
   out.length = path_length(out.path);
   return finish(MotionStatus::kExact);
+}
+
+double geodesic_length(const Geometry& geometry, const std::array<double, 2>& start,
+                       const std::array<double, 2>& goal, double time_limit) {
+  MotionSettings ms;
+  ms.time_limit = time_limit;
+  MotionPlan first = plan_motion(geometry, start, goal, ms);
+  if (!first) return 0;
+  ms.planner = "prmstar";
+  ms.cost_threshold = 0.95 * first.length;
+  MotionPlan better = plan_motion(geometry, start, goal, ms);
+  return better && better.length < first.length ? better.length : first.length;
 }
 
 }  // namespace dgrl

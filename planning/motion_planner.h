@@ -25,6 +25,10 @@ struct MotionSettings {
   double time_limit = 0.1;             // seconds per query (wall clock), > 0
   double goal_tolerance = 1e-6;        // world units: how close the path must end to the goal
   bool simplify = true;                // shortcut the path (keeps every segment motion-free)
+  // rrtstar / prmstar: stop at the first exact path no longer than this (world units), so an
+  // optimizing planner does not burn its whole time_limit once it is good enough; 0: refine
+  // until time_limit
+  double cost_threshold = 0;
 };
 
 enum class MotionStatus { kExact, kApproximate, kTimeout, kInvalidStart, kInvalidGoal };
@@ -48,5 +52,12 @@ MotionPlan plan_motion(const Geometry& geometry, const std::array<double, 2>& st
 // Sets OMPL's process-wide seed; only the first call in a process has an effect (OMPL's rule).
 // Returns false if OMPL had already seeded itself.
 bool set_motion_seed(uint64_t seed);
+
+// The geodesic oracle for evaluation: the shortest collision-free path length from start to
+// goal, from a simplified RRT-Connect path refined by PRM* (stopped at a 5% shorter path or
+// after time_limit). 0 when no exact path is found (the query is then unusable, never an
+// approximate answer).
+double geodesic_length(const Geometry& geometry, const std::array<double, 2>& start,
+                       const std::array<double, 2>& goal, double time_limit = 0.1);
 
 }  // namespace dgrl

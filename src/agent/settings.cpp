@@ -95,7 +95,7 @@ ConfigSchema make_schema(RunConfig* c) {
   GraphSettings& g = c->graph;
   s.add("graph.window", &g.window, "max step gap that makes an edge between codes", 1, 10000);
   s.add("graph.edge_cost", &g.edge_cost, "edge cost used by search",
-        {"mean_steps", "min_steps", "unit"});
+        {"mean_steps", "min_steps", "unit", "critic"});
   s.add("graph.min_edge_count", &g.min_edge_count, "observations an edge needs to be searched", 1,
         1 << 30);
 
@@ -109,11 +109,13 @@ ConfigSchema make_schema(RunConfig* c) {
   s.add("planner.max_expansions", &p.max_expansions, "node expansions per search (0: no limit)", 0,
         1LL << 40);
   s.add("planner.time_limit_ms", &p.time_limit_ms, "wall time per search (0: no limit)", 0, 1e7);
-  s.add("planner.geometry", &p.geometry, "check planned edges against this geometry",
-        {"none", "maze", "occupancy"});
+  s.add("planner.geometry", &p.geometry,
+        "check planned edges: map (FCL on the task's walls: privileged), octomap (FCL on an "
+        "OctoMap learned from replay); maze / occupancy are older names of the two",
+        {"none", "map", "octomap", "maze", "occupancy"});
   s.add("planner.geometry_radius", &p.geometry_radius, "disc radius of the geometry check", 0, 100);
   s.add("planner.occupancy_resolution", &p.occupancy_resolution,
-        "OctoMap voxel size for geometry=occupancy", 0.01, 100);
+        "OctoMap voxel size for geometry=octomap", 0.01, 100);
   s.add("planner.geodesic_slack", &p.geodesic_slack,
         "an edge whose straight line is blocked stands if OMPL's path is at most this times "
         "longer",
@@ -122,6 +124,8 @@ ConfigSchema make_schema(RunConfig* c) {
         1e5);
   s.add("planner.max_geometry_replans", &p.max_geometry_replans,
         "searches per plan with blocked edges", 0, 10000);
+  s.add("planner.prune_after", &p.prune_after,
+        "failed traversals that prune an edge (SGM; 0: never)", 0, 1 << 20);
 
   HRACSettings& h = c->hrac;
   s.add("hrac.k", &h.k, "env steps per manager subgoal (manager_propose_freq)", 1, 10000);

@@ -101,6 +101,10 @@ LowLevelSettings effective_low(const RunConfig& cfg) {
   return l;
 }
 
+// planner.geometry names: map (older name maze) and octomap (older name occupancy)
+bool uses_map(const std::string& g) { return g == "map" || g == "maze"; }
+bool uses_octomap(const std::string& g) { return g == "octomap" || g == "occupancy"; }
+
 bool stderr_is_tty() { return ::isatty(STDERR_FILENO) == 1; }
 
 // Thrown inside Trainer::run when a guard sees a NaN or Inf; handled there (stop or roll back).
@@ -160,7 +164,11 @@ std::string EvalResult::to_json() const {
                       {"mean_steps", mean_steps},
                       {"mean_final_distance", mean_final_distance},
                       {"replans_per_episode", replans_per_episode},
-                      {"search_ms_per_decision", search_ms_per_decision}};
+                      {"search_ms_per_decision", search_ms_per_decision},
+                      {"decision_ms_per_step", decision_ms_per_step},
+                      {"path_ratio", path_ratio},
+                      {"geodesic", geodesic},
+                      {"geometry", geometry}};
   return j.dump(2);
 }
 
@@ -181,10 +189,10 @@ Trainer::Trainer(const RunConfig& cfg, const std::string& run_dir, bool fresh)
   // a throwaway planner validates the planner settings now rather than at the first episode
   GraphPlanner{graph_, cfg_.planner};
   set_motion_seed(derive_seed(cfg_.seed, "motion"));  // OMPL's process-wide seed (first wins)
-  if (cfg_.planner.geometry == "maze") {
+  if (uses_map(cfg_.planner.geometry)) {
     if (!env_->maze())
-      throw Error("planner.geometry=maze: env " + cfg_.env +
-                  " has no maze; use planner.geometry=occupancy or none");
+      throw Error("planner.geometry=" + cfg_.planner.geometry + ": env " + cfg_.env +
+                  " has no maze; use planner.geometry=octomap or none");
     geometry_ = maze_geometry(*env_->maze(), cfg_.planner.geometry_radius);
   }
   env_->reset(derive_seed(cfg_.seed, "env"), ResetMode::kTrain);
@@ -421,15 +429,44 @@ void Trainer::rebuild_graph() {
   std::vector<CodeTuple> codes;
   std::vector<double> visited;
   const int gd = env_->spec().goal_dim;
+  const bool critic = cfg_.graph.edge_cost == "critic";
+  const int od = env_->spec().obs_dim;
+  std::vector<float> node_obs;  // critic costs: one stored observation per node (its last visit)
   for (int i = 0; i < replay_->num_episodes(); ++i) {
     int T = replay_->episode_steps(i);
     const double* ag = replay_->episode_achieved(i);
     agent_->encode_batch(ag, T + 1, &codes);
     graph_.observe_episode(codes, ag);
-    if (cfg_.planner.geometry == "occupancy") visited.insert(visited.end(), ag, ag + (T + 1) * gd);
+    if (uses_octomap(cfg_.planner.geometry)) visited.insert(visited.end(), ag, ag + (T + 1) * gd);
+    if (critic) {
+      node_obs.resize(static_cast<size_t>(graph_.num_nodes()) * od);
+      const double* o = replay_->episode_obs(i);
+      for (int t = 0; t <= T; ++t) {
+        const size_t n = static_cast<size_t>(graph_.find(codes[t]));
+        for (int k = 0; k < od; ++k) node_obs[n * od + k] = static_cast<float>(o[t * od + k]);
+      }
+    }
+  }
+  if (critic && graph_.num_edges() > 0) {
+    // SoRB: an edge costs what the critic expects it to take, so search prefers edges the low
+    // level can actually traverse over ones seen once by luck
+    const int E = graph_.num_edges();
+    std::vector<float> obs(static_cast<size_t>(E) * od), goals(static_cast<size_t>(E) * gd), d(E);
+    for (int e = 0; e < E; ++e) {
+      const GraphEdge& ed = graph_.edge(e);
+      std::copy(&node_obs[static_cast<size_t>(ed.from) * od],
+                &node_obs[static_cast<size_t>(ed.from + 1) * od],
+                &obs[static_cast<size_t>(e) * od]);
+      for (int k = 0; k < gd; ++k)
+        goals[e * gd + k] = static_cast<float>(graph_.node(ed.to).mean_goal[k]);
+    }
+    agent_->distance_batch(obs.data(), goals.data(), E, d.data());
+    for (int e = 0; e < E; ++e)
+      graph_.set_edge_cost(e,
+                           std::isfinite(d[e]) ? std::max(1e-3, static_cast<double>(d[e])) : 1e4);
   }
   // the occupancy map is learned from the same replay, so it is rebuilt with the graph
-  if (cfg_.planner.geometry == "occupancy" && !visited.empty()) {
+  if (uses_octomap(cfg_.planner.geometry) && !visited.empty()) {
     Rect b;
     if (const MazeSpec* m = env_->maze()) {
       b = m->bounds();
@@ -455,6 +492,15 @@ EvalResult Trainer::evaluate(const std::string& high_level, int episodes,
   r.high_level = high_level;
   r.protocol = env->spec().protocol;
   r.episodes = episodes;
+  r.geometry = uses_map(cfg_.planner.geometry)       ? "map"
+               : uses_octomap(cfg_.planner.geometry) ? "octomap"
+                                                     : "none";
+  // the geodesic oracle sees the true walls (evaluation only; the agent never does)
+  std::unique_ptr<Geometry> oracle;
+  if (env->maze() && env->spec().goal_dim >= 2)
+    oracle = maze_geometry(*env->maze(), cfg_.planner.geometry_radius);
+  double ratio_sum = 0, geodesic_sum = 0, decision_s = 0;
+  int ratio_n = 0, geodesic_n = 0;
   const uint64_t base = derive_seed(cfg_.seed, "eval");
   const int ad = env->spec().act_dim;
   Vec action(ad);
@@ -469,7 +515,21 @@ EvalResult Trainer::evaluate(const std::string& high_level, int episodes,
     StepResult res;
     int t = 0;
     bool success = false;
-    double dist = 0;
+    double dist = 0, path = 0, geodesic = 0;
+    if (oracle) {
+      const std::array<double, 2> a{obs.achieved_goal[0], obs.achieved_goal[1]},
+          g{obs.desired_goal[0], obs.desired_goal[1]};
+      const std::array<long long, 4> key{std::llround(2 * a[0]), std::llround(2 * a[1]),
+                                         std::llround(2 * g[0]), std::llround(2 * g[1])};
+      auto it = geodesic_cache_.find(key);
+      if (it == geodesic_cache_.end())
+        it = geodesic_cache_.emplace(key, geodesic_length(*oracle, a, g)).first;
+      geodesic = it->second;
+      if (geodesic > 0) {
+        geodesic_sum += geodesic;
+        ++geodesic_n;
+      }
+    }
     EpisodeTrace* trace = nullptr;
     long long searches_seen = 0;
     if (traces) {
@@ -480,7 +540,9 @@ EvalResult Trainer::evaluate(const std::string& high_level, int episodes,
       if (const PlannerStats* ps = hl->stats()) searches_seen = ps->searches;
     }
     while (true) {
+      auto td = Clock::now();
       Subgoal sg = hl->subgoal(obs);
+      decision_s += since(td);
       if (trace && hl->stats() && hl->stats()->searches != searches_seen) {
         searches_seen = hl->stats()->searches;
         if (const std::vector<int>* plan = hl->plan(); plan && !plan->empty())
@@ -489,8 +551,17 @@ EvalResult Trainer::evaluate(const std::string& high_level, int episodes,
       agent_->act(obs.observation.data(), sg, action.data());
       res = env->step(action);
       ++t;
+      if (!success)
+        path += std::hypot(res.obs.achieved_goal[0] - obs.achieved_goal[0],
+                           res.obs.achieved_goal.size() > 1
+                               ? res.obs.achieved_goal[1] - obs.achieved_goal[1]
+                               : 0.0);
       obs = res.obs;
       dist = res.info.distance;
+      if (res.info.is_success && !success && geodesic > 0) {
+        ratio_sum += path / geodesic;
+        ++ratio_n;
+      }
       if (res.info.is_success) success = true;
       if (trace) trace->achieved.push_back(obs.achieved_goal);
       if (on_step) on_step(*env, sg, ep, t);
@@ -504,6 +575,9 @@ EvalResult Trainer::evaluate(const std::string& high_level, int episodes,
   r.success_rate = static_cast<double>(successes) / episodes;
   r.mean_steps = static_cast<double>(total_steps) / episodes;
   r.mean_final_distance = total_dist / episodes;
+  r.path_ratio = ratio_n ? ratio_sum / ratio_n : 0;
+  r.geodesic = geodesic_n ? geodesic_sum / geodesic_n : 0;
+  r.decision_ms_per_step = total_steps ? 1e3 * decision_s / total_steps : 0;
   if (const PlannerStats* ps = hl->stats()) {
     r.replans_per_episode = static_cast<double>(ps->replans) / episodes;
     r.search_ms_per_decision = ps->searches ? 1e3 * ps->search_seconds / ps->searches : 0;

@@ -9,7 +9,9 @@
 //   RUN_DIR/final_eval.json        the final evaluation (written when the run completes)
 //   RUN_DIR/tb/events.out.tfevents.* the metrics rows as TensorBoard scalars (same tags)
 //   RUN_DIR/guard.log              non-finite values caught and what was done (only if any)
+#include <array>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -28,15 +30,22 @@ namespace dgrl {
 // the eval env is seeded once with derive_seed(seed, "eval"), so episode i runs task i mod n of a
 // multi-task protocol), deterministic low-level actions,
 // each episode ending at success or at the time limit. success_rate = successful episodes /
-// episodes; mean_steps = mean episode length over all episodes.
+// episodes; mean_steps = mean episode length over all episodes. Path quality (tasks with a maze):
+// path_ratio = mean over successful episodes of (goal-space path length up to the success) /
+// (the OMPL geodesic from the episode's start to its goal, planning/motion_planner.h), so 1 is
+// optimal; 0 when no episode succeeded.
 struct EvalResult {
   std::string env, high_level, protocol;
+  std::string geometry;  // the planner's geometry mode (none | map | octomap), for the graph
   int episodes = 0;
   double success_rate = 0;
   double mean_steps = 0;
   double mean_final_distance = 0;
   double replans_per_episode = 0;
   double search_ms_per_decision = 0;  // mean wall time of one graph search
+  double decision_ms_per_step = 0;    // mean wall time of the high level's subgoal() per step
+  double path_ratio = 0;              // see above
+  double geodesic = 0;                // mean OMPL geodesic length over the episodes (0: no maze)
   std::string to_json() const;
 };
 
@@ -112,9 +121,12 @@ class Trainer {
   std::unique_ptr<ReplayBuffer> replay_;
   std::unique_ptr<LowLevelAgent> agent_;
   GoalGraph graph_;
-  std::unique_ptr<Geometry> geometry_;  // planner.geometry (null for none)
+  std::unique_ptr<Geometry> geometry_;    // planner.geometry (null for none)
   std::unique_ptr<HRACManager> manager_;  // the learned high level (high_level: learned)
   ManagerStats last_manager_;
+  // OMPL geodesics of evaluation tasks, by start and goal rounded to 0.5 (eval starts differ by
+  // their small noise only), so periodic evaluations plan each task once
+  std::map<std::array<long long, 4>, double> geodesic_cache_;
   Rng explore_rng_, sample_rng_;
 
   long long step_ = 0, episodes_ = 0;

@@ -54,6 +54,10 @@ int plot(const PlotCommand& c);
 std::string plot_groups_svg(const std::vector<RunGroup>& groups, const std::string& metric,
                             const std::string& title);
 
+// dgrl compare RUN_DIR... [--json]: per task, protocol, agent and high level, success with a
+// 95% interval over seeds, steps to 0.5 / 0.8, path/geodesic, planning time, replans.
+int compare(const std::vector<std::string>& run_dirs, bool as_json);
+
 // dgrl sweep SWEEP.yaml --jobs N (the file format is in sweep.cpp's header comment).
 int sweep(const std::string& sweep_file, int jobs, const std::string& dgrl_exe);
 

@@ -73,14 +73,20 @@ int cmd_eval(const std::string& dir, int episodes, const std::string& high_level
   auto t = Trainer::open(dir);
   std::string hl = high_level.empty() ? t->config().high_level : high_level;
   EvalResult r = t->evaluate(hl, episodes);
+  // kept in the run for `dgrl compare` (the same low level under each high level)
+  nlohmann::json j = nlohmann::json::parse(r.to_json());
+  j["step"] = t->steps();
+  write_file_atomic(dir + "/eval_" + hl + ".json", j.dump(2) + "\n");
   if (json) {
     std::cout << r.to_json() << "\n";
   } else {
     std::printf(
         "env %s  high level %s  episodes %d\nsuccess_rate %.3f  mean_steps %.1f  "
-        "mean_final_distance %.3f  replans/episode %.2f\nprotocol: %s\n",
+        "mean_final_distance %.3f  replans/episode %.2f\npath/geodesic %.2f  high-level "
+        "ms/step %.3f  geometry %s\nprotocol: %s\n",
         r.env.c_str(), r.high_level.c_str(), r.episodes, r.success_rate, r.mean_steps,
-        r.mean_final_distance, r.replans_per_episode, r.protocol.c_str());
+        r.mean_final_distance, r.replans_per_episode, r.path_ratio, r.decision_ms_per_step,
+        r.geometry.c_str(), r.protocol.c_str());
   }
   return 0;
 }
@@ -330,6 +336,13 @@ int main(int argc, char** argv) {
   reportc->add_option("--plan", rc.plan_episode,
                       "evaluation episode whose plan is drawn (-1: none)");
 
+  auto* comparec =
+      app.add_subcommand("compare", "success, speed and planning cost per task and high level");
+  std::vector<std::string> compare_dirs;
+  bool compare_json = false;
+  comparec->add_option("run_dirs", compare_dirs, "run directories")->required();
+  comparec->add_flag("--json", compare_json, "print JSON");
+
   auto* sweepc = app.add_subcommand("sweep", "seeds x overrides, N runs at a time, aggregated");
   std::string sweep_file;
   int sweep_jobs = 1;
@@ -381,6 +394,7 @@ int main(int argc, char** argv) {
     if (*brender) return cli::bench_render(bench_render_cmd);
     if (*bplan) return cli::bench_plan(bplan_env, bplan_sizes, bplan_queries, bplan_json);
     if (*reportc) return cli::report(rc);
+    if (*comparec) return cli::compare(compare_dirs, compare_json);
     if (*sweepc) return cli::sweep(sweep_file, sweep_jobs, self_exe(argv[0]));
     if (*bupdate)
       return cmd_bench_update(hidden, batch, obs_dim, goal_dim, act_dim, iters, bench_bottleneck,

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -244,7 +245,7 @@ TEST(Trainer, CorruptNewestCheckpointFallsBackToTheOlderOne) {
 
 TEST(Trainer, GeometryCheckedPlannerTrainsAndEvaluates) {
   pin_compute_threads();
-  for (const char* geometry : {"maze", "occupancy"}) {
+  for (const char* geometry : {"map", "octomap"}) {
     std::string dir = fresh_dir(std::string("geometry_") + geometry);
     RunConfig c = tiny_config();
     c.planner.geometry = geometry;
@@ -254,7 +255,7 @@ TEST(Trainer, GeometryCheckedPlannerTrainsAndEvaluates) {
     ASSERT_NE(t.geometry(), nullptr) << geometry;
     EXPECT_EQ(t.geometry()->name(), geometry);
     // the eval start is free in the walls map; the learned map knows it once visited
-    if (std::string(geometry) == "maze") {
+    if (std::string(geometry) == "map") {
       EXPECT_TRUE(t.geometry()->free(0, 0));
     }
     EXPECT_FALSE(t.geometry()->free(0, 4)) << geometry;  // inside the wall in both
@@ -309,6 +310,47 @@ TEST(Trainer, LearnedHighLevelResumesExactlyAndEvaluatesUnderEveryHighLevel) {
   std::string g = fresh_dir("graph_only");
   { Trainer(tiny_config(), g).run(); }
   EXPECT_THROW(Trainer::open(g)->evaluate("learned", 1), Error);
+}
+
+TEST(Trainer, SacAndRisLearnersTrainResumeAndEvaluate) {
+  pin_compute_threads();
+  for (const char* algo : {"sac", "ris"}) {
+    RunConfig c = tiny_config();
+    c.high_level = "none";
+    c.low.algo = algo;
+    c.train.total_steps = 800;
+    std::string a = fresh_dir(std::string("algo_") + algo),
+                b = fresh_dir(std::string("algo_") + algo + "_resumed");
+    RunSummary sa = Trainer(c, a).run();
+    {
+      Trainer t(c, b);
+      t.run(/*stop_after_steps=*/400);
+    }
+    RunSummary sb = Trainer::resume(b)->run();
+    EXPECT_EQ(learning_rows(a), learning_rows(b)) << algo;
+    EXPECT_EQ(sa.final_eval.mean_final_distance, sb.final_eval.mean_final_distance) << algo;
+    EXPECT_EQ(Trainer::open(a)->agent().settings().algo, algo);
+  }
+}
+
+TEST(Trainer, CriticEdgeCostsReplaceTheObservedSteps) {
+  pin_compute_threads();
+  std::string dir = fresh_dir("critic_costs");
+  RunConfig c = tiny_config();
+  c.graph.edge_cost = "critic";
+  c.planner.prune_after = 1;
+  Trainer t(c, dir);
+  t.run();
+  const GoalGraph& g = t.graph();
+  ASSERT_GT(g.num_edges(), 0);
+  int overridden = 0;
+  for (const GraphEdge& e : g.edges()) {
+    overridden += e.cost_overridden;
+    EXPECT_TRUE(std::isfinite(e.cost));
+    EXPECT_GT(e.cost, 0);
+  }
+  EXPECT_EQ(overridden, g.num_edges());
+  EXPECT_EQ(t.evaluate("graph", 2).episodes, 2);
 }
 
 TEST(Trainer, OpenRejectsWhatIsNotARun) {

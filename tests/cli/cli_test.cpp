@@ -2,6 +2,7 @@
 // one-line error with exit code 2 for bad input.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -153,6 +154,47 @@ TEST(Cli, EnvsListsTasksWithProtocols) {
     EXPECT_GT(e["success_threshold"].get<double>(), 0);
     EXPECT_FALSE(e["protocol"].get<std::string>().empty());
   }
+}
+
+TEST(Cli, CompareTablesEveryHighLevelOfTheSameLowLevel) {
+  std::string base =
+      (fs::temp_directory_path() / ("dgrl_cli_compare_" + std::to_string(getpid()))).string();
+  fs::remove_all(base);
+  std::vector<std::string> dirs;
+  for (int seed : {0, 1}) {
+    std::string dir = base + "/graph_s" + std::to_string(seed);
+    Result t = run("train " + config() + " " + tiny_overrides() + " seed=" + std::to_string(seed) +
+                   " --out " + dir);
+    ASSERT_EQ(t.code, 0) << t.out;
+    Result e = run("eval " + dir + " --episodes 2 --high-level none");
+    ASSERT_EQ(e.code, 0) << e.out;
+    EXPECT_NE(e.out.find("path/geodesic"), std::string::npos) << e.out;
+    EXPECT_TRUE(fs::exists(dir + "/eval_none.json"));
+    dirs.push_back(dir);
+  }
+  Result c = run("compare " + dirs[0] + " " + dirs[1] + " --json");
+  ASSERT_EQ(c.code, 0) << c.out;
+  auto j = nlohmann::json::parse(c.out);
+  ASSERT_EQ(j.size(), 2u);  // graph (trained) and none (dgrl eval), two seeds each
+  std::set<std::string> hls;
+  for (const auto& row : j) {
+    hls.insert(row["high_level"].get<std::string>());
+    EXPECT_EQ(row["seeds"], 2);
+    EXPECT_EQ(row["env"], "pointmaze-u");
+    EXPECT_EQ(row["success_rate"].size(), 2u);
+    EXPECT_TRUE(row.contains("steps_to_0.5") && row.contains("steps_to_0.8") &&
+                row.contains("path_ratio") && row.contains("search_ms_per_decision") &&
+                row.contains("replans_per_episode") && row.contains("success_ci95"));
+  }
+  EXPECT_EQ(hls, (std::set<std::string>{"graph", "none"}));
+  Result table = run("compare " + dirs[0] + " " + dirs[1]);
+  ASSERT_EQ(table.code, 0) << table.out;
+  EXPECT_NE(table.out.find("success (95% CI)"), std::string::npos) << table.out;
+  EXPECT_NE(table.out.find("DGRL+TD3 [trained: graph]"), std::string::npos) << table.out;
+  Result bad = run("compare " + base + "/nothing");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(std::count(bad.out.begin(), bad.out.end(), '\n'), 1) << bad.out;
+  fs::remove_all(base);
 }
 
 }  // namespace

@@ -136,7 +136,7 @@ TEST(GoalGraph, UnknownEdgeCostThrows) {
   } catch (const Error& e) {
     EXPECT_STREQ(e.what(),
                  "graph.edge_cost: unknown value 'euclid' (expected one of {mean_steps, "
-                 "min_steps, unit})");
+                 "min_steps, unit, critic})");
   }
   GraphSettings w;
   w.window = 0;

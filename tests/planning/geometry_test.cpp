@@ -20,7 +20,7 @@ MazeSpec u_maze() {
 
 TEST(Geometry, MazeWallsBlockDiscsAndSweeps) {
   auto g = maze_geometry(u_maze(), 1.0);
-  EXPECT_EQ(g->name(), "maze");
+  EXPECT_EQ(g->name(), "map");
   EXPECT_TRUE(g->free(0, 0));
   EXPECT_TRUE(g->free(8, 8));
   EXPECT_FALSE(g->free(0, 4));    // inside the middle wall
@@ -80,7 +80,7 @@ TEST(Geometry, OccupancyFromVisitedPointsTrustsOnlyVisitedSpace) {
   s.radius = 0.1;
   s.dilate = 0;
   auto g = occupancy_geometry(pts.data(), static_cast<int>(pts.size() / 2), 2, m.bounds(), s);
-  EXPECT_EQ(g->name(), "occupancy");
+  EXPECT_EQ(g->name(), "octomap");
   EXPECT_TRUE(g->free(0, 0));
   EXPECT_TRUE(g->free(8, 4));
   EXPECT_FALSE(g->free(0, 4));  // a wall: never visited

@@ -145,5 +145,47 @@ TEST(GraphPlanner, GeometryBlocksEdgesThroughWallsButKeepsCornerCuts) {
   EXPECT_TRUE(none_left.step({0}, pts[0]).use_goal);
 }
 
+TEST(GraphPlanner, PrunesAnEdgeTheAgentFailsToTraverseAndReplansAroundIt) {
+  // two routes from 0 to 3: 0 -> 1 -> 3 (cost 2) and 0 -> 2 -> 3 (cost 4)
+  GoalGraph g(2);
+  for (int i = 0; i < 4; ++i) {
+    double p[2] = {static_cast<double>(i), 0};
+    g.add_node({i}, p);
+  }
+  g.add_edge_observation({0}, {1}, 1);
+  g.add_edge_observation({1}, {3}, 1);
+  g.add_edge_observation({0}, {2}, 2);
+  g.add_edge_observation({2}, {3}, 2);
+  PlannerSettings s;
+  s.horizon = 0.5;  // hand out the next node
+  s.stuck_steps = 2;
+  s.min_nodes = 2;
+  s.prune_after = 1;
+  GraphPlanner p(g, s);
+  p.reset({3}, at(3).data());
+  PlannerDecision d = p.step({0}, at(0).data());
+  EXPECT_EQ(d.node, 1);
+  d = p.step({1}, at(1).data());  // reached 1; now 1 -> 3 is tried
+  EXPECT_EQ(p.path(), (std::vector<int>{0, 1, 3}));
+  // stuck at 1: the edge 1 -> 3 failed once and is pruned; from 1 the only way is back via 0
+  for (int t = 0; t < 3; ++t) d = p.step({1}, at(1).data());
+  EXPECT_TRUE(d.replanned);
+  EXPECT_EQ(p.stats().edges_pruned, 1);
+  EXPECT_TRUE(p.path().empty());  // no path from 1 any more (there is no edge 1 -> 0)
+  // the pruned edge stays out in the next episode: from 0 the plan takes the long route
+  p.reset({3}, at(3).data());
+  p.step({0}, at(0).data());
+  EXPECT_EQ(p.path(), (std::vector<int>{0, 2, 3}));
+  // without pruning the same stall only replans along the same edge
+  s.prune_after = 0;
+  GraphPlanner q(g, s);
+  q.reset({3}, at(3).data());
+  q.step({0}, at(0).data());
+  q.step({1}, at(1).data());
+  for (int t = 0; t < 3; ++t) q.step({1}, at(1).data());
+  EXPECT_EQ(q.stats().edges_pruned, 0);
+  EXPECT_EQ(q.path(), (std::vector<int>{1, 3}));
+}
+
 }  // namespace
 }  // namespace dgrl

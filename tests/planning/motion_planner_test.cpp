@@ -80,5 +80,26 @@ TEST(MotionPlanner, BadSettingsAreErrors) {
   EXPECT_THROW(validate(s, "cfg"), Error);
 }
 
+TEST(MotionPlanner, GeodesicOracleIsExactAndNearTheShortestPath) {
+  set_motion_seed(1);
+  auto g = maze_geometry(u_maze(), 0.5);
+  // around the wall of the U: the shortest path hugs the inflated corner at (6.5, 2) and (6.5, 6)
+  const double shortest = std::hypot(6.5, 2) + 4 + std::hypot(6.5, 2);
+  double d = geodesic_length(*g, {0, 0}, {0, 8}, 0.2);
+  EXPECT_GE(d, shortest - 1e-6);
+  EXPECT_LE(d, 1.15 * shortest);
+  EXPECT_EQ(geodesic_length(*g, {0, 0}, {0, 4}), 0);  // the goal is inside the wall
+  // a cost threshold stops PRM* at the first good-enough path instead of at the time limit
+  MotionSettings s;
+  s.planner = "prmstar";
+  s.time_limit = 2.0;
+  s.cost_threshold = 3 * shortest;
+  MotionPlan p = plan_motion(*g, {0, 0}, {0, 8}, s);
+  ASSERT_TRUE(static_cast<bool>(p)) << to_string(p.status);
+  EXPECT_LT(p.seconds, 1.0);
+  s.cost_threshold = -1;
+  EXPECT_THROW(validate(s, "test"), Error);
+}
+
 }  // namespace
 }  // namespace dgrl

@@ -1,0 +1,229 @@
+// dgrl compare RUN_DIR... [--json]: one row per (task, protocol, trained agent, evaluated high
+// level), seeds pooled.
+//
+// What a run contributes:
+//   - its own high level: final_eval.json when the run finished, else the latest metrics row
+//     (marked "partial", with the step it reached);
+//   - every RUN_DIR/eval_<high level>.json written by `dgrl eval RUN_DIR --high-level X`: the
+//     same low level under another high level (the file records the step it evaluated).
+// Columns: seeds; success rate mean with its 95% Student-t interval over seeds (viz mean_ci95);
+// env steps at which the evaluation success first reached 0.5 and 0.8 (mean over the seeds that
+// did, "k/n" of them; from metrics.csv, so only for the run's own high level); path length over
+// the OMPL geodesic for successful episodes; high-level wall time per step and per graph search;
+// replans per episode.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "agent/settings.h"
+#include "cli/commands.h"
+#include "core/error.h"
+#include "core/fs.h"
+#include "viz/plot.h"
+
+namespace dgrl::cli {
+
+namespace {
+
+using json = nlohmann::json;
+
+struct Point {
+  double success = 0, path_ratio = 0, decision_ms = 0, search_ms = 0, replans = 0;
+  long long step = 0;
+  bool partial = false;
+  double reach05 = NAN, reach08 = NAN;  // own high level only
+};
+
+struct Row {
+  std::string env, protocol, agent, high_level, geometry;
+  std::vector<Point> seeds;
+};
+
+// "DGRL+TD3 (graph)": the learner, the bottleneck and the high level it was trained with
+std::string agent_label(const RunConfig& c) {
+  std::string algo = c.low.algo == "td3" ? "TD3" : c.low.algo == "sac" ? "SAC" : "RIS";
+  std::string name = (c.low.bottleneck ? "DGRL+" : "") + algo;
+  if (c.high_level == "learned") name = (c.low.bottleneck ? "DGRL+HRAC" : "HRAC");
+  return name + " [trained: " + c.high_level + "]";
+}
+
+double first_reach(const Series& s, double level) {
+  for (size_t i = 0; i < s.x.size(); ++i)
+    if (s.y[i] >= level) return s.x[i];
+  return NAN;
+}
+
+Point from_eval_json(const std::string& path) {
+  json j;
+  try {
+    j = json::parse(read_file(path));
+  } catch (const json::exception& e) {
+    throw Error(path + ": not a dgrl evaluation file (" + std::string(e.what()) + ")");
+  }
+  Point p;
+  p.success = j.value("success_rate", 0.0);
+  p.path_ratio = j.value("path_ratio", 0.0);
+  p.decision_ms = j.value("decision_ms_per_step", 0.0);
+  p.search_ms = j.value("search_ms_per_decision", 0.0);
+  p.replans = j.value("replans_per_episode", 0.0);
+  p.step = j.value("step", 0LL);
+  return p;
+}
+
+std::string fmt_ci(const MeanCI& m) {
+  char b[96];
+  if (m.n >= 2 && std::isfinite(m.lo))
+    std::snprintf(b, sizeof b, "%.2f [%.2f, %.2f]", m.mean, std::max(0.0, m.lo),
+                  std::min(1.0, m.hi));
+  else
+    std::snprintf(b, sizeof b, "%.2f", m.mean);
+  return b;
+}
+
+std::string fmt_reach(const std::vector<Point>& seeds, bool use08) {
+  std::vector<double> v;
+  for (const Point& p : seeds)
+    if (double r = use08 ? p.reach08 : p.reach05; std::isfinite(r)) v.push_back(r);
+  char b[64];
+  if (v.empty()) {
+    std::snprintf(b, sizeof b, "- (0/%zu)", seeds.size());
+    return b;
+  }
+  double s = 0;
+  for (double x : v) s += x;
+  std::snprintf(b, sizeof b, "%.0fk (%zu/%zu)", s / v.size() / 1000, v.size(), seeds.size());
+  return b;
+}
+
+double mean_of(const std::vector<Point>& seeds, double Point::*f) {
+  double s = 0;
+  for (const Point& p : seeds) s += p.*f;
+  return seeds.empty() ? 0 : s / seeds.size();
+}
+
+}  // namespace
+
+int compare(const std::vector<std::string>& run_dirs, bool as_json) {
+  if (run_dirs.empty()) throw Error("dgrl compare: name at least one run directory");
+  std::map<std::string, Row> rows;
+  for (const std::string& dir : run_dirs) {
+    const std::string cfg_path = dir + "/config.yaml";
+    if (!file_exists(cfg_path))
+      throw Error(dir + ": not a run directory (no config.yaml; create one with `dgrl train`)");
+    RunConfig c = load_config(cfg_path, {});
+    const std::string metrics = dir + "/metrics.csv";
+    Series curve;
+    if (file_exists(metrics))
+      curve = read_metric_csv(read_file(metrics), "step", "eval/success_rate", metrics);
+    auto add = [&](const std::string& hl, Point p) {
+      const std::string protocol = c.env_protocol.empty() ? "default" : c.env_protocol;
+      const std::string key = c.env + "|" + protocol + "|" + agent_label(c) + "|" + hl;
+      Row& r = rows[key];
+      r.env = c.env;
+      r.protocol = protocol;
+      r.agent = agent_label(c);
+      r.high_level = hl;
+      r.geometry = hl == "graph" ? c.planner.geometry : "-";
+      r.seeds.push_back(p);
+    };
+    // the run's own high level
+    Point own;
+    if (file_exists(dir + "/final_eval.json")) {
+      own = from_eval_json(dir + "/final_eval.json");
+      own.step = c.train.total_steps;
+    } else if (!curve.x.empty()) {
+      own.success = curve.y.back();
+      own.step = static_cast<long long>(curve.x.back());
+      own.partial = true;
+    } else {
+      throw Error(dir + ": no evaluation yet (metrics.csv has no rows); train it longer");
+    }
+    own.reach05 = first_reach(curve, 0.5);
+    own.reach08 = first_reach(curve, 0.8);
+    add(c.high_level, own);
+    // the same low level under other high levels (dgrl eval --high-level)
+    for (const char* hl : {"graph", "learned", "none"}) {
+      const std::string f = dir + "/eval_" + hl + ".json";
+      if (file_exists(f) && hl != c.high_level) add(hl, from_eval_json(f));
+    }
+  }
+
+  json out = json::array();
+  for (const auto& [key, r] : rows) {
+    std::vector<double> succ;
+    long long min_step = -1;
+    bool partial = false;
+    for (const Point& p : r.seeds) {
+      succ.push_back(p.success);
+      min_step = min_step < 0 ? p.step : std::min(min_step, p.step);
+      partial = partial || p.partial;
+    }
+    MeanCI m = mean_ci95(succ);
+    auto reach = [&](bool use08) {
+      json a = json::array();
+      for (const Point& p : r.seeds) {
+        double v = use08 ? p.reach08 : p.reach05;
+        a.push_back(std::isfinite(v) ? json(v) : json(nullptr));
+      }
+      return a;
+    };
+    json per_seed = json::array();
+    for (double s : succ) per_seed.push_back(s);
+    out.push_back({{"env", r.env},
+                   {"protocol", r.protocol},
+                   {"agent", r.agent},
+                   {"high_level", r.high_level},
+                   {"geometry", r.geometry},
+                   {"seeds", r.seeds.size()},
+                   {"success_rate", per_seed},
+                   {"success_mean", m.mean},
+                   {"success_ci95",
+                    {std::isfinite(m.lo) ? json(m.lo) : json(nullptr),
+                     std::isfinite(m.hi) ? json(m.hi) : json(nullptr)}},
+                   {"steps_to_0.5", reach(false)},
+                   {"steps_to_0.8", reach(true)},
+                   {"path_ratio", mean_of(r.seeds, &Point::path_ratio)},
+                   {"decision_ms_per_step", mean_of(r.seeds, &Point::decision_ms)},
+                   {"search_ms_per_decision", mean_of(r.seeds, &Point::search_ms)},
+                   {"replans_per_episode", mean_of(r.seeds, &Point::replans)},
+                   {"min_step", min_step},
+                   {"partial", partial}});
+  }
+  if (as_json) {
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("%-16s %-8s %-30s %-8s %-6s %5s %-20s %-12s %-12s %6s %8s %8s %7s %s\n", "task",
+              "protocol", "agent", "eval HL", "geom", "seeds", "success (95% CI)", "to 0.5",
+              "to 0.8", "path/", "HL ms/", "search", "replans", "at step");
+  std::printf("%-16s %-8s %-30s %-8s %-6s %5s %-20s %-12s %-12s %6s %8s %8s %7s\n", "", "", "", "",
+              "", "", "", "", "", "geod.", "step", "ms", "/ep");
+  for (const auto& [key, r] : rows) {
+    std::vector<double> succ;
+    long long min_step = -1;
+    bool partial = false;
+    for (const Point& p : r.seeds) {
+      succ.push_back(p.success);
+      min_step = min_step < 0 ? p.step : std::min(min_step, p.step);
+      partial = partial || p.partial;
+    }
+    double pr = mean_of(r.seeds, &Point::path_ratio);
+    char ratio[16];
+    if (pr > 0)
+      std::snprintf(ratio, sizeof ratio, "%.2f", pr);
+    else
+      std::snprintf(ratio, sizeof ratio, "-");
+    std::printf("%-16s %-8s %-30s %-8s %-6s %5zu %-20s %-12s %-12s %6s %8.3f %8.3f %7.2f %lld%s\n",
+                r.env.c_str(), r.protocol.c_str(), r.agent.c_str(), r.high_level.c_str(),
+                r.geometry.c_str(), r.seeds.size(), fmt_ci(mean_ci95(succ)).c_str(),
+                fmt_reach(r.seeds, false).c_str(), fmt_reach(r.seeds, true).c_str(), ratio,
+                mean_of(r.seeds, &Point::decision_ms), mean_of(r.seeds, &Point::search_ms),
+                mean_of(r.seeds, &Point::replans), min_step, partial ? " (partial)" : "");
+  }
+  return 0;
+}
+
+}  // namespace dgrl::cli
