@@ -666,6 +666,27 @@ void Trainer::recover(const std::string& what, long long step) {
   std::fprintf(stderr, "%sdgrl: %s\n", stderr_is_tty() ? "\n" : "", note.c_str());
 }
 
+std::string Trainer::plans_jsonl(const std::vector<EpisodeTrace>& traces) const {
+  std::string out;
+  for (size_t i = 0; i < traces.size(); ++i) {
+    const EpisodeTrace& tr = traces[i];
+    nlohmann::json plans = nlohmann::json::array();
+    for (const auto& plan : tr.plans) {
+      nlohmann::json p = nlohmann::json::array();
+      for (int n : plan)
+        if (n >= 0 && n < graph_.num_nodes())
+          p.push_back(
+              {{"node", n}, {"code", graph_.node(n).code}, {"goal", graph_.node(n).mean_goal}});
+      plans.push_back(p);
+    }
+    nlohmann::json line = {
+        {"episode", i},          {"start", tr.start},           {"goal", tr.goal},
+        {"success", tr.success}, {"steps", tr.achieved.size()}, {"plans", plans}};
+    out += line.dump() + "\n";
+  }
+  return out;
+}
+
 void Trainer::write_final(const EvalResult& r) {
   write_file_atomic(dir_ + "/final_eval.json", r.to_json() + "\n");
 }
@@ -803,7 +824,9 @@ RunSummary Trainer::run(long long stop_after_steps) {
   if (stderr_is_tty()) std::fprintf(stderr, "\n");
   RunSummary s;
   s.steps = step_;
-  s.final_eval = evaluate(cfg_.high_level, ts.final_eval_episodes);
+  std::vector<EpisodeTrace> traces;
+  s.final_eval = evaluate(cfg_.high_level, ts.final_eval_episodes, &traces);
+  write_file_atomic(dir_ + "/plans.jsonl", plans_jsonl(traces));
   t_total_ = total_at_start + since(run_t0);
   s.wall_seconds = t_total_;
   write_final(s.final_eval);

@@ -7,6 +7,9 @@
 //   RUN_DIR/graph.json             the goal graph at the latest checkpoint
 //   RUN_DIR/checkpoints/ckpt_<step>.bin, RUN_DIR/checkpoints/latest
 //   RUN_DIR/final_eval.json        the final evaluation (written when the run completes)
+//   RUN_DIR/plans.jsonl            its episodes' plans: one JSON line per episode with every
+//                                  search's path as code tuples and their goal-space prototypes
+//   RUN_DIR/eval_<hl>.json         `dgrl eval --high-level hl` results (for `dgrl compare`)
 //   RUN_DIR/tb/events.out.tfevents.* the metrics rows as TensorBoard scalars (same tags)
 //   RUN_DIR/guard.log              non-finite values caught and what was done (only if any)
 #include <array>
@@ -93,6 +96,9 @@ class Trainer {
   const LowLevelAgent& agent() const { return *agent_; }
   const GoalEnv& env() const { return *env_; }
   long long steps() const { return step_; }
+  // One JSON line per traced episode: start, goal, success, steps, and each plan as
+  // [{node, code, goal}, ...] (what RUN_DIR/plans.jsonl holds).
+  std::string plans_jsonl(const std::vector<EpisodeTrace>& traces) const;
   // Rebuilds the goal graph from every achieved goal in replay with the current encoder.
   void rebuild_graph();
   const Geometry* geometry() const { return geometry_.get(); }

@@ -72,7 +72,9 @@ int cmd_train(const std::string& config, const std::vector<std::string>& overrid
 int cmd_eval(const std::string& dir, int episodes, const std::string& high_level, bool json) {
   auto t = Trainer::open(dir);
   std::string hl = high_level.empty() ? t->config().high_level : high_level;
-  EvalResult r = t->evaluate(hl, episodes);
+  std::vector<EpisodeTrace> traces;
+  EvalResult r = t->evaluate(hl, episodes, &traces);
+  write_file_atomic(dir + "/eval_" + hl + "_plans.jsonl", t->plans_jsonl(traces));
   // kept in the run for `dgrl compare` (the same low level under each high level)
   nlohmann::json j = nlohmann::json::parse(r.to_json());
   j["step"] = t->steps();

@@ -351,6 +351,23 @@ TEST(Trainer, CriticEdgeCostsReplaceTheObservedSteps) {
   }
   EXPECT_EQ(overridden, g.num_edges());
   EXPECT_EQ(t.evaluate("graph", 2).episodes, 2);
+  // the final evaluation's episodes, one line each (this tiny graph finds no path yet)
+  std::istringstream plans(read_file(dir + "/plans.jsonl"));
+  std::string line;
+  int lines = 0;
+  while (std::getline(plans, line)) EXPECT_EQ(nlohmann::json::parse(line)["episode"], lines++);
+  EXPECT_EQ(lines, c.train.final_eval_episodes);
+  // a plan is written as code tuples with their goal-space prototypes
+  ASSERT_GE(g.num_nodes(), 2);
+  std::vector<EpisodeTrace> traces(1);
+  traces[0].plans = {{0, 1}};
+  auto j = nlohmann::json::parse(t.plans_jsonl(traces));
+  ASSERT_EQ(j["plans"].size(), 1u);
+  for (int n : {0, 1}) {
+    EXPECT_EQ(j["plans"][0][n]["node"], n);
+    EXPECT_EQ(j["plans"][0][n]["code"].get<CodeTuple>(), g.node(n).code);
+    EXPECT_EQ(j["plans"][0][n]["goal"].get<std::vector<double>>(), g.node(n).mean_goal);
+  }
 }
 
 TEST(Trainer, OpenRejectsWhatIsNotARun) {

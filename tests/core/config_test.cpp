@@ -77,8 +77,15 @@ TEST(RunConfig, ResolvedYamlRoundTrips) {
 }
 
 TEST(RunConfig, ShippedConfigsLoad) {
-  for (const char* f : {"pointmaze_u.yaml", "pointmaze_large.yaml"})
-    EXPECT_NO_THROW(load_config(std::string(DGRL_SOURCE_DIR) + "/configs/" + f, {})) << f;
+  int n = 0;
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::string(DGRL_SOURCE_DIR) + "/configs"))
+    if (e.path().extension() == ".yaml") {
+      EXPECT_NO_THROW(load_config(e.path().string(), {})) << e.path();
+      ++n;
+    }
+  EXPECT_GE(n,
+            14);  // pointmaze x2, ant{maze,push,fall} x {graph, dgrl_hrac, hrac}, ant-u x2, flat x2
 }
 
 }  // namespace

@@ -1,0 +1,54 @@
+# DGRL + HRAC (learned high level with the DGRL bottleneck) on HRAC's AntFall (3-D goal (0, 27, 4.5) across a chasm bridged by pushing
+# the block; success within 5 in x, y, z, protocol hrac; subgoal z bound +-0.5).
+# The low level is TD3 + HER on the 30-d ant observation and the quantized code of the
+# goal, with HRAC's network sizes (300-300), batch 128 and discount for the controller.
+env: antfall
+env_protocol: hrac
+seed: 0
+high_level: learned
+total_steps: 1000000
+train:
+  warmup_steps: 10000
+  explore_noise: 0.2
+  random_eps: 0.1
+  updates_per_step: 0.5
+  end_on_success: false     # HRAC ends training episodes only at the time limit
+  eval_interval: 10000
+  eval_episodes: 10
+  final_eval_episodes: 50
+  checkpoint_interval: 20000
+  graph_interval: 10000
+low:
+  bottleneck: true
+  td3:
+    hidden: [300, 300]
+    batch_size: 128
+    gamma: 0.95
+    actor_lr: 0.0001
+    critic_lr: 0.001
+  vq:
+    groups: 2
+    codes: 32
+    group_dim: 4
+replay:
+  capacity: 1000000
+graph:                      # built in every run, so `dgrl eval --high-level graph` works too
+  window: 10
+  edge_cost: mean_steps
+hrac:                       # HRAC's AntMaze settings (anchors 2.1)
+  k: 10
+  scale: 10
+  reward_scale: 0.1
+  hidden: [300, 300]
+  actor_lr: 0.0001
+  critic_lr: 0.001
+  gamma: 0.99
+  batch_size: 128
+  explore_noise: 1.0
+  buffer: 200000
+  correction: true
+  correction_samples: 10
+  adjacency: true
+  adj_interval: 50000
+  adj_cell: 1.0
+  adj_coeff: 20

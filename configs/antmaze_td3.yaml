@@ -1,0 +1,34 @@
+# Flat TD3 + HER (no bottleneck, no high level) on HRAC's AntMaze (U-maze, S = 8, evaluation goal (0, 16),
+# success within 5 under protocol 'hrac'; pass env_protocol=dhrl for the strict 0.5 one).
+# The low level is TD3 + HER on the 30-d ant observation and the quantized code of the
+# goal, with HRAC's network sizes (300-300), batch 128 and discount for the controller.
+env: antmaze
+env_protocol: hrac
+seed: 0
+high_level: none
+total_steps: 1000000
+train:
+  warmup_steps: 10000
+  explore_noise: 0.2
+  random_eps: 0.1
+  updates_per_step: 0.5
+  end_on_success: false     # HRAC ends training episodes only at the time limit
+  eval_interval: 10000
+  eval_episodes: 10
+  final_eval_episodes: 50
+  checkpoint_interval: 20000
+  graph_interval: 10000
+low:
+  bottleneck: false
+  td3:
+    hidden: [300, 300]
+    batch_size: 128
+    gamma: 0.95
+    actor_lr: 0.0001
+    critic_lr: 0.001
+  vq:
+    groups: 2
+    codes: 32
+    group_dim: 4
+replay:
+  capacity: 1000000
