@@ -1,5 +1,6 @@
 #include "planning/graph_planner.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -165,6 +166,45 @@ PlannerDecision GraphPlanner::step(const CodeTuple& current, const double* achie
   d.use_goal = false;
   d.node = path_[k];
   return d;
+}
+
+int bridge_components(GoalGraph& graph, const Geometry& geometry, double max_distance, int steps) {
+  const int n = graph.num_nodes();
+  if (n < 2 || graph.goal_dim() < 2 || !(max_distance > 0)) return 0;
+  std::vector<int> parent(n);
+  for (int i = 0; i < n; ++i) parent[i] = i;
+  auto root = [&](int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (int e = 0; e < graph.num_edges(); ++e)
+    if (graph.usable(e)) parent[root(graph.edge(e).from)] = root(graph.edge(e).to);
+  struct Pair {
+    double d;
+    int a, b;
+  };
+  std::vector<Pair> pairs;
+  for (int a = 0; a < n; ++a)
+    for (int b = a + 1; b < n; ++b) {
+      if (root(a) == root(b)) continue;
+      const auto &pa = graph.node(a).mean_goal, &pb = graph.node(b).mean_goal;
+      const double d = std::hypot(pa[0] - pb[0], pa[1] - pb[1]);
+      if (d <= max_distance) pairs.push_back({d, a, b});
+    }
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& x, const Pair& y) {
+    return x.d < y.d || (x.d == y.d && (x.a < y.a || (x.a == y.a && x.b < y.b)));
+  });
+  int added = 0;
+  for (const Pair& p : pairs) {
+    if (root(p.a) == root(p.b)) continue;
+    const auto &pa = graph.node(p.a).mean_goal, &pb = graph.node(p.b).mean_goal;
+    if (!geometry.motion_free(pa[0], pa[1], pb[0], pb[1])) continue;
+    graph.add_edge_observation(graph.node(p.a).code, graph.node(p.b).code, steps);
+    graph.add_edge_observation(graph.node(p.b).code, graph.node(p.a).code, steps);
+    parent[root(p.a)] = root(p.b);
+    added += 2;
+  }
+  return added;
 }
 
 }  // namespace dgrl

@@ -51,6 +51,10 @@ struct PlannerSettings {
   // stuck_steps) this many times is pruned for the planner's lifetime, i.e. until the graph is
   // rebuilt (training) or for the whole evaluation; the planner then replans. 0: never prune.
   int prune_after = 0;
+  // Geometry proposing connections: after each graph rebuild, weakly connected components whose
+  // closest node prototypes are at most this far apart (world units) and joined by a free
+  // straight sweep get edges both ways (bridge_components). 0: off; needs a geometry.
+  double bridge_distance = 0;
 };
 
 struct PlannerDecision {
@@ -72,6 +76,13 @@ struct PlannerStats {
   double search_seconds = 0;    // total wall time in search
   long long expanded = 0;       // nodes expanded in total
 };
+
+// Joins the graph's weakly connected components (over usable edges) where the geometry allows:
+// node pairs from different components, nearest first, whose prototypes are at most
+// max_distance apart and whose disc sweep is free get an edge each way (one observation with
+// step gap `steps`), Kruskal-style, so each added pair merges two components. Returns the
+// number of edges added. O(N^2 log N) in nodes.
+int bridge_components(GoalGraph& graph, const Geometry& geometry, double max_distance, int steps);
 
 class GraphPlanner {
  public:

@@ -126,6 +126,9 @@ ConfigSchema make_schema(RunConfig* c) {
         "searches per plan with blocked edges", 0, 10000);
   s.add("planner.prune_after", &p.prune_after,
         "failed traversals that prune an edge (SGM; 0: never)", 0, 1 << 20);
+  s.add("planner.bridge_distance", &p.bridge_distance,
+        "join graph components closer than this where the geometry's sweep is free (0: off)", 0,
+        1e6);
 
   HRACSettings& h = c->hrac;
   s.add("hrac.k", &h.k, "env steps per manager subgoal (manager_propose_freq)", 1, 10000);

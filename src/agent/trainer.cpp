@@ -480,6 +480,9 @@ void Trainer::rebuild_graph() {
     geometry_ =
         occupancy_geometry(visited.data(), static_cast<int>(visited.size() / gd), gd, b, os);
   }
+  // the geometry proposes edges between components the replay never connected
+  if (geometry_ && cfg_.planner.bridge_distance > 0)
+    bridge_components(graph_, *geometry_, cfg_.planner.bridge_distance, cfg_.graph.window);
 }
 
 EvalResult Trainer::evaluate(const std::string& high_level, int episodes,

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "planning/geometry.h"
 
 namespace dgrl {
 namespace {
@@ -185,6 +186,31 @@ TEST(GraphPlanner, PrunesAnEdgeTheAgentFailsToTraverseAndReplansAroundIt) {
   for (int t = 0; t < 3; ++t) q.step({1}, at(1).data());
   EXPECT_EQ(q.stats().edges_pruned, 0);
   EXPECT_EQ(q.path(), (std::vector<int>{1, 3}));
+}
+
+TEST(GraphPlanner, GeometryBridgesComponentsOnlyThroughFreeSpace) {
+  // U-maze (cells of 4): corridor y = 0 and y = 8, joined at x = 8; wall x in [-2, 6], y in [2, 6]
+  MazeSpec maze =
+      parse_maze("cell_size: 4\ngrid: |\n  #####\n  #S..#\n  ###.#\n  #G..#\n  #####\n", "u");
+  auto geo = maze_geometry(maze, 0.2);
+  GoalGraph g(2);
+  auto node = [&](int code, double x, double y) {
+    double p[2] = {x, y};
+    g.add_node({code}, p);
+  };
+  node(0, 0, 0);  // component A: the bottom corridor's left end
+  node(1, 4, 0);
+  node(2, 0, 8);  // component B: the top corridor's left end, 8 away through the wall
+  node(3, 8, 0);  // component C: the corner, 4 from node 1 through free space
+  g.add_edge_observation({0}, {1}, 3);
+  g.add_edge_observation({1}, {0}, 3);
+  EXPECT_EQ(g.connected_components(), 3);
+  EXPECT_EQ(bridge_components(g, *geo, 9.0, 5), 2);  // 1 <-> 3 only: 0 <-> 2 crosses the wall
+  EXPECT_GE(g.find_edge(1, 3), 0);
+  EXPECT_GE(g.find_edge(3, 1), 0);
+  EXPECT_EQ(g.find_edge(0, 2), -1);
+  EXPECT_EQ(g.connected_components(), 2);
+  EXPECT_EQ(bridge_components(g, *geo, 0, 5), 0);  // off
 }
 
 }  // namespace
