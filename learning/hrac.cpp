@@ -12,17 +12,6 @@ namespace dgrl {
 
 namespace {
 
-bool all_finite(const torch::Tensor& t) { return torch::isfinite(t).all().item<bool>(); }
-
-bool grads_finite(const torch::optim::Optimizer& opt) {
-  torch::NoGradGuard no_grad;
-  double total = 0;
-  for (const auto& group : opt.param_groups())
-    for (const auto& p : group.params())
-      if (p.grad().defined()) total += p.grad().sum().item<double>();
-  return std::isfinite(total);
-}
-
 torch::Tensor rows_of(const std::vector<float>& v, const std::vector<int64_t>& idx, int cols) {
   auto all = torch::from_blob(const_cast<float*>(v.data()),
                               {static_cast<int64_t>(v.size() / std::max(cols, 1)), cols});
@@ -455,29 +444,6 @@ void HRACManager::adjacency_distance(const double* a, const double* b, int n, do
 }
 
 namespace {
-void save_module(torch::serialize::OutputArchive& ar, const std::string& key,
-                 const torch::nn::Module& m) {
-  torch::serialize::OutputArchive sub;
-  m.save(sub);
-  ar.write(key, sub);
-}
-void load_module(torch::serialize::InputArchive& ar, const std::string& key, torch::nn::Module& m) {
-  torch::serialize::InputArchive sub;
-  ar.read(key, sub);
-  m.load(sub);
-}
-template <typename Opt>
-void save_opt(torch::serialize::OutputArchive& ar, const std::string& key, const Opt& o) {
-  torch::serialize::OutputArchive sub;
-  o.save(sub);
-  ar.write(key, sub);
-}
-template <typename Opt>
-void load_opt(torch::serialize::InputArchive& ar, const std::string& key, Opt& o) {
-  torch::serialize::InputArchive sub;
-  ar.read(key, sub);
-  o.load(sub);
-}
 torch::Tensor i64(long long v) { return torch::tensor(static_cast<int64_t>(v)); }
 }  // namespace
 

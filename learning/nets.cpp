@@ -1,5 +1,7 @@
 #include "learning/nets.h"
 
+#include <cmath>
+
 namespace dgrl {
 
 torch::nn::Sequential make_mlp(int in, const std::vector<int>& hidden, int out) {
@@ -35,6 +37,30 @@ torch::Tensor to_tensor(const std::vector<float>& v, int rows, int cols) {
 torch::Tensor to_tensor(const double* v, int rows, int cols) {
   return torch::from_blob(const_cast<double*>(v), {rows, cols}, torch::kFloat64)
       .to(torch::kFloat32);
+}
+
+bool all_finite(const torch::Tensor& t) { return torch::isfinite(t).all().item<bool>(); }
+
+bool grads_finite(const torch::optim::Optimizer& opt) {
+  torch::NoGradGuard no_grad;
+  double total = 0;
+  for (const auto& group : opt.param_groups())
+    for (const auto& p : group.params())
+      if (p.grad().defined()) total += p.grad().sum().item<double>();
+  return std::isfinite(total);
+}
+
+void save_module(torch::serialize::OutputArchive& ar, const std::string& key,
+                 const torch::nn::Module& m) {
+  torch::serialize::OutputArchive sub;
+  m.save(sub);
+  ar.write(key, sub);
+}
+
+void load_module(torch::serialize::InputArchive& ar, const std::string& key, torch::nn::Module& m) {
+  torch::serialize::InputArchive sub;
+  ar.read(key, sub);
+  m.load(sub);
 }
 
 }  // namespace dgrl

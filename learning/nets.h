@@ -3,6 +3,7 @@
 // sees the torch-free facades (low_level.h).
 #include <torch/torch.h>
 
+#include <string>
 #include <vector>
 
 namespace dgrl {
@@ -18,5 +19,29 @@ void hard_update(torch::nn::Module& target, const torch::nn::Module& source);
 // rows x cols float tensor viewing (a copy of) host data
 torch::Tensor to_tensor(const std::vector<float>& v, int rows, int cols);
 torch::Tensor to_tensor(const double* v, int rows, int cols);
+
+// true when every element of t is finite
+bool all_finite(const torch::Tensor& t);
+// One reduction over every gradient of an optimizer: a NaN or Inf anywhere (or a float overflow
+// in the sum, which is as unusable) makes the total non-finite. Cheaper than one isfinite per
+// tensor, and it runs once per update.
+bool grads_finite(const torch::optim::Optimizer& opt);
+
+// A module or an optimizer as a sub-archive under `key` of a learner's archive.
+void save_module(torch::serialize::OutputArchive& ar, const std::string& key,
+                 const torch::nn::Module& m);
+void load_module(torch::serialize::InputArchive& ar, const std::string& key, torch::nn::Module& m);
+template <typename Opt>
+void save_opt(torch::serialize::OutputArchive& ar, const std::string& key, const Opt& o) {
+  torch::serialize::OutputArchive sub;
+  o.save(sub);
+  ar.write(key, sub);
+}
+template <typename Opt>
+void load_opt(torch::serialize::InputArchive& ar, const std::string& key, Opt& o) {
+  torch::serialize::InputArchive sub;
+  ar.read(key, sub);
+  o.load(sub);
+}
 
 }  // namespace dgrl

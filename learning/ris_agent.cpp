@@ -43,19 +43,6 @@ std::vector<float> normals(Rng& rng, size_t k) {
   return v;
 }
 
-bool all_finite(const torch::Tensor& t) { return torch::isfinite(t).all().item<bool>(); }
-
-// One reduction over every gradient of an optimizer (as TD3Agent): a NaN or Inf anywhere makes
-// the total non-finite.
-bool grads_finite(const torch::optim::Optimizer& opt) {
-  torch::NoGradGuard no_grad;
-  double total = 0;
-  for (const auto& group : opt.param_groups())
-    for (const auto& p : group.params())
-      if (p.grad().defined()) total += p.grad().sum().item<double>();
-  return std::isfinite(total);
-}
-
 void freeze(torch::nn::Module& m) {
   for (auto& p : m.parameters()) p.set_requires_grad(false);
 }
@@ -235,31 +222,13 @@ void RISAgent::distance_batch(const float* obs, const float* goals, int n, float
 }
 
 void RISAgent::encode_batch(const double* goals, int n, std::vector<CodeTuple>* out) const {
-  torch::NoGradGuard no_grad;
   Impl& m = *impl_;
-  out->resize(n);
-  const int G = m.s.vq.groups;
-  const int chunk = 4096;
-  for (int start = 0; start < n; start += chunk) {
-    int b = std::min(chunk, n - start);
-    auto g = m.norm_goal(to_tensor(goals + static_cast<size_t>(start) * m.gd, b, m.gd));
-    auto idx = m.vq->forward(m.encoder->forward(g), false).indices.contiguous();
-    const int64_t* p = idx.data_ptr<int64_t>();
-    for (int i = 0; i < b; ++i) {
-      CodeTuple& c = (*out)[start + i];
-      c.resize(G);
-      for (int k = 0; k < G; ++k) c[k] = static_cast<int32_t>(p[i * G + k]);
-    }
-  }
+  encode_goal_codes(m.encoder, m.vq, m.goal_center, m.goal_half, goals, n, out);
 }
 
 Vec RISAgent::decode(const CodeTuple& code) const {
-  torch::NoGradGuard no_grad;
   Impl& m = *impl_;
-  auto idx = torch::tensor(std::vector<int64_t>(code.begin(), code.end())).view({1, -1});
-  auto g = (m.decoder->forward(m.vq->embed(idx)) * m.goal_half + m.goal_center).contiguous();
-  const float* p = g.data_ptr<float>();
-  return Vec(p, p + m.gd);
+  return decode_goal_code(m.decoder, m.vq, m.goal_center, m.goal_half, code);
 }
 
 Vec RISAgent::predict_subgoal(const double* obs, const double* goal) const {
@@ -528,32 +497,6 @@ VQStats RISAgent::vq_stats() const {
   s.perplexity = impl_->vq->perplexity();
   return s;
 }
-
-namespace {
-void save_module(torch::serialize::OutputArchive& ar, const std::string& key,
-                 const torch::nn::Module& m) {
-  torch::serialize::OutputArchive sub;
-  m.save(sub);
-  ar.write(key, sub);
-}
-void load_module(torch::serialize::InputArchive& ar, const std::string& key, torch::nn::Module& m) {
-  torch::serialize::InputArchive sub;
-  ar.read(key, sub);
-  m.load(sub);
-}
-template <typename Opt>
-void save_opt(torch::serialize::OutputArchive& ar, const std::string& key, const Opt& o) {
-  torch::serialize::OutputArchive sub;
-  o.save(sub);
-  ar.write(key, sub);
-}
-template <typename Opt>
-void load_opt(torch::serialize::InputArchive& ar, const std::string& key, Opt& o) {
-  torch::serialize::InputArchive sub;
-  ar.read(key, sub);
-  o.load(sub);
-}
-}  // namespace
 
 std::string RISAgent::save() const {
   Impl& m = *impl_;

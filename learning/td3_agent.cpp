@@ -82,20 +82,6 @@ struct TD3Agent::Impl {
 
 namespace {
 
-bool all_finite(const torch::Tensor& t) { return torch::isfinite(t).all().item<bool>(); }
-
-// One reduction over every gradient of an optimizer: a NaN or Inf anywhere (or a float overflow
-// in the sum, which is as unusable) makes the total non-finite. Cheaper than one isfinite per
-// tensor, and it runs once per update.
-bool grads_finite(const torch::optim::Optimizer& opt) {
-  torch::NoGradGuard no_grad;
-  double total = 0;
-  for (const auto& group : opt.param_groups())
-    for (const auto& p : group.params())
-      if (p.grad().defined()) total += p.grad().sum().item<double>();
-  return std::isfinite(total);
-}
-
 void zero_all(torch::optim::Optimizer& a, torch::optim::Optimizer& b) {
   a.zero_grad();
   b.zero_grad();
@@ -146,35 +132,18 @@ void TD3Agent::distance_batch(const float* obs, const float* goals, int n, float
   auto v = torch::min(m.q1->forward(in), m.q2->forward(in)).view({n}).contiguous();
   const double g = m.s.td3.gamma;
   const float* p = v.data_ptr<float>();
-  for (int i = 0; i < n; ++i) out[i] = static_cast<float>(value_to_steps(p[i], g, m.spec.sparse_reward));
+  for (int i = 0; i < n; ++i)
+    out[i] = static_cast<float>(value_to_steps(p[i], g, m.spec.sparse_reward));
 }
 
 void TD3Agent::encode_batch(const double* goals, int n, std::vector<CodeTuple>* out) const {
-  torch::NoGradGuard no_grad;
   Impl& m = *impl_;
-  out->resize(n);
-  const int G = m.s.vq.groups;
-  const int chunk = 4096;
-  for (int start = 0; start < n; start += chunk) {
-    int b = std::min(chunk, n - start);
-    auto g = m.norm_goal(to_tensor(goals + static_cast<size_t>(start) * m.gd, b, m.gd));
-    auto idx = m.vq->forward(m.encoder->forward(g), false).indices.contiguous();
-    const int64_t* p = idx.data_ptr<int64_t>();
-    for (int i = 0; i < b; ++i) {
-      CodeTuple& c = (*out)[start + i];
-      c.resize(G);
-      for (int k = 0; k < G; ++k) c[k] = static_cast<int32_t>(p[i * G + k]);
-    }
-  }
+  encode_goal_codes(m.encoder, m.vq, m.goal_center, m.goal_half, goals, n, out);
 }
 
 Vec TD3Agent::decode(const CodeTuple& code) const {
-  torch::NoGradGuard no_grad;
   Impl& m = *impl_;
-  auto idx = torch::tensor(std::vector<int64_t>(code.begin(), code.end())).view({1, -1});
-  auto g = (m.decoder->forward(m.vq->embed(idx)) * m.goal_half + m.goal_center).contiguous();
-  const float* p = g.data_ptr<float>();
-  return Vec(p, p + m.gd);
+  return decode_goal_code(m.decoder, m.vq, m.goal_center, m.goal_half, code);
 }
 
 UpdateStats TD3Agent::update(const Batch& batch, Rng& rng) {
@@ -299,32 +268,6 @@ VQStats TD3Agent::vq_stats() const {
   s.perplexity = impl_->vq->perplexity();
   return s;
 }
-
-namespace {
-void save_module(torch::serialize::OutputArchive& ar, const std::string& key,
-                 const torch::nn::Module& m) {
-  torch::serialize::OutputArchive sub;
-  m.save(sub);
-  ar.write(key, sub);
-}
-void load_module(torch::serialize::InputArchive& ar, const std::string& key, torch::nn::Module& m) {
-  torch::serialize::InputArchive sub;
-  ar.read(key, sub);
-  m.load(sub);
-}
-template <typename Opt>
-void save_opt(torch::serialize::OutputArchive& ar, const std::string& key, const Opt& o) {
-  torch::serialize::OutputArchive sub;
-  o.save(sub);
-  ar.write(key, sub);
-}
-template <typename Opt>
-void load_opt(torch::serialize::InputArchive& ar, const std::string& key, Opt& o) {
-  torch::serialize::InputArchive sub;
-  ar.read(key, sub);
-  o.load(sub);
-}
-}  // namespace
 
 std::string TD3Agent::save() const {
   Impl& m = *impl_;

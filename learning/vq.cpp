@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "learning/nets.h"
 
 namespace dgrl {
 
@@ -121,6 +122,37 @@ std::vector<double> FactorizedVQImpl::perplexity() const {
     out[g] = std::exp(h);
   }
   return out;
+}
+
+void encode_goal_codes(torch::nn::Sequential& encoder, FactorizedVQ& vq,
+                       const torch::Tensor& center, const torch::Tensor& half, const double* goals,
+                       int n, std::vector<CodeTuple>* out) {
+  torch::NoGradGuard no_grad;
+  const int gd = static_cast<int>(center.size(1));
+  const int G = vq->groups();
+  out->resize(n);
+  const int chunk = 4096;
+  for (int start = 0; start < n; start += chunk) {
+    const int b = std::min(chunk, n - start);
+    auto g = (to_tensor(goals + static_cast<size_t>(start) * gd, b, gd) - center) / half;
+    auto idx = vq->forward(encoder->forward(g), false).indices.contiguous();
+    const int64_t* p = idx.data_ptr<int64_t>();
+    for (int i = 0; i < b; ++i) {
+      CodeTuple& c = (*out)[start + i];
+      c.resize(G);
+      for (int k = 0; k < G; ++k) c[k] = static_cast<int32_t>(p[i * G + k]);
+    }
+  }
+}
+
+std::vector<double> decode_goal_code(torch::nn::Sequential& decoder, const FactorizedVQ& vq,
+                                     const torch::Tensor& center, const torch::Tensor& half,
+                                     const CodeTuple& code) {
+  torch::NoGradGuard no_grad;
+  auto idx = torch::tensor(std::vector<int64_t>(code.begin(), code.end())).view({1, -1});
+  auto g = (decoder->forward(vq->embed(idx)) * half + center).contiguous();
+  const float* p = g.data_ptr<float>();
+  return std::vector<double>(p, p + g.numel());
 }
 
 }  // namespace dgrl

@@ -13,6 +13,9 @@
 // so gradients pass straight through to the encoder.
 #include <torch/torch.h>
 
+#include <vector>
+
+#include "core/code_tuple.h"
 #include "core/rng.h"
 #include "learning/settings.h"
 
@@ -61,5 +64,15 @@ class FactorizedVQImpl : public torch::nn::Module {
   torch::Tensor initialized_;  // bool scalar buffer, saved with the module
 };
 TORCH_MODULE(FactorizedVQ);
+
+// The goal codec every learner shares: goals in world units are normalized to
+// (g - center) / half, encoded, and quantized; a code tuple decodes through its codewords and the
+// decoder back to world units. No EMA step, no gradients.
+void encode_goal_codes(torch::nn::Sequential& encoder, FactorizedVQ& vq,
+                       const torch::Tensor& center, const torch::Tensor& half, const double* goals,
+                       int n, std::vector<CodeTuple>* out);
+std::vector<double> decode_goal_code(torch::nn::Sequential& decoder, const FactorizedVQ& vq,
+                                     const torch::Tensor& center, const torch::Tensor& half,
+                                     const CodeTuple& code);
 
 }  // namespace dgrl

@@ -98,6 +98,22 @@ std::string fmt_reach(const std::vector<Point>& seeds, bool use08) {
   return b;
 }
 
+// the seeds' success rates, the smallest step any of them reached, and whether one is unfinished
+struct Pooled {
+  std::vector<double> success;
+  long long min_step = -1;
+  bool partial = false;
+};
+Pooled pooled(const std::vector<Point>& seeds) {
+  Pooled out;
+  for (const Point& p : seeds) {
+    out.success.push_back(p.success);
+    out.min_step = out.min_step < 0 ? p.step : std::min(out.min_step, p.step);
+    out.partial = out.partial || p.partial;
+  }
+  return out;
+}
+
 double mean_of(const std::vector<Point>& seeds, double Point::*f) {
   double s = 0;
   for (const Point& p : seeds) s += p.*f;
@@ -153,14 +169,10 @@ int compare(const std::vector<std::string>& run_dirs, bool as_json) {
 
   json out = json::array();
   for (const auto& [key, r] : rows) {
-    std::vector<double> succ;
-    long long min_step = -1;
-    bool partial = false;
-    for (const Point& p : r.seeds) {
-      succ.push_back(p.success);
-      min_step = min_step < 0 ? p.step : std::min(min_step, p.step);
-      partial = partial || p.partial;
-    }
+    const Pooled pool = pooled(r.seeds);
+    const std::vector<double>& succ = pool.success;
+    const long long min_step = pool.min_step;
+    const bool partial = pool.partial;
     MeanCI m = mean_ci95(succ);
     auto reach = [&](bool use08) {
       json a = json::array();
@@ -202,14 +214,10 @@ int compare(const std::vector<std::string>& run_dirs, bool as_json) {
   std::printf("%-16s %-8s %-30s %-8s %-6s %5s %-20s %-12s %-12s %6s %8s %8s %7s\n", "", "", "", "",
               "", "", "", "", "", "geod.", "step", "ms", "/ep");
   for (const auto& [key, r] : rows) {
-    std::vector<double> succ;
-    long long min_step = -1;
-    bool partial = false;
-    for (const Point& p : r.seeds) {
-      succ.push_back(p.success);
-      min_step = min_step < 0 ? p.step : std::min(min_step, p.step);
-      partial = partial || p.partial;
-    }
+    const Pooled pool = pooled(r.seeds);
+    const std::vector<double>& succ = pool.success;
+    const long long min_step = pool.min_step;
+    const bool partial = pool.partial;
     double pr = mean_of(r.seeds, &Point::path_ratio);
     char ratio[16];
     if (pr > 0)
