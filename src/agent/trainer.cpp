@@ -159,6 +159,7 @@ std::string EvalResult::to_json() const {
   nlohmann::json j = {{"env", env},
                       {"high_level", high_level},
                       {"protocol", protocol},
+                      {"protocol_name", protocol_name},
                       {"episodes", episodes},
                       {"success_rate", success_rate},
                       {"mean_steps", mean_steps},
@@ -486,14 +487,21 @@ void Trainer::rebuild_graph() {
 }
 
 EvalResult Trainer::evaluate(const std::string& high_level, int episodes,
-                             std::vector<EpisodeTrace>* traces, const StepHook& on_step) {
-  auto env = build_env(cfg_);
+                             std::vector<EpisodeTrace>* traces, const StepHook& on_step,
+                             const std::string& protocol) {
+  RunConfig ecfg = cfg_;
+  if (!protocol.empty()) ecfg.env_protocol = protocol;
+  auto env = build_env(ecfg);
+  if (env->spec().obs_dim != env_->spec().obs_dim || env->spec().goal_dim != env_->spec().goal_dim)
+    throw Error("protocol " + protocol + " of " + cfg_.env +
+                " has other observation or goal sizes than the run's; choose another");
   auto hl =
       make_high_level(high_level, graph_, *agent_, cfg_.planner, geometry_.get(), manager_.get());
   EvalResult r;
   r.env = cfg_.env;
   r.high_level = high_level;
   r.protocol = env->spec().protocol;
+  r.protocol_name = ecfg.env_protocol.empty() ? "default" : ecfg.env_protocol;
   r.episodes = episodes;
   r.geometry = uses_map(cfg_.planner.geometry)       ? "map"
                : uses_octomap(cfg_.planner.geometry) ? "octomap"

@@ -39,7 +39,8 @@ namespace dgrl {
 // optimal; 0 when no episode succeeded.
 struct EvalResult {
   std::string env, high_level, protocol;
-  std::string geometry;  // the planner's geometry mode (none | map | octomap), for the graph
+  std::string protocol_name;  // the named protocol (env_protocol), "default" for the task's own
+  std::string geometry;       // the planner's geometry mode (none | map | octomap), for the graph
   int episodes = 0;
   double success_rate = 0;
   double mean_steps = 0;
@@ -88,8 +89,11 @@ class Trainer {
   // traces, if given, receives one EpisodeTrace per episode; on_step, if given, is called after
   // every env step with the evaluation env (e.g. to render it) and the subgoal that was chased.
   using StepHook = std::function<void(GoalEnv& env, const Subgoal& subgoal, int episode, int t)>;
+  // protocol, if not empty, evaluates under another named protocol of the task (e.g. antmaze
+  // trained under "hrac", success within 5, evaluated under the strict "dhrl", within 0.5).
   EvalResult evaluate(const std::string& high_level, int episodes,
-                      std::vector<EpisodeTrace>* traces = nullptr, const StepHook& on_step = {});
+                      std::vector<EpisodeTrace>* traces = nullptr, const StepHook& on_step = {},
+                      const std::string& protocol = "");
 
   const RunConfig& config() const { return cfg_; }
   const GoalGraph& graph() const { return graph_; }

@@ -5,12 +5,14 @@
 //   - its own high level: final_eval.json when the run finished, else the latest metrics row
 //     (marked "partial", with the step it reached);
 //   - every RUN_DIR/eval_<high level>.json written by `dgrl eval RUN_DIR --high-level X`: the
-//     same low level under another high level (the file records the step it evaluated).
+//     same low level under another high level (the file records the step it evaluated), and
+//     eval_<high level>@<protocol>.json from `--protocol P` (a stricter success threshold, say).
 // Columns: seeds; success rate mean with its 95% Student-t interval over seeds (viz mean_ci95);
 // env steps at which the evaluation success first reached 0.5 and 0.8 (mean over the seeds that
 // did, "k/n" of them; from metrics.csv, so only for the run's own high level); path length over
 // the OMPL geodesic for successful episodes; high-level wall time per step and per graph search;
 // replans per episode.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -134,8 +136,8 @@ int compare(const std::vector<std::string>& run_dirs, bool as_json) {
     Series curve;
     if (file_exists(metrics))
       curve = read_metric_csv(read_file(metrics), "step", "eval/success_rate", metrics);
-    auto add = [&](const std::string& hl, Point p) {
-      const std::string protocol = c.env_protocol.empty() ? "default" : c.env_protocol;
+    auto add = [&](const std::string& hl, Point p, std::string protocol) {
+      if (protocol.empty()) protocol = c.env_protocol.empty() ? "default" : c.env_protocol;
       const std::string key = c.env + "|" + protocol + "|" + agent_label(c) + "|" + hl;
       Row& r = rows[key];
       r.env = c.env;
@@ -159,11 +161,25 @@ int compare(const std::vector<std::string>& run_dirs, bool as_json) {
     }
     own.reach05 = first_reach(curve, 0.5);
     own.reach08 = first_reach(curve, 0.8);
-    add(c.high_level, own);
-    // the same low level under other high levels (dgrl eval --high-level)
-    for (const char* hl : {"graph", "learned", "none"}) {
-      const std::string f = dir + "/eval_" + hl + ".json";
-      if (file_exists(f) && hl != c.high_level) add(hl, from_eval_json(f));
+    add(c.high_level, own, "");
+    // the same low level under other high levels or protocols (dgrl eval --high-level,
+    // --protocol): eval_<hl>.json and eval_<hl>@<protocol>.json
+    std::vector<std::string> files;
+    for (const auto& e : std::filesystem::directory_iterator(dir)) {
+      const std::string f = e.path().filename().string();
+      if (f.rfind("eval_", 0) == 0 && f.size() > 10 && f.substr(f.size() - 5) == ".json")
+        files.push_back(f);
+    }
+    std::sort(files.begin(), files.end());
+    for (const std::string& f : files) {
+      std::string stem = f.substr(5, f.size() - 10), protocol;
+      if (size_t at = stem.find('@'); at != std::string::npos) {
+        protocol = stem.substr(at + 1);
+        stem = stem.substr(0, at);
+      }
+      if (stem != "graph" && stem != "learned" && stem != "none") continue;
+      if (stem == c.high_level && protocol.empty()) continue;  // the run's own, counted above
+      add(stem, from_eval_json(dir + "/" + f), protocol);
     }
   }
 

@@ -58,8 +58,10 @@ int cmd_train(const std::string& config, const std::vector<std::string>& overrid
     trainer = std::make_unique<Trainer>(cfg, out);
   }
   const std::string dir = resume.empty() ? out : resume;
-  std::fprintf(stderr, "env %s | high level %s | protocol: %s\n", trainer->config().env.c_str(),
-               trainer->config().high_level.c_str(), trainer->env().spec().protocol.c_str());
+  std::fprintf(stderr, "env %s | high level %s | low level %s%s | geometry %s | protocol: %s\n",
+               trainer->config().env.c_str(), trainer->config().high_level.c_str(),
+               trainer->config().low.bottleneck ? "DGRL+" : "", trainer->config().low.algo.c_str(),
+               trainer->config().planner.geometry.c_str(), trainer->env().spec().protocol.c_str());
   RunSummary s = trainer->run();
   std::printf("success_rate %.3f (%d episodes, %s protocol, high level %s)\n",
               s.final_eval.success_rate, s.final_eval.episodes, s.final_eval.env.c_str(),
@@ -69,16 +71,19 @@ int cmd_train(const std::string& config, const std::vector<std::string>& overrid
   return 0;
 }
 
-int cmd_eval(const std::string& dir, int episodes, const std::string& high_level, bool json) {
+int cmd_eval(const std::string& dir, int episodes, const std::string& high_level,
+             const std::string& protocol, bool json) {
   auto t = Trainer::open(dir);
   std::string hl = high_level.empty() ? t->config().high_level : high_level;
   std::vector<EpisodeTrace> traces;
-  EvalResult r = t->evaluate(hl, episodes, &traces);
-  write_file_atomic(dir + "/eval_" + hl + "_plans.jsonl", t->plans_jsonl(traces));
+  EvalResult r = t->evaluate(hl, episodes, &traces, {}, protocol);
+  // eval_<hl>.json, or eval_<hl>@<protocol>.json under another protocol
+  const std::string stem = dir + "/eval_" + hl + (protocol.empty() ? "" : "@" + protocol);
+  write_file_atomic(stem + "_plans.jsonl", t->plans_jsonl(traces));
   // kept in the run for `dgrl compare` (the same low level under each high level)
   nlohmann::json j = nlohmann::json::parse(r.to_json());
   j["step"] = t->steps();
-  write_file_atomic(dir + "/eval_" + hl + ".json", j.dump(2) + "\n");
+  write_file_atomic(stem + ".json", j.dump(2) + "\n");
   if (json) {
     std::cout << r.to_json() << "\n";
   } else {
@@ -275,6 +280,9 @@ int main(int argc, char** argv) {
   eval->add_option("--episodes", episodes, "evaluation episodes")->check(CLI::Range(1, 1000000));
   eval->add_option("--high-level", eval_hl, "graph | learned | none (default: the run's)")
       ->check(CLI::IsMember({"graph", "learned", "none"}));
+  std::string eval_protocol;
+  eval->add_option("--protocol", eval_protocol,
+                   "evaluate under another named protocol of the task (see `dgrl envs`)");
   eval->add_flag("--json", eval_json, "print JSON");
 
   auto* graph = app.add_subcommand("graph", "inspect a run's goal graph");
@@ -388,7 +396,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (*train) return cmd_train(config, overrides, out, resume, help_config);
-    if (*eval) return cmd_eval(eval_dir, episodes, eval_hl, eval_json);
+    if (*eval) return cmd_eval(eval_dir, episodes, eval_hl, eval_protocol, eval_json);
     if (*gstats) return cmd_graph_stats(graph_dir, graph_json);
     if (*gexport) return cli::graph_export(gx);
     if (*plotc) return cli::plot(pc);

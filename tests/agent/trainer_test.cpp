@@ -370,6 +370,31 @@ TEST(Trainer, CriticEdgeCostsReplaceTheObservedSteps) {
   }
 }
 
+TEST(Trainer, EvaluatesUnderAnotherNamedProtocolOfTheTask) {
+  pin_compute_threads();
+  std::string dir = fresh_dir("ant_protocols");
+  RunConfig c = tiny_config();
+  c.env = "antmaze";
+  c.env_protocol = "hrac";
+  c.train.total_steps = 400;
+  c.train.warmup_steps = 200;
+  c.train.eval_interval = 400;
+  c.train.eval_episodes = 1;
+  c.train.final_eval_episodes = 1;
+  c.train.checkpoint_interval = 400;
+  c.train.graph_interval = 200;
+  Trainer t(c, dir);
+  t.run();
+  EvalResult loose = t.evaluate("none", 1);
+  EvalResult strict = t.evaluate("none", 1, nullptr, {}, "dhrl");
+  EXPECT_EQ(loose.protocol_name, "hrac");
+  EXPECT_EQ(strict.protocol_name, "dhrl");
+  EXPECT_NE(strict.protocol.find("<= 0.5"), std::string::npos) << strict.protocol;
+  EXPECT_NE(loose.protocol.find("<= 5"), std::string::npos) << loose.protocol;
+  EXPECT_GT(loose.geodesic, 16.0);  // around the U's inner wall, not through it
+  EXPECT_THROW(t.evaluate("none", 1, nullptr, {}, "nope"), Error);
+}
+
 TEST(Trainer, OpenRejectsWhatIsNotARun) {
   std::string dir = fresh_dir("notarun");
   fs::create_directories(dir);
