@@ -63,6 +63,11 @@ struct EpisodeTrace {
   bool success = false;
 };
 
+// Where a run's wall time went, seconds since it started (restored on resume).
+struct TimeSplit {
+  double env = 0, update = 0, plan = 0, graph = 0, eval = 0, total = 0;
+};
+
 struct RunSummary {
   long long steps = 0;
   double wall_seconds = 0;
@@ -100,6 +105,7 @@ class Trainer {
   const LowLevelAgent& agent() const { return *agent_; }
   const GoalEnv& env() const { return *env_; }
   long long steps() const { return step_; }
+  TimeSplit time_split() const { return {t_env_, t_update_, t_plan_, t_graph_, t_eval_, t_total_}; }
   // One JSON line per traced episode: start, goal, success, steps, and each plan as
   // [{node, code, goal}, ...] (what RUN_DIR/plans.jsonl holds).
   std::string plans_jsonl(const std::vector<EpisodeTrace>& traces) const;

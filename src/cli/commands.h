@@ -87,6 +87,11 @@ int bench_env(const std::string& name, long long steps, const std::vector<int>& 
 
 namespace dgrl::cli {
 
+// dgrl bench agents: training cost per agent config (env / update / plan shares, hours per 1M
+// env steps) after `warmup` random steps, over `steps` learning steps, in one process.
+int bench_agents(const std::vector<std::string>& configs, long long warmup, long long steps,
+                 bool json);
+
 // dgrl bench plan: graph search time on graphs of the given sizes over a task's maze, FCL checks
 // per second and OMPL queries per second.
 int bench_plan(const std::string& env_name, const std::vector<int>& sizes, int queries, bool json);

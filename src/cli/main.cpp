@@ -369,6 +369,16 @@ int main(int argc, char** argv) {
   bplan->add_option("--queries", bplan_queries, "searches per size");
   bplan->add_flag("--json", bplan_json, "print JSON");
 
+  auto* bagents =
+      bench->add_subcommand("agents", "hours per 1M env steps for agent configs, with shares");
+  std::vector<std::string> bagents_configs;
+  long long bagents_warmup = 2000, bagents_steps = 2000;
+  bool bagents_json = false;
+  bagents->add_option("configs", bagents_configs, "config files")->required();
+  bagents->add_option("--warmup", bagents_warmup, "random-action steps before timing");
+  bagents->add_option("--steps", bagents_steps, "learning steps timed");
+  bagents->add_flag("--json", bagents_json, "print JSON");
+
   cli::RenderCommand render_cmd;
   auto* renderc = cli::add_render_command(app, render_cmd);
   cli::BenchRenderCommand bench_render_cmd;
@@ -402,6 +412,8 @@ int main(int argc, char** argv) {
     if (*plotc) return cli::plot(pc);
     if (*renderc) return cli::render(render_cmd);
     if (*brender) return cli::bench_render(bench_render_cmd);
+    if (*bagents)
+      return cli::bench_agents(bagents_configs, bagents_warmup, bagents_steps, bagents_json);
     if (*bplan) return cli::bench_plan(bplan_env, bplan_sizes, bplan_queries, bplan_json);
     if (*reportc) return cli::report(rc);
     if (*comparec) return cli::compare(compare_dirs, compare_json);

@@ -197,4 +197,19 @@ TEST(Cli, CompareTablesEveryHighLevelOfTheSameLowLevel) {
   fs::remove_all(base);
 }
 
+TEST(Cli, BenchAgentsReportsTheCostSplitPerConfig) {
+  Result r = run("bench agents " + config() + " --warmup 300 --steps 100 --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  auto j = nlohmann::json::parse(r.out.substr(r.out.find('[')));
+  ASSERT_EQ(j.size(), 1u);
+  const auto& row = j[0];
+  EXPECT_EQ(row["learning_steps"], 100);
+  EXPECT_GT(row["update_s"].get<double>(), 0);
+  EXPECT_GT(row["env_s"].get<double>(), 0);
+  EXPECT_LE(
+      row["env_s"].get<double>() + row["update_s"].get<double>() + row["plan_s"].get<double>(),
+      row["seconds"].get<double>() * 1.001);
+  EXPECT_GT(row["hours_per_1M_steps"].get<double>(), 0);
+}
+
 }  // namespace
