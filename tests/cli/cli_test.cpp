@@ -84,7 +84,7 @@ TEST(Cli, BadInputGetsOneLineAndExitCode2) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"train " + config() + " nosuch.key=1 --out " + dir, "unknown key 'nosuch.key'"},
       {"train " + config() + " low.td3.gamma=abc --out " + dir, "low.td3.gamma"},
-      {"train " + config() + " high_level=learned --out " + dir, "one of {graph, none}"},
+      {"train " + config() + " high_level=bogus --out " + dir, "one of {graph, learned, none}"},
       {"train /nonexistent.yaml --out " + dir, "/nonexistent.yaml: cannot read"},
       {"train " + config() + " env=antmaze-nope --out " + dir, "unknown env 'antmaze-nope'"},
       {"eval /nonexistent_run_dir", "not a run directory"},

@@ -17,12 +17,18 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const char* kTiny[] = {"total_steps=2400",          "train.warmup_steps=300",
-                       "train.eval_interval=400",   "train.eval_episodes=2",
-                       "train.final_eval_episodes=3", "train.checkpoint_interval=400",
-                       "train.graph_interval=300",  "low.td3.hidden=32,32",
-                       "low.td3.batch_size=32",     "low.vq.hidden=16",
-                       "low.vq.codes=8",            "planner.min_nodes=2",
+const char* kTiny[] = {"total_steps=2400",
+                       "train.warmup_steps=300",
+                       "train.eval_interval=400",
+                       "train.eval_episodes=2",
+                       "train.final_eval_episodes=3",
+                       "train.checkpoint_interval=400",
+                       "train.graph_interval=300",
+                       "low.td3.hidden=32,32",
+                       "low.td3.batch_size=32",
+                       "low.vq.hidden=16",
+                       "low.vq.codes=8",
+                       "planner.min_nodes=2",
                        "replay.capacity=20000"};
 
 pid_t spawn(const std::vector<std::string>& args) {
@@ -49,7 +55,8 @@ int wait_exit(pid_t pid) {
 }
 
 std::vector<std::string> train_args(const std::string& out) {
-  std::vector<std::string> a = {"train", std::string(DGRL_SOURCE_DIR) + "/configs/pointmaze_u.yaml"};
+  std::vector<std::string> a = {"train",
+                                std::string(DGRL_SOURCE_DIR) + "/configs/pointmaze_u.yaml"};
   for (const char* o : kTiny) a.push_back(o);
   a.push_back("--out");
   a.push_back(out);
@@ -102,11 +109,15 @@ TEST(KillResume, KillNineAtSeveralPointsThenResumeMatchesUninterruptedRun) {
   EXPECT_EQ(killed, 3);
   ASSERT_EQ(wait_exit(spawn({"train", "--resume", b})), 0);
   EXPECT_EQ(learning_columns(a), learning_columns(b));
-  // the final evaluation agrees in everything but its wall-clock field
+  // the final evaluation agrees in everything but its wall-clock fields and the OMPL geodesic
+  // (a time-limited planner on OMPL's process-wide random stream: not bit-reproducible)
   auto final_a = nlohmann::json::parse(dgrl::read_file(a + "/final_eval.json"));
   auto final_b = nlohmann::json::parse(dgrl::read_file(b + "/final_eval.json"));
-  final_a.erase("search_ms_per_decision");
-  final_b.erase("search_ms_per_decision");
+  for (const char* f :
+       {"search_ms_per_decision", "decision_ms_per_step", "geodesic", "path_ratio"}) {
+    final_a.erase(f);
+    final_b.erase(f);
+  }
   EXPECT_EQ(final_a, final_b);
 }
 

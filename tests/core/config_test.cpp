@@ -60,7 +60,9 @@ TEST(RunConfig, YamlFileErrorsNameFileLineAndKey) {
   EXPECT_NE(error_of([&] { load_config(p, {}); }).find("YAML syntax error"), std::string::npos);
   EXPECT_NE(error_of([&] { load_config(dir + "/missing.yaml", {}); }).find("cannot read"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { load_config("", {"high_level=learned"}); }).find("one of {graph, none}"),
+  EXPECT_NE(error_of([&] {
+              load_config("", {"high_level=bogus"});
+            }).find("one of {graph, learned, none}"),
             std::string::npos);
 }
 
