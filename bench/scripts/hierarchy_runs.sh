@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# The hierarchical-agent runs of issue 4, resumable across sessions: each job trains into
+# runs/<task>/<agent>_s<seed> (a fresh run, or `--resume` from its latest checkpoint when one
+# exists; finished runs, with final_eval.json, are skipped). Jobs run two at a time (one per core,
+# each pinned to one torch/OpenBLAS thread); append ">> runs/<task>/<name>.log".
+#   bench/scripts/hierarchy_runs.sh antmaze|antpush|antfall|ant-u|groups [seeds, default "0 1 2"]
+# Afterwards: build/bin/dgrl compare runs/antmaze/* ; build/bin/dgrl plot runs/antmaze/* --out ...
+# and, for the strict protocol, build/bin/dgrl eval RUN --protocol dhrl --episodes 50 per run.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
+which=${1:?task: antmaze | antpush | antfall | ant-u | groups}
+seeds=${2:-0 1 2}
+jobs=()
+for seed in $seeds; do
+  case $which in
+    antmaze | antpush | antfall)
+      for agent in graph dgrl_hrac hrac; do
+        jobs+=("configs/${which}_$agent.yaml|$which/${agent}_s$seed|seed=$seed")
+      done ;;
+    ant-u)
+      for agent in dgrl_ris ris; do
+        jobs+=("configs/ant-u_$agent.yaml|ant-u/${agent}_s$seed|seed=$seed")
+      done ;;
+    groups)  # the seed's ablation over G on AntMaze with the graph planner
+      for g in 2 4 8 16 32; do
+        jobs+=("configs/antmaze_graph.yaml|antmaze_groups/G${g}_s$seed|seed=$seed low.vq.groups=$g")
+      done ;;
+    *) echo "unknown task '$which' (antmaze | antpush | antfall | ant-u | groups)" >&2; exit 2 ;;
+  esac
+done
+run_one() {
+  IFS='|' read -r cfg name overrides <<<"$1"
+  dir=runs/$name
+  mkdir -p "$(dirname "$dir")"
+  if [[ -f $dir/final_eval.json ]]; then echo "skip $name (done)"; return; fi
+  start=$(date +%s)
+  if [[ -f $dir/checkpoints/latest ]]; then
+    build/bin/dgrl train --resume "$dir" >>"$dir.log" 2>&1 || true
+  else
+    rm -rf "$dir"
+    # shellcheck disable=SC2086
+    build/bin/dgrl train "$cfg" $overrides --out "$dir" >>"$dir.log" 2>&1 || true
+  fi
+  echo "$name: $(( $(date +%s) - start )) s this call; $(tail -1 "$dir.log")"
+}
+export -f run_one
+printf '%s\n' "${jobs[@]}" | xargs -P 2 -I{} bash -c 'run_one "$@"' _ {}
