@@ -11,7 +11,7 @@ high_level: none
 total_steps: 1000000
 train:
   warmup_steps: 10000       # RIS: 1e4 random-action steps
-  explore_noise: 0.0        # the Gaussian actor explores by sampling
+  explore_noise: 0.0        # unused: the Gaussian actor explores by sampling itself
   random_eps: 0.0
   updates_per_step: 0.5
   end_on_success: true      # RIS: reaching the goal ends the episode

@@ -9,7 +9,7 @@ high_level: none
 total_steps: 1000000
 train:
   warmup_steps: 10000
-  explore_noise: 0.0        # the Gaussian actor explores by sampling
+  explore_noise: 0.0        # unused: the Gaussian actor explores by sampling itself
   random_eps: 0.0
   updates_per_step: 0.5
   end_on_success: false     # HRAC ends training episodes only at the time limit

@@ -61,6 +61,12 @@ class LowLevelAgent {
   virtual const LowLevelSettings& settings() const = 0;
   // Deterministic action in [-1, 1]^act_dim for a raw observation and a subgoal.
   virtual void act(const double* obs, const Subgoal& subgoal, double* action) const = 0;
+  // A training action drawn from the learner's own stochastic policy with noise from rng; false
+  // (action untouched) for deterministic learners, which the trainer explores with Gaussian noise.
+  virtual bool act_sample(const double* /*obs*/, const Subgoal& /*subgoal*/, Rng& /*rng*/,
+                          double* /*action*/) const {
+    return false;
+  }
   // Deterministic actions for n raw observations (n x obs_dim) and n goals in world units
   // (n x goal_dim) into actions (n x act_dim): HIRO's off-policy correction asks for many at once.
   virtual void act_batch(const float* obs, const float* goals, int n, float* actions) const = 0;

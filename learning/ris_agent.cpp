@@ -146,6 +146,16 @@ struct RISAgent::Impl {
     return vq->forward(encoder->forward(gn), false).z_q;
   }
 
+  // the policy's goal features for one subgoal: a code's codewords, or the encoded goal
+  torch::Tensor subgoal_features(const Subgoal& subgoal) {
+    if (subgoal.is_code && s.bottleneck) {
+      auto idx = torch::tensor(std::vector<int64_t>(subgoal.code.begin(), subgoal.code.end()))
+                     .view({1, -1});
+      return vq->embed(idx);
+    }
+    return goal_features(norm_goal(to_tensor(subgoal.goal.data(), 1, gd)));
+  }
+
   Gaussian policy(torch::nn::Sequential& net, const torch::Tensor& o, const torch::Tensor& f) {
     auto out = net->forward(torch::cat({o, f}, 1));
     return {out.slice(1, 0, ad), out.slice(1, ad, 2 * ad).clamp(kLogStdMin, kLogStdMax)};
@@ -188,17 +198,23 @@ void RISAgent::act(const double* obs, const Subgoal& subgoal, double* action) co
   torch::NoGradGuard no_grad;
   Impl& m = *impl_;
   auto o = m.norm_obs(to_tensor(obs, 1, m.od));
-  torch::Tensor f;
-  if (subgoal.is_code && m.s.bottleneck) {
-    auto idx =
-        torch::tensor(std::vector<int64_t>(subgoal.code.begin(), subgoal.code.end())).view({1, -1});
-    f = m.vq->embed(idx);
-  } else {
-    f = m.goal_features(m.norm_goal(to_tensor(subgoal.goal.data(), 1, m.gd)));
-  }
-  auto a = torch::tanh(m.policy(m.actor, o, f).mean).contiguous();
+  auto a = torch::tanh(m.policy(m.actor, o, m.subgoal_features(subgoal)).mean).contiguous();
   const float* p = a.data_ptr<float>();
   for (int k = 0; k < m.ad; ++k) action[k] = p[k];
+}
+
+bool RISAgent::act_sample(const double* obs, const Subgoal& subgoal, Rng& rng,
+                          double* action) const {
+  torch::NoGradGuard no_grad;
+  Impl& m = *impl_;
+  auto o = m.norm_obs(to_tensor(obs, 1, m.od));
+  Gaussian g = m.policy(m.actor, o, m.subgoal_features(subgoal));
+  auto mean = g.mean.contiguous(), log_std = g.log_std.contiguous();
+  const float* pm = mean.data_ptr<float>();
+  const float* ps = log_std.data_ptr<float>();
+  // the noise comes from dgrl::Rng, so training stays reproducible from the run's seed
+  for (int k = 0; k < m.ad; ++k) action[k] = std::tanh(pm[k] + std::exp(ps[k]) * rng.normal());
+  return true;
 }
 
 void RISAgent::act_batch(const float* obs, const float* goals, int n, float* actions) const {

@@ -40,6 +40,9 @@ class RISAgent final : public LowLevelAgent {
 
   const LowLevelSettings& settings() const override;
   void act(const double* obs, const Subgoal& subgoal, double* action) const override;
+  // tanh of a sample from the actor's Gaussian (SAC's and RIS's exploration)
+  bool act_sample(const double* obs, const Subgoal& subgoal, Rng& rng,
+                  double* action) const override;
   void act_batch(const float* obs, const float* goals, int n, float* actions) const override;
   void encode_batch(const double* goals, int n, std::vector<CodeTuple>* out) const override;
   Vec decode(const CodeTuple& code) const override;

@@ -734,10 +734,14 @@ RunSummary Trainer::run(long long stop_after_steps) {
           auto tp = Clock::now();
           Subgoal sg = hl->subgoal(obs);
           t_plan_ += since(tp);
-          agent_->act(obs.observation.data(), sg, action.data());
+          // a stochastic learner (SAC, RIS) explores by sampling its own policy; a deterministic
+          // one (TD3) with Gaussian noise
+          const bool sampled =
+              agent_->act_sample(obs.observation.data(), sg, explore_rng_, action.data());
+          if (!sampled) agent_->act(obs.observation.data(), sg, action.data());
           if (explore_rng_.uniform() < ts.random_eps) {
             for (auto& a : action) a = explore_rng_.uniform(-1.0, 1.0);
-          } else {
+          } else if (!sampled) {
             for (auto& a : action)
               a = std::clamp(a + ts.explore_noise * explore_rng_.normal(), -1.0, 1.0);
           }

@@ -102,6 +102,34 @@ TEST(RISAgent, SameSeedSameUpdates) {
   }
 }
 
+TEST(RISAgent, TrainingActionsSampleTheGaussianPolicyReproducibly) {
+  for (const char* algo : {"sac", "ris"}) {
+    RISAgent a(spec2d(), tiny(algo, true), 3);
+    double obs[4] = {1, -2, 0.5, 0}, mean[2], x[2], y[2], z[2];
+    Subgoal sg;
+    sg.goal = {2, 3};
+    a.act(obs, sg, mean);
+    Rng r1(4), r2(4);
+    ASSERT_TRUE(a.act_sample(obs, sg, r1, x));
+    ASSERT_TRUE(a.act_sample(obs, sg, r2, y));
+    EXPECT_EQ(x[0], y[0]);  // same stream, same action
+    EXPECT_EQ(x[1], y[1]);
+    ASSERT_TRUE(a.act_sample(obs, sg, r1, z));
+    EXPECT_TRUE(z[0] != x[0] || z[1] != x[1]);        // the stream moves on
+    EXPECT_TRUE(x[0] != mean[0] || x[1] != mean[1]);  // not the deterministic action
+    for (double v : {x[0], x[1], z[0], z[1]}) EXPECT_LE(std::abs(v), 1.0);
+  }
+  // TD3 explores with the trainer's Gaussian noise instead
+  LowLevelSettings t = tiny("td3", true);
+  auto td3 = make_low_level(spec2d(), t, 3);
+  double obs[4] = {0, 0, 0, 0}, a[2] = {7, 7};
+  Subgoal sg;
+  sg.goal = {1, 1};
+  Rng r(1);
+  EXPECT_FALSE(td3->act_sample(obs, sg, r, a));
+  EXPECT_EQ(a[0], 7);
+}
+
 TEST(RISAgent, SaveLoadContinuesBitForBit) {
   pin_compute_threads();
   for (const char* algo : {"sac", "ris"}) {
