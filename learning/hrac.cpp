@@ -74,15 +74,7 @@ struct HRACManager::Impl {
     scale.assign(gd, s.scale);
     for (int i = 2; i < gd; ++i) scale[i] = s.scale_extra;
     scale_t = to_tensor(scale.data(), 1, gd);
-    std::vector<double> c(gd), h(gd);
-    for (int i = 0; i < gd; ++i) {
-      c[i] = 0.5 * (spec.goal_low[i] + spec.goal_high[i]);
-      h[i] = std::max(1e-6, 0.5 * (spec.goal_high[i] - spec.goal_low[i]));
-    }
-    goal_center = to_tensor(c.data(), 1, gd);
-    goal_half = to_tensor(h.data(), 1, gd);
-    obs_offset = to_tensor(spec.obs_offset.data(), 1, od);
-    obs_scale = to_tensor(spec.obs_scale.data(), 1, od);
+    spec_normalizers(spec, &goal_center, &goal_half, &obs_offset, &obs_scale);
     actor = make_mlp(od + gd, s.hidden, gd);
     actor_t = make_mlp(od + gd, s.hidden, gd);
     q1 = make_mlp(od + 2 * gd, s.hidden, 1);

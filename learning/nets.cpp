@@ -1,5 +1,6 @@
 #include "learning/nets.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace dgrl {
@@ -37,6 +38,20 @@ torch::Tensor to_tensor(const std::vector<float>& v, int rows, int cols) {
 torch::Tensor to_tensor(const double* v, int rows, int cols) {
   return torch::from_blob(const_cast<double*>(v), {rows, cols}, torch::kFloat64)
       .to(torch::kFloat32);
+}
+
+void spec_normalizers(const EnvSpec& spec, torch::Tensor* goal_center, torch::Tensor* goal_half,
+                      torch::Tensor* obs_offset, torch::Tensor* obs_scale) {
+  const int gd = spec.goal_dim;
+  std::vector<double> c(gd), h(gd);
+  for (int k = 0; k < gd; ++k) {
+    c[k] = 0.5 * (spec.goal_low[k] + spec.goal_high[k]);
+    h[k] = std::max(1e-6, 0.5 * (spec.goal_high[k] - spec.goal_low[k]));
+  }
+  *goal_center = to_tensor(c.data(), 1, gd);
+  *goal_half = to_tensor(h.data(), 1, gd);
+  if (obs_offset) *obs_offset = to_tensor(spec.obs_offset.data(), 1, spec.obs_dim);
+  if (obs_scale) *obs_scale = to_tensor(spec.obs_scale.data(), 1, spec.obs_dim);
 }
 
 bool all_finite(const torch::Tensor& t) { return torch::isfinite(t).all().item<bool>(); }

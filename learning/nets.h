@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "core/goal_env.h"
+
 namespace dgrl {
 
 // Linear-ReLU stack; no activation after the last layer.
@@ -19,6 +21,11 @@ void hard_update(torch::nn::Module& target, const torch::nn::Module& source);
 // rows x cols float tensor viewing (a copy of) host data
 torch::Tensor to_tensor(const std::vector<float>& v, int rows, int cols);
 torch::Tensor to_tensor(const double* v, int rows, int cols);
+
+// The spec's input normalizations as 1 x dim tensors: goals map to (g - center) / half with the
+// goal bounds' centre and half-width (at least 1e-6), observations to (o - offset) / scale.
+void spec_normalizers(const EnvSpec& spec, torch::Tensor* goal_center, torch::Tensor* goal_half,
+                      torch::Tensor* obs_offset, torch::Tensor* obs_scale);
 
 // true when every element of t is finite
 bool all_finite(const torch::Tensor& t);

@@ -98,20 +98,26 @@ void ReplayBuffer::sample(int n, Rng& rng, Batch* out) const {
   }
 }
 
+size_t ReplayBuffer::random_row(Rng& rng) const {
+  // uniform over stored rows (steps + 1 per episode): uniform slot and row, rejecting rows past
+  // the episode's end
+  const long long stored = num_episodes();
+  long long slot;
+  int t;
+  do {
+    slot = static_cast<long long>(rng.index(stored));
+    t = static_cast<int>(rng.index(T_ + 1));
+  } while (t > lengths_[slot]);
+  return static_cast<size_t>(slot) * (T_ + 1) + t;
+}
+
 void ReplayBuffer::sample_candidates(Rng& rng, Batch* out) const {
   if (transitions_ == 0) throw Error("replay: sample from an empty buffer");
   const int od = spec_.obs_dim, gd = spec_.goal_dim, n = out->n;
-  const long long stored = num_episodes();
   out->cand_obs.resize(static_cast<size_t>(n) * od);
   out->cand_goal.resize(static_cast<size_t>(n) * gd);
   for (int i = 0; i < n; ++i) {
-    long long slot;
-    int t;
-    do {
-      slot = static_cast<long long>(rng.index(stored));
-      t = static_cast<int>(rng.index(T_ + 1));
-    } while (t > lengths_[slot]);
-    const size_t row = static_cast<size_t>(slot) * (T_ + 1) + t;
+    const size_t row = random_row(rng);
     for (int k = 0; k < od; ++k) out->cand_obs[i * od + k] = static_cast<float>(obs_[row * od + k]);
     for (int k = 0; k < gd; ++k) out->cand_goal[i * gd + k] = static_cast<float>(ag_[row * gd + k]);
   }
@@ -120,16 +126,9 @@ void ReplayBuffer::sample_candidates(Rng& rng, Batch* out) const {
 void ReplayBuffer::sample_achieved(int n, Rng& rng, std::vector<float>* out) const {
   if (transitions_ == 0) throw Error("replay: sample from an empty buffer");
   const int gd = spec_.goal_dim;
-  const long long stored = num_episodes();
   out->resize(static_cast<size_t>(n) * gd);
   for (int i = 0; i < n; ++i) {
-    long long slot;
-    int t;
-    do {
-      slot = static_cast<long long>(rng.index(stored));
-      t = static_cast<int>(rng.index(T_ + 1));
-    } while (t > lengths_[slot]);
-    const double* ag = &ag_[(static_cast<size_t>(slot) * (T_ + 1) + t) * gd];
+    const double* ag = &ag_[random_row(rng) * gd];
     for (int k = 0; k < gd; ++k) (*out)[i * gd + k] = static_cast<float>(ag[k]);
   }
 }

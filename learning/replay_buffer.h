@@ -79,6 +79,8 @@ class ReplayBuffer {
   std::vector<int> lengths_;
   long long added_ = 0;
   long long transitions_ = 0;  // transitions currently stored
+  // index of a uniformly drawn stored row (observation / achieved goal) in the flat arrays
+  size_t random_row(Rng& rng) const;
 };
 
 }  // namespace dgrl

@@ -33,15 +33,7 @@ struct TD3Agent::Impl {
     // Networks are initialised from their own stream; nothing after construction draws from
     // torch's generator (noise comes from dgrl::Rng), so a checkpoint need not save it.
     torch::manual_seed(derive_seed(seed, "networks"));
-    std::vector<double> c(gd), h(gd);
-    for (int k = 0; k < gd; ++k) {
-      c[k] = 0.5 * (spec.goal_low[k] + spec.goal_high[k]);
-      h[k] = std::max(1e-6, 0.5 * (spec.goal_high[k] - spec.goal_low[k]));
-    }
-    goal_center = to_tensor(c.data(), 1, gd);
-    goal_half = to_tensor(h.data(), 1, gd);
-    obs_offset = to_tensor(spec.obs_offset.data(), 1, od);
-    obs_scale = to_tensor(spec.obs_scale.data(), 1, od);
+    spec_normalizers(spec, &goal_center, &goal_half, &obs_offset, &obs_scale);
     encoder = make_mlp(gd, s.vq.hidden, zdim);
     decoder = make_mlp(zdim, s.vq.hidden, gd);
     vq = FactorizedVQ(s.vq);
