@@ -780,11 +780,11 @@ RunSummary Trainer::run(long long stop_after_steps) {
           }
           if (manager_ && step_ % cfg_.hrac.k == 0)
             for (int u = 0; u < cfg_.hrac.updates_per_proposal; ++u) {
-              last_manager_ = manager_->update(*agent_, sample_rng_);
-              if (!last_manager_.nonfinite.empty())
-                throw NonFinite{last_manager_.nonfinite + " in manager update " +
-                                    std::to_string(manager_->updates() + 1),
-                                step_};
+              const ManagerStats ms = manager_->update(*agent_, sample_rng_);
+              if (!ms.nonfinite.empty())
+                throw NonFinite{
+                    ms.nonfinite + " in manager update " + std::to_string(manager_->updates() + 1),
+                    step_};
             }
           t_update_ += since(tu);
         }

@@ -139,7 +139,6 @@ class Trainer {
   GoalGraph graph_;
   std::unique_ptr<Geometry> geometry_;    // planner.geometry (null for none)
   std::unique_ptr<HRACManager> manager_;  // the learned high level (high_level: learned)
-  ManagerStats last_manager_;
   // OMPL geodesics of evaluation tasks, by start and goal rounded to 0.5 (eval starts differ by
   // their small noise only), so periodic evaluations plan each task once
   std::map<std::array<long long, 4>, double> geodesic_cache_;
