@@ -15,6 +15,7 @@
 #include "agent/settings.h"
 #include "agent/trainer.h"
 #include "commands.h"
+#include "core/blas.h"
 #include "core/error.h"
 #include "core/fs.h"
 #include "envs/registry.h"
@@ -62,6 +63,7 @@ int cmd_train(const std::string& config, const std::vector<std::string>& overrid
                trainer->config().env.c_str(), trainer->config().high_level.c_str(),
                trainer->config().low.bottleneck ? "DGRL+" : "", trainer->config().low.algo.c_str(),
                trainer->config().planner.geometry.c_str(), trainer->env().spec().protocol.c_str());
+  std::fprintf(stderr, "%s\n", blas_kernels().describe().c_str());
   RunSummary s = trainer->run();
   std::printf("success_rate %.3f (%d episodes, %s protocol, high level %s)\n",
               s.final_eval.success_rate, s.final_eval.episodes, s.final_eval.env.c_str(),
@@ -176,11 +178,13 @@ int cmd_bench_update(const std::vector<int>& hidden, int batch, int obs_dim, int
                         {"act_dim", act_dim},
                         {"bottleneck", bottleneck},
                         {"torch_threads", at::get_num_threads()},
-                        {"openblas", blas_is_openblas()}};
+                        {"openblas", blas_is_openblas()},
+                        {"blas", blas_kernels().describe()}};
     std::cout << j.dump(2) << "\n";
   } else {
-    std::printf("updates_per_s %.1f  (%d iters, hidden %s, batch %d, obs %d, goal %d, act %d)\n",
-                ups, iters, h.c_str(), batch, obs_dim, goal_dim, act_dim);
+    std::printf(
+        "updates_per_s %.1f  (%d iters, hidden %s, batch %d, obs %d, goal %d, act %d; %s)\n", ups,
+        iters, h.c_str(), batch, obs_dim, goal_dim, act_dim, blas_kernels().describe().c_str());
   }
   return 0;
 }
@@ -258,6 +262,7 @@ std::string self_exe(const char* argv0) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  ensure_fast_blas_kernels(argv);  // may exec this program again; so it comes first
   pin_compute_threads();
   CLI::App app{"dgrl: goal-conditioned RL with discrete goal codes as the planner's state"};
   app.require_subcommand(1);

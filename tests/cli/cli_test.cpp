@@ -213,3 +213,19 @@ TEST(Cli, BenchAgentsReportsTheCostSplitPerConfig) {
 }
 
 }  // namespace
+
+namespace {
+
+// Started without OPENBLAS_CORETYPE, dgrl runs OpenBLAS kernels that suit the CPU (on CPUs that
+// Debian's OpenBLAS misreads it sets the variable and execs itself again) and says which.
+TEST(Cli, BenchUpdateReportsBlasKernelsForThisCpu) {
+  Result r = run_shell("env -u OPENBLAS_CORETYPE -u DGRL_BLAS_DETECTED " + dgrl_exe() +
+                       " bench update --hidden 16,16 --batch 8 --iters 3 --json 2>&1");
+  ASSERT_EQ(r.code, 0) << r.out;
+  auto j = nlohmann::json::parse(r.out.substr(r.out.find('{')));
+  const std::string blas = j["blas"];
+  EXPECT_EQ(blas.rfind("BLAS: OpenBLAS ", 0), 0u) << blas;
+  EXPECT_EQ(blas.find("fallback"), std::string::npos) << blas;
+}
+
+}  // namespace

@@ -1,0 +1,11 @@
+// gtest's main, after the same BLAS kernel fix as the dgrl executable (core/blas.h): the learner
+// tests would otherwise run their updates on OpenBLAS's SSE3 fallback on some CPUs.
+#include <gtest/gtest.h>
+
+#include "core/blas.h"
+
+int main(int argc, char** argv) {
+  dgrl::ensure_fast_blas_kernels(argv);
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
