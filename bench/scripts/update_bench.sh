@@ -6,6 +6,11 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
+# dgrl replaces OpenBLAS's kernels when OpenBLAS misreads the CPU (src/core/blas.h); Python would
+# keep the fallback, so both sides get the kernels dgrl ends up with.
+OPENBLAS_CORETYPE=$(build/bin/dgrl bench update --hidden 8 --batch 2 --iters 1 --json |
+  python3 -c 'import json,sys; print(json.load(sys.stdin)["blas_core"])')
+export OPENBLAS_CORETYPE
 reps=${REPS:-5}
 iters=${ITERS:-500}
 out=bench/results/update_bench.md
@@ -16,7 +21,7 @@ sizes=("300,300 128 30 2 8" "256,256 256 4 2 2")
   echo "- command: \`bench/scripts/update_bench.sh\` (REPS=$reps ITERS=$iters)"
   echo "- commit: $(git rev-parse --short HEAD)"
   echo "- machine: $(nproc --all) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
-  echo "- one torch thread, OPENBLAS_NUM_THREADS=1, libtorch $(dpkg-query -W -f='${Version}' libtorch-dev), BLAS $(readlink -f /usr/lib/x86_64-linux-gnu/libblas.so.3)"
+  echo "- one torch thread, OPENBLAS_NUM_THREADS=1, libtorch $(dpkg-query -W -f='${Version}' libtorch-dev), BLAS $(readlink -f /usr/lib/x86_64-linux-gnu/libblas.so.3), OPENBLAS_CORETYPE=$OPENBLAS_CORETYPE for both"
   echo "- C++ and Python runs alternate; the ratio is the median of per-pair ratios"
   echo
   echo "| hidden | batch | obs | goal | act | C++ updates/s (median) | Python updates/s (median) | ratio C++/Python (median of pairs) |"

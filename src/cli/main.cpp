@@ -179,7 +179,8 @@ int cmd_bench_update(const std::vector<int>& hidden, int batch, int obs_dim, int
                         {"bottleneck", bottleneck},
                         {"torch_threads", at::get_num_threads()},
                         {"openblas", blas_is_openblas()},
-                        {"blas", blas_kernels().describe()}};
+                        {"blas", blas_kernels().describe()},
+                        {"blas_core", blas_kernels().core}};
     std::cout << j.dump(2) << "\n";
   } else {
     std::printf(
