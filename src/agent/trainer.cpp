@@ -47,6 +47,10 @@ const std::vector<std::string> kMetricColumns = {"step",
                                                  "time/graph_s",
                                                  "time/eval_s"};
 
+const std::vector<std::string> kManagerMetricColumns = {"hl/critic_loss", "hl/actor_loss",
+                                                        "hl/adjacency_constraint",
+                                                        "hl/correction_kept", "hl/adjacency_loss"};
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -133,12 +137,21 @@ void check_step_finite(const StepResult& r, long long step) {
     throw NonFinite{"reward = " + fmt(r.reward) + " from the environment", step};
 }
 
-// A metrics row (kMetricColumns order) as TensorBoard scalars: every column but the step.
-std::vector<std::pair<std::string, double>> row_scalars(const std::vector<double>& row) {
+// A metrics row (in the run's column order) as TensorBoard scalars: every column but the step.
+std::vector<std::pair<std::string, double>> row_scalars(const std::vector<std::string>& columns,
+                                                        const std::vector<double>& row) {
   std::vector<std::pair<std::string, double>> out;
-  for (size_t i = 1; i < row.size() && i < kMetricColumns.size(); ++i)
-    out.emplace_back(kMetricColumns[i], row[i]);
+  for (size_t i = 1; i < row.size() && i < columns.size(); ++i)
+    out.emplace_back(columns[i], row[i]);
   return out;
+}
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> cells;
+  std::istringstream in(line);
+  std::string cell;
+  while (std::getline(in, cell, ',')) cells.push_back(cell);
+  return cells;
 }
 
 std::vector<std::string> checkpoint_files(const std::string& cdir) {
@@ -200,6 +213,10 @@ Trainer::Trainer(const RunConfig& cfg, const std::string& run_dir, bool fresh)
   next_eval_ = cfg_.train.eval_interval;
   next_ckpt_ = cfg_.train.checkpoint_interval;
   next_graph_ = std::max(cfg_.train.graph_interval, cfg_.train.warmup_steps);
+  metric_columns_ = kMetricColumns;
+  if (manager_)
+    metric_columns_.insert(metric_columns_.end(), kManagerMetricColumns.begin(),
+                           kManagerMetricColumns.end());
   if (!fresh) return;
   if (file_exists(dir_ + "/checkpoints/latest") || file_exists(dir_ + "/metrics.csv"))
     throw Error(dir_ + ": already holds a run (use `dgrl train --resume " + dir_ +
@@ -207,7 +224,7 @@ Trainer::Trainer(const RunConfig& cfg, const std::string& run_dir, bool fresh)
   make_dirs(dir_ + "/checkpoints");
   write_file_atomic(dir_ + "/config.yaml", config_to_yaml(cfg_));
   std::string header;
-  for (size_t i = 0; i < kMetricColumns.size(); ++i) header += (i ? "," : "") + kMetricColumns[i];
+  for (size_t i = 0; i < metric_columns_.size(); ++i) header += (i ? "," : "") + metric_columns_[i];
   write_file_atomic(dir_ + "/metrics.csv", header + "\n");
   open_tensorboard(true);
 }
@@ -255,7 +272,29 @@ void Trainer::truncate_logs() {
   std::istringstream in(csv);
   std::string line, kept;
   bool first = true;
-  const auto columns = static_cast<long>(kMetricColumns.size());
+  // The file's header is the run's column list: a run started by an older dgrl keeps the columns
+  // it began with (e.g. HRAC runs from before the hl/ columns), so its rows stay aligned.
+  if (std::getline(in, line) && !line.empty()) {
+    std::vector<std::string> header = split_csv_line(line);
+    for (const auto& c : header) {
+      bool known =
+          std::find(kMetricColumns.begin(), kMetricColumns.end(), c) != kMetricColumns.end() ||
+          (manager_ && std::find(kManagerMetricColumns.begin(), kManagerMetricColumns.end(), c) !=
+                           kManagerMetricColumns.end());
+      if (!known)
+        throw Error(dir_ + "/metrics.csv: unknown column '" + c +
+                    "' in the header (restore the file's first line from another run of the "
+                    "same agent)");
+    }
+    if (header.empty() || header[0] != "step")
+      throw Error(dir_ +
+                  "/metrics.csv: the header must start with 'step' (restore its first "
+                  "line from another run of the same agent)");
+    metric_columns_ = header;
+  }
+  in.clear();
+  in.seekg(0);
+  const auto columns = static_cast<long>(metric_columns_.size());
   while (std::getline(in, line)) {
     if (line.empty()) continue;
     if (!first) {
@@ -282,12 +321,13 @@ void Trainer::truncate_logs() {
     std::istringstream cells(line);
     std::string cell;
     while (std::getline(cells, cell, ',')) row.push_back(std::atof(cell.c_str()));
-    static const size_t elapsed = static_cast<size_t>(
-        std::find(kMetricColumns.begin(), kMetricColumns.end(), "time/elapsed_s") -
-        kMetricColumns.begin());
-    if (row.size() != kMetricColumns.size()) continue;
-    events += tfrecord(encode_scalars_event(row_scalars(row), static_cast<int64_t>(row[0]),
-                                            tb_t0_ + row[elapsed]));
+    const size_t elapsed = static_cast<size_t>(
+        std::find(metric_columns_.begin(), metric_columns_.end(), "time/elapsed_s") -
+        metric_columns_.begin());
+    if (row.size() != metric_columns_.size()) continue;
+    const double t = elapsed < row.size() ? row[elapsed] : 0;
+    events += tfrecord(encode_scalars_event(row_scalars(metric_columns_, row),
+                                            static_cast<int64_t>(row[0]), tb_t0_ + t));
   }
   make_dirs(dir_ + "/tb");
   write_file_atomic(dir_ + "/tb/" + tb_file_, events);
@@ -372,6 +412,14 @@ void Trainer::load_latest(const std::string& chosen) {
     last_update_.q_mean = u.at(2);
     last_update_.vq_commit = u.at(3);
     last_update_.vq_recon = u.at(4);
+    // absent from checkpoints written before the hl/ columns existed
+    const auto lm = st.value("last_manager", std::vector<double>(5, 0.0));
+    if (lm.size() != 5) throw Error(path + ": checkpoint state field last_manager needs 5 numbers");
+    last_manager_.critic_loss = lm[0];
+    last_manager_.actor_loss = lm[1];
+    last_manager_.adj_loss = lm[2];
+    last_manager_.correction_kept = lm[3];
+    last_manager_.adjacency_loss = lm[4];
     const auto& tm = st.at("time");
     t_env_ = tm.at(0);
     t_update_ = tm.at(1);
@@ -385,24 +433,28 @@ void Trainer::load_latest(const std::string& chosen) {
 }
 
 void Trainer::checkpoint() {
-  nlohmann::json st = {{"step", step_},
-                       {"episodes", episodes_},
-                       {"update_credit", update_credit_},
-                       {"next_eval", next_eval_},
-                       {"next_ckpt", next_ckpt_},
-                       {"next_graph", next_graph_},
-                       {"roll_episodes", roll_episodes_},
-                       {"roll_successes", roll_successes_},
-                       {"rollbacks", rollbacks_},
-                       {"tb_file", tb_file_},
-                       {"tb_t0", tb_t0_},
-                       {"explore_rng", explore_rng_.state()},
-                       {"sample_rng", sample_rng_.state()},
-                       {"env_rng", env_->rng_state()},
-                       {"last_update",
-                        {last_update_.critic_loss, last_update_.actor_loss, last_update_.q_mean,
-                         last_update_.vq_commit, last_update_.vq_recon}},
-                       {"time", {t_env_, t_update_, t_plan_, t_graph_, t_eval_, t_total_}}};
+  nlohmann::json st = {
+      {"step", step_},
+      {"episodes", episodes_},
+      {"update_credit", update_credit_},
+      {"next_eval", next_eval_},
+      {"next_ckpt", next_ckpt_},
+      {"next_graph", next_graph_},
+      {"roll_episodes", roll_episodes_},
+      {"roll_successes", roll_successes_},
+      {"rollbacks", rollbacks_},
+      {"tb_file", tb_file_},
+      {"tb_t0", tb_t0_},
+      {"explore_rng", explore_rng_.state()},
+      {"sample_rng", sample_rng_.state()},
+      {"env_rng", env_->rng_state()},
+      {"last_update",
+       {last_update_.critic_loss, last_update_.actor_loss, last_update_.q_mean,
+        last_update_.vq_commit, last_update_.vq_recon}},
+      {"last_manager",
+       {last_manager_.critic_loss, last_manager_.actor_loss, last_manager_.adj_loss,
+        last_manager_.correction_kept, last_manager_.adjacency_loss}},
+      {"time", {t_env_, t_update_, t_plan_, t_graph_, t_eval_, t_total_}}};
   Checkpoint ck;
   ck.step = step_;
   ck.config_hash = config_hash(cfg_, hash_keys_);
@@ -632,10 +684,24 @@ void Trainer::eval_and_log() {
                              t_plan_,
                              t_graph_,
                              t_eval_};
+  const std::vector<double> hl_values = {last_manager_.critic_loss, last_manager_.actor_loss,
+                                         last_manager_.adj_loss, last_manager_.correction_kept,
+                                         last_manager_.adjacency_loss};
+  // the values in the run's column order (its metrics.csv header)
+  std::vector<double> out;
+  for (const auto& c : metric_columns_) {
+    auto b = std::find(kMetricColumns.begin(), kMetricColumns.end(), c);
+    if (b != kMetricColumns.end()) {
+      out.push_back(row[static_cast<size_t>(b - kMetricColumns.begin())]);
+      continue;
+    }
+    auto h = std::find(kManagerMetricColumns.begin(), kManagerMetricColumns.end(), c);
+    out.push_back(hl_values[static_cast<size_t>(h - kManagerMetricColumns.begin())]);
+  }
   std::string line;
-  for (size_t i = 0; i < row.size(); ++i) line += (i ? "," : "") + fmt(row[i]);
+  for (size_t i = 0; i < out.size(); ++i) line += (i ? "," : "") + fmt(out[i]);
   append_line(dir_ + "/metrics.csv", line);
-  if (tb_) tb_->add_scalars(row_scalars(row), step_, tb_t0_ + t_total_);
+  if (tb_) tb_->add_scalars(row_scalars(metric_columns_, out), step_, tb_t0_ + t_total_);
   roll_episodes_ = roll_successes_ = 0;
 
   double rate = t_total_ > 0 ? step_ / t_total_ : 0;
@@ -785,6 +851,7 @@ RunSummary Trainer::run(long long stop_after_steps) {
                 throw NonFinite{
                     ms.nonfinite + " in manager update " + std::to_string(manager_->updates() + 1),
                     step_};
+              last_manager_ = ms;
             }
           t_update_ += since(tu);
         }
@@ -801,6 +868,7 @@ RunSummary Trainer::run(long long stop_after_steps) {
         auto ta = Clock::now();
         ManagerStats as = manager_->train_adjacency(sample_rng_);
         if (!as.nonfinite.empty()) throw NonFinite{as.nonfinite, step_};
+        last_manager_.adjacency_loss = as.adjacency_loss;
         t_update_ += since(ta);
       }
       if (step_ >= next_graph_) {

@@ -155,11 +155,15 @@ class Trainer {
   // rollout statistics since the last metrics row
   long long roll_episodes_ = 0, roll_successes_ = 0;
   UpdateStats last_update_;
+  ManagerStats last_manager_;                // the learned high level's latest update (hl/ columns)
+  std::vector<std::string> metric_columns_;  // this run's metrics.csv columns, in order
   // wall time split, seconds, since the run started (restored on resume)
   double t_env_ = 0, t_update_ = 0, t_plan_ = 0, t_graph_ = 0, t_eval_ = 0, t_total_ = 0;
 };
 
-// Column names of metrics.csv, in order.
+// Column names of metrics.csv, in order; runs with a learned high level (HRAC) append
+// kManagerMetricColumns. A resumed run keeps the columns its file's header names.
 extern const std::vector<std::string> kMetricColumns;
+extern const std::vector<std::string> kManagerMetricColumns;
 
 }  // namespace dgrl

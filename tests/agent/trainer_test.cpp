@@ -4,9 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -52,13 +54,15 @@ RunConfig tiny_config() {
 std::vector<std::string> learning_rows(const std::string& dir) {
   std::istringstream in(read_file(dir + "/metrics.csv"));
   std::string line;
-  std::vector<std::string> rows;
+  std::vector<std::string> rows, header;
   while (std::getline(in, line)) {
     std::string kept;
     std::istringstream cells(line);
     std::string cell;
-    for (size_t i = 0; std::getline(cells, cell, ','); ++i)
-      if (kMetricColumns[i].rfind("time/", 0) != 0) kept += cell + ",";
+    for (size_t i = 0; std::getline(cells, cell, ','); ++i) {
+      if (rows.empty()) header.push_back(cell);
+      if (i >= header.size() || header[i].rfind("time/", 0) != 0) kept += cell + ",";
+    }
     rows.push_back(kept);
   }
   return rows;
@@ -279,6 +283,20 @@ RunConfig tiny_learned_config() {
   return c;
 }
 
+// The last metrics.csv row by column name.
+std::map<std::string, double> last_metrics(const std::string& dir) {
+  std::istringstream in(read_file(dir + "/metrics.csv"));
+  std::string header, line, last;
+  std::getline(in, header);
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  std::map<std::string, double> out;
+  std::istringstream h(header), v(last);
+  std::string name, cell;
+  while (std::getline(h, name, ',') && std::getline(v, cell, ',')) out[name] = std::stod(cell);
+  return out;
+}
+
 TEST(Trainer, LearnedHighLevelResumesExactlyAndEvaluatesUnderEveryHighLevel) {
   pin_compute_threads();
   std::string a = fresh_dir("learned_straight"), b = fresh_dir("learned_interrupted");
@@ -290,6 +308,13 @@ TEST(Trainer, LearnedHighLevelResumesExactlyAndEvaluatesUnderEveryHighLevel) {
   }
   { sb = Trainer::resume(b)->run(); }
   EXPECT_EQ(learning_rows(a), learning_rows(b));
+  // the manager's statistics are logged in the hl/ columns
+  auto last = last_metrics(a);
+  ASSERT_TRUE(last.count("hl/critic_loss")) << read_file(a + "/metrics.csv");
+  EXPECT_GT(last["hl/critic_loss"], 0);
+  EXPECT_GT(last["hl/adjacency_loss"], 0);
+  EXPECT_GE(last["hl/correction_kept"], 0);
+  EXPECT_LE(last["hl/correction_kept"], 1);
   EXPECT_EQ(sa.final_eval.high_level, "learned");
   EXPECT_EQ(sa.final_eval.mean_steps, sb.final_eval.mean_steps);
   EXPECT_EQ(sa.final_eval.mean_final_distance, sb.final_eval.mean_final_distance);
@@ -310,6 +335,42 @@ TEST(Trainer, LearnedHighLevelResumesExactlyAndEvaluatesUnderEveryHighLevel) {
   std::string g = fresh_dir("graph_only");
   { Trainer(tiny_config(), g).run(); }
   EXPECT_THROW(Trainer::open(g)->evaluate("learned", 1), Error);
+}
+
+// A run started before the hl/ columns existed keeps the columns its metrics.csv began with; a
+// header with a column dgrl does not know is a one-line error.
+TEST(Trainer, ResumedRunKeepsTheColumnsItsMetricsFileBeganWith) {
+  pin_compute_threads();
+  RunConfig c = tiny_learned_config();
+  c.train.total_steps = 800;
+  std::string d = fresh_dir("old_columns");
+  { Trainer(c, d).run(/*stop_after_steps=*/400); }
+  // rewrite the file as an older dgrl wrote it: the base columns only
+  std::string old_header;
+  for (size_t i = 0; i < kMetricColumns.size(); ++i)
+    old_header += (i ? "," : "") + kMetricColumns[i];
+  write_file_atomic(d + "/metrics.csv", old_header + "\n");
+  { Trainer::resume(d)->run(); }
+  std::istringstream in(read_file(d + "/metrics.csv"));
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, old_header);
+  int rows = 0;
+  while (std::getline(in, line)) {
+    ++rows;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','),
+              std::count(old_header.begin(), old_header.end(), ','));
+  }
+  EXPECT_GT(rows, 0);
+
+  write_file_atomic(d + "/metrics.csv", old_header + ",bogus/column\n");
+  try {
+    Trainer::resume(d);
+    ADD_FAILURE() << "an unknown column was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown column 'bogus/column'"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Trainer, SacAndRisLearnersTrainResumeAndEvaluate) {
