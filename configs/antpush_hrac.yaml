@@ -1,7 +1,8 @@
 # HRAC (no DGRL bottleneck: the controller sees the raw subgoal) on HRAC's AntPush (goal (0, 19): the block must be pushed aside;
 # success within 5, protocol hrac).
-# The low level is TD3 + HER on the 30-d ant observation and the quantized code of the
-# goal, with HRAC's network sizes (300-300), batch 128 and discount for the controller.
+# The controller is TD3 on the 30-d ant observation and the raw subgoal,
+# trained to reach the manager's subgoals (no HER), with HRAC's network sizes (300-300),
+# batch 128 and discount.
 env: antpush
 env_protocol: hrac
 seed: 0
@@ -32,6 +33,8 @@ low:
     group_dim: 4
 replay:
   capacity: 1000000
+  goal_source: subgoal      # HRAC's controller: rewarded for reaching the manager's subgoal,
+  her_strategy: none        # with the task's reward against it, and no HER
 graph:                      # built in every run, so `dgrl eval --high-level graph` works too
   window: 10
   edge_cost: mean_steps

@@ -14,7 +14,8 @@
 // on the *absolute* subgoal ag_t + g (kept fixed for the k steps, which is what HIRO's goal
 // transition g' = s + g - s' amounts to) and sees the full observation; HRAC's controller masks
 // x, y and sees the relative goal. With the DGRL bottleneck the low level sees z_q of that
-// absolute subgoal.
+// absolute subgoal. Like HRAC's controller it learns to reach the manager's subgoals when the
+// config sets replay.goal_source=subgoal (the HRAC configs do, without HER).
 // Torch-free facade: the networks live in hrac.cpp.
 #include <memory>
 #include <string>

@@ -25,7 +25,11 @@ ReplayBuffer::ReplayBuffer(const EnvSpec& spec, const ReplaySettings& settings)
   obs_.assign(rows * spec.obs_dim, 0.0);
   ag_.assign(rows * spec.goal_dim, 0.0);
   act_.assign(static_cast<size_t>(slots_) * T_ * spec.act_dim, 0.0);
-  dg_.assign(static_cast<size_t>(slots_) * spec.goal_dim, 0.0);
+  if (settings.goal_source != "episode" && settings.goal_source != "subgoal")
+    throw Error("replay.goal_source: unknown value '" + settings.goal_source +
+                "' (expected one of {episode, subgoal})");
+  goals_per_slot_ = settings.goal_source == "subgoal" ? T_ : 1;
+  dg_.assign(static_cast<size_t>(slots_) * goals_per_slot_ * spec.goal_dim, 0.0);
   lengths_.assign(slots_, 0);
 }
 
@@ -40,7 +44,16 @@ void ReplayBuffer::add(const EpisodeRecord& ep) {
   std::memcpy(&ag_[row * gd], ep.achieved.data(), sizeof(double) * (T + 1) * gd);
   std::memcpy(&act_[static_cast<size_t>(slot) * T_ * ad], ep.actions.data(),
               sizeof(double) * T * ad);
-  std::memcpy(&dg_[static_cast<size_t>(slot) * gd], ep.desired.data(), sizeof(double) * gd);
+  double* dg = &dg_[static_cast<size_t>(slot) * goals_per_slot_ * gd];
+  if (goals_per_slot_ == 1) {
+    std::memcpy(dg, ep.desired.data(), sizeof(double) * gd);
+  } else {
+    if (ep.step_goals.size() != static_cast<size_t>(T) * gd)
+      throw Error("replay: replay.goal_source=subgoal needs one subgoal per step (got " +
+                  std::to_string(ep.step_goals.size() / std::max(gd, 1)) + " for " +
+                  std::to_string(T) + " steps)");
+    std::memcpy(dg, ep.step_goals.data(), sizeof(double) * T * gd);
+  }
   lengths_[slot] = T;
   transitions_ += T;
   ++added_;
@@ -76,8 +89,10 @@ void ReplayBuffer::sample(int n, Rng& rng, Batch* out) const {
     const int len = lengths_[slot];
     size_t row = static_cast<size_t>(slot) * (T_ + 1);
     const double* ag = &ag_[row * gd];
-    // goal: the episode's own, or an achieved goal of the same episode (HER)
-    const double* g = &dg_[static_cast<size_t>(slot) * gd];
+    // goal: the episode's own (or this step's subgoal), or an achieved goal of the same episode
+    // (HER)
+    const double* g =
+        &dg_[(static_cast<size_t>(slot) * goals_per_slot_ + (goals_per_slot_ > 1 ? t : 0)) * gd];
     if (strategy_ != HerStrategy::kNone && rng.uniform() < settings_.her_ratio) {
       int tg = len;
       if (strategy_ == HerStrategy::kFuture)
@@ -170,7 +185,7 @@ std::string ReplayBuffer::serialize() const {
   put_prefix(obs_, rows * spec_.obs_dim);
   put_prefix(ag_, rows * spec_.goal_dim);
   put_prefix(act_, static_cast<size_t>(T_) * spec_.act_dim);
-  put_prefix(dg_, spec_.goal_dim);
+  put_prefix(dg_, static_cast<size_t>(goals_per_slot_) * spec_.goal_dim);
   put_prefix(lengths_, 1);
   return s;
 }
@@ -194,7 +209,7 @@ void ReplayBuffer::deserialize(const std::string& bytes, const std::string& sour
   get_prefix(obs_, rows * spec_.obs_dim);
   get_prefix(ag_, rows * spec_.goal_dim);
   get_prefix(act_, static_cast<size_t>(T_) * spec_.act_dim);
-  get_prefix(dg_, spec_.goal_dim);
+  get_prefix(dg_, static_cast<size_t>(goals_per_slot_) * spec_.goal_dim);
   get_prefix(lengths_, 1);
   if (r.pos != bytes.size()) throw Error(source + ": replay section has trailing bytes");
 }

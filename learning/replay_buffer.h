@@ -18,16 +18,18 @@ HerStrategy parse_her_strategy(const std::string& s);  // throws dgrl::Error on 
 
 // One finished episode as the rollout wrote it.
 struct EpisodeRecord {
-  int steps = 0;                 // T actions
-  std::vector<double> obs;       // (T + 1) x obs_dim
-  std::vector<double> achieved;  // (T + 1) x goal_dim
-  std::vector<double> actions;   // T x act_dim
-  std::vector<double> desired;   // goal_dim: the episode's goal
+  int steps = 0;                   // T actions
+  std::vector<double> obs;         // (T + 1) x obs_dim
+  std::vector<double> achieved;    // (T + 1) x goal_dim
+  std::vector<double> actions;     // T x act_dim
+  std::vector<double> desired;     // goal_dim: the episode's goal
+  std::vector<double> step_goals;  // T x goal_dim: the subgoal of each step (goal_source=subgoal)
   void clear() {
     steps = 0;
     obs.clear();
     achieved.clear();
     actions.clear();
+    step_goals.clear();
   }
 };
 
@@ -73,8 +75,9 @@ class ReplayBuffer {
   EnvSpec spec_;
   ReplaySettings settings_;
   HerStrategy strategy_;
-  int T_;            // max_episode_steps
-  long long slots_;  // episode slots
+  int T_;               // max_episode_steps
+  long long slots_;     // episode slots
+  int goals_per_slot_;  // 1 (the episode's goal) or T_ (a subgoal per step)
   std::vector<double> obs_, ag_, act_, dg_;
   std::vector<int> lengths_;
   long long added_ = 0;

@@ -38,6 +38,10 @@ struct ReplaySettings {
   long long capacity = 1000000;         // transitions kept (oldest episodes are dropped first)
   std::string her_strategy = "future";  // future | final | episode | none
   double her_ratio = 0.8;  // probability that a sampled transition's goal is relabelled
+  // The goal a transition keeps when it is not relabelled: "episode", the episode's goal, or
+  // "subgoal", the goal the high level set at that step (HRAC's controller learns to reach the
+  // manager's subgoals, rewarded by the task's reward against them).
+  std::string goal_source = "episode";
 };
 
 // Sizes of one low-level problem.

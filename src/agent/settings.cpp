@@ -91,6 +91,10 @@ ConfigSchema make_schema(RunConfig* c) {
   s.add("replay.her_strategy", &r.her_strategy, "HER goal relabelling",
         {"future", "final", "episode", "none"});
   s.add("replay.her_ratio", &r.her_ratio, "probability of relabelling a sampled goal", 0, 1);
+  s.add("replay.goal_source", &r.goal_source,
+        "goal of a transition that is not relabelled: the episode's, or the high level's subgoal "
+        "at that step (HRAC's controller)",
+        {"episode", "subgoal"});
 
   GraphSettings& g = c->graph;
   s.add("graph.window", &g.window, "max step gap that makes an edge between codes", 1, 10000);

@@ -791,14 +791,18 @@ RunSummary Trainer::run(long long stop_after_steps) {
       ep.obs.insert(ep.obs.end(), obs.observation.begin(), obs.observation.end());
       ep.achieved.insert(ep.achieved.end(), obs.achieved_goal.begin(), obs.achieved_goal.end());
       bool success = false;
+      const bool step_goals = cfg_.replay.goal_source == "subgoal";
       while (true) {
+        // the goal the low level is asked to reach at this step (stored with goal_source=subgoal)
+        Vec step_goal = obs.desired_goal;
         if (step_ < ts.warmup_steps) {
           // a learned high level records every step, the random ones included
-          if (hl->learns()) hl->subgoal(obs);
+          if (hl->learns()) step_goal = hl->subgoal(obs).goal;
           for (auto& a : action) a = explore_rng_.uniform(-1.0, 1.0);
         } else {
           auto tp = Clock::now();
           Subgoal sg = hl->subgoal(obs);
+          step_goal = sg.goal;
           t_plan_ += since(tp);
           // a stochastic learner (SAC, RIS) explores by sampling its own policy; a deterministic
           // one (TD3) with Gaussian noise
@@ -826,6 +830,8 @@ RunSummary Trainer::run(long long stop_after_steps) {
         hl->observe(action, res.reward, res.obs, res.terminated, episode_end);
         obs = res.obs;
         ep.actions.insert(ep.actions.end(), action.begin(), action.end());
+        if (step_goals)
+          ep.step_goals.insert(ep.step_goals.end(), step_goal.begin(), step_goal.end());
         ep.obs.insert(ep.obs.end(), obs.observation.begin(), obs.observation.end());
         ep.achieved.insert(ep.achieved.end(), obs.achieved_goal.begin(), obs.achieved_goal.end());
         ++ep.steps;

@@ -280,6 +280,9 @@ RunConfig tiny_learned_config() {
   c.hrac.adj_pairs_per_epoch = 256;
   c.hrac.adj_interval = 500;
   c.hrac.correction_samples = 4;
+  // as configs/*hrac.yaml: the controller learns to reach the manager's subgoals, without HER
+  c.replay.goal_source = "subgoal";
+  c.replay.her_strategy = "none";
   return c;
 }
 

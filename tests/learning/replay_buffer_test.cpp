@@ -66,6 +66,40 @@ TEST(ReplayBuffer, FutureGoalsComeFromLaterStepsOfTheSameEpisode) {
   }
 }
 
+// goal_source=subgoal: a transition that is not relabelled keeps the subgoal of its own step (the
+// goal HRAC's controller chased), rewarded against it; serialize keeps every step's subgoal.
+TEST(ReplayBuffer, SubgoalSourceKeepsEachStepsSubgoal) {
+  ReplaySettings r = her("none", 0.0);
+  r.goal_source = "subgoal";
+  ReplayBuffer rb(walk_spec(20), r);
+  EpisodeRecord ep = walk(20);
+  for (int t = 0; t < 20; ++t) {  // subgoal of step t: x = t + 1 on even steps, far on odd ones
+    ep.step_goals.push_back(t % 2 == 0 ? t + 1 : 500);
+    ep.step_goals.push_back(0);
+  }
+  rb.add(ep);
+  Rng rng(3);
+  Batch b;
+  rb.sample(1000, rng, &b);
+  for (int i = 0; i < b.n; ++i) {
+    const int t = static_cast<int>(b.obs[i]);
+    EXPECT_EQ(b.goal[2 * i], t % 2 == 0 ? t + 1 : 500) << "step " << t;
+    EXPECT_EQ(b.reward[i], t % 2 == 0 ? 0.0f : -1.0f);
+  }
+  ReplayBuffer copy(walk_spec(20), r);
+  copy.deserialize(rb.serialize(), "test");
+  Rng r1(4), r2(4);
+  Batch b1, b2;
+  rb.sample(200, r1, &b1);
+  copy.sample(200, r2, &b2);
+  EXPECT_EQ(b1.goal, b2.goal);
+  // a buffer that keeps one goal per episode cannot read it
+  ReplayBuffer per_episode(walk_spec(20), her("none", 0.0));
+  EXPECT_THROW(per_episode.deserialize(rb.serialize(), "test"), Error);
+  // an episode without its subgoals is refused
+  EXPECT_THROW(rb.add(walk(20)), Error);
+}
+
 TEST(ReplayBuffer, FinalAndEpisodeStrategies) {
   Rng rng(2);
   Batch b;
