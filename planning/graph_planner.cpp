@@ -20,15 +20,35 @@ GraphPlanner::GraphPlanner(const GoalGraph& graph, PlannerSettings settings)
     throw Error("planner.geometry: unknown value '" + g +
                 "' (expected one of {none, map, octomap}; maze and occupancy are older names)");
   if (!(settings_.time_limit_ms >= 0)) throw Error("planner.time_limit_ms: must be >= 0");
+  if (!(settings_.explore_frontier >= 0 && settings_.explore_frontier <= 1))
+    throw Error("planner.explore_frontier: must be in [0, 1]");
 }
 
-void GraphPlanner::reset(const CodeTuple& goal_code, const double* goal) {
+namespace {
+
+// A node drawn with probability proportional to 1 / visits.
+int draw_rare_node(const GoalGraph& graph, Rng& rng) {
+  double total = 0;
+  for (int i = 0; i < graph.num_nodes(); ++i)
+    total += 1.0 / static_cast<double>(std::max<long long>(1, graph.node(i).visits));
+  double u = rng.uniform() * total;
+  for (int i = 0; i < graph.num_nodes(); ++i) {
+    u -= 1.0 / static_cast<double>(std::max<long long>(1, graph.node(i).visits));
+    if (u < 0) return i;
+  }
+  return graph.num_nodes() - 1;
+}
+
+}  // namespace
+
+void GraphPlanner::reset(const CodeTuple& goal_code, const double* goal, Rng* explore) {
   path_.clear();
   prefix_cost_.clear();
   progress_ = 0;
   since_progress_ = 0;
   planned_this_episode_ = false;
   goal_node_ = -1;
+  exploring_ = false;
   // the graph may have been rebuilt since the last episode: edge verdicts start over
   blocked_.assign(graph_.num_edges(), 0);
   edge_state_.assign(graph_.num_edges(), 0);
@@ -37,6 +57,14 @@ void GraphPlanner::reset(const CodeTuple& goal_code, const double* goal) {
     for (int e = 0; e < graph_.num_edges(); ++e)
       if (failures_[e] >= settings_.prune_after) blocked_[e] = 1;
   if (graph_.num_nodes() < settings_.min_nodes) return;
+  // the draw happens only when the option is on, so runs without it keep their random streams
+  if (explore && settings_.explore_frontier > 0 &&
+      explore->uniform() < settings_.explore_frontier) {
+    goal_node_ = draw_rare_node(graph_, *explore);
+    exploring_ = true;
+    ++stats_.frontier_episodes;
+    return;
+  }
   goal_node_ = graph_.find(goal_code);
   if (goal_node_ < 0) goal_node_ = graph_.nearest_node(goal);
 }

@@ -18,10 +18,17 @@
 // With prune_after > 0, a replan caused by a lack of progress counts a failure against the edge
 // the agent was on (path node it reached -> next node); at prune_after failures the edge is
 // pruned (SGM) and stays out of every later search of this planner.
+// With explore_frontier > 0 and an exploration stream (training only), that share of episodes
+// targets a rarely visited node instead of the goal's node: drawn with probability proportional
+// to 1 / visits, so the frontier of what replay has reached is chosen far more often than the
+// well-trodden middle. On reaching it the low level chases the episode's own goal from there.
+// A goal beyond the frontier otherwise maps to the nearest known node, which in a maze is often
+// on the wrong side of a wall: the agent then spends the episode pushing against it.
 #include <string>
 #include <vector>
 
 #include "core/code_tuple.h"
+#include "core/rng.h"
 #include "graph/goal_graph.h"
 #include "graph/search.h"
 #include "planning/geometry.h"
@@ -55,6 +62,8 @@ struct PlannerSettings {
   // closest node prototypes are at most this far apart (world units) and joined by a free
   // straight sweep get edges both ways (bridge_components). 0: off; needs a geometry.
   double bridge_distance = 0;
+  // Training only: probability that an episode explores the frontier (see above). 0: off.
+  double explore_frontier = 0;
 };
 
 struct PlannerDecision {
@@ -65,16 +74,17 @@ struct PlannerDecision {
 };
 
 struct PlannerStats {
-  long long searches = 0;       // searches run (first plan + replans)
-  long long replans = 0;        // searches after the first in an episode
-  long long failures = 0;       // searches that found no path
-  long long limited = 0;        // of those, searches stopped by max_expansions / time_limit_ms
-  long long edge_checks = 0;    // path edges checked against the geometry (cached per episode)
-  long long motion_plans = 0;   // of those, OMPL queries (straight segment blocked)
-  long long edges_blocked = 0;  // edges the geometry rejected
-  long long edges_pruned = 0;   // edges pruned after failed traversals (prune_after)
-  double search_seconds = 0;    // total wall time in search
-  long long expanded = 0;       // nodes expanded in total
+  long long searches = 0;           // searches run (first plan + replans)
+  long long replans = 0;            // searches after the first in an episode
+  long long failures = 0;           // searches that found no path
+  long long limited = 0;            // of those, searches stopped by max_expansions / time_limit_ms
+  long long edge_checks = 0;        // path edges checked against the geometry (cached per episode)
+  long long motion_plans = 0;       // of those, OMPL queries (straight segment blocked)
+  long long edges_blocked = 0;      // edges the geometry rejected
+  long long edges_pruned = 0;       // edges pruned after failed traversals (prune_after)
+  long long frontier_episodes = 0;  // episodes that targeted a frontier node (explore_frontier)
+  double search_seconds = 0;        // total wall time in search
+  long long expanded = 0;           // nodes expanded in total
 };
 
 // Joins the graph's weakly connected components (over usable edges) where the geometry allows:
@@ -88,8 +98,11 @@ class GraphPlanner {
  public:
   GraphPlanner(const GoalGraph& graph, PlannerSettings settings);
 
-  // New episode towards `goal` (goal_dim values) whose code is goal_code.
-  void reset(const CodeTuple& goal_code, const double* goal);
+  // New episode towards `goal` (goal_dim values) whose code is goal_code. explore (may be null:
+  // evaluation) draws the frontier episodes of explore_frontier.
+  void reset(const CodeTuple& goal_code, const double* goal, Rng* explore = nullptr);
+  // whether this episode targets a frontier node instead of the goal's node
+  bool exploring() const { return exploring_; }
   // One decision for the agent's current code and achieved goal.
   PlannerDecision step(const CodeTuple& current, const double* achieved);
 
@@ -104,6 +117,7 @@ class GraphPlanner {
   const GoalGraph& graph_;
   PlannerSettings settings_;
   int goal_node_ = -1;
+  bool exploring_ = false;
   std::vector<int> path_;
   std::vector<double> prefix_cost_;  // cumulative path cost up to each path index
   int progress_ = 0;                 // furthest path index the agent has reached

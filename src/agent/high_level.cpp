@@ -11,13 +11,13 @@ Subgoal FlatController::subgoal(const GoalObs& obs) {
 }
 
 GraphController::GraphController(const GoalGraph& graph, const LowLevelAgent& agent,
-                                 PlannerSettings settings, const Geometry* geometry)
-    : graph_(graph), agent_(agent), planner_(graph, std::move(settings)) {
+                                 PlannerSettings settings, const Geometry* geometry, Rng* explore)
+    : graph_(graph), agent_(agent), planner_(graph, std::move(settings)), explore_(explore) {
   planner_.set_geometry(geometry);
 }
 
 void GraphController::reset(const GoalObs& obs) {
-  planner_.reset(agent_.encode(obs.desired_goal.data()), obs.desired_goal.data());
+  planner_.reset(agent_.encode(obs.desired_goal.data()), obs.desired_goal.data(), explore_);
 }
 
 Subgoal GraphController::subgoal(const GoalObs& obs) {
@@ -92,7 +92,8 @@ std::unique_ptr<HighLevelController> make_high_level(
     const std::string& name, const GoalGraph& graph, const LowLevelAgent& agent,
     const PlannerSettings& settings, const Geometry* geometry, HRACManager* manager, Rng* explore) {
   if (name == "none") return std::make_unique<FlatController>();
-  if (name == "graph") return std::make_unique<GraphController>(graph, agent, settings, geometry);
+  if (name == "graph")
+    return std::make_unique<GraphController>(graph, agent, settings, geometry, explore);
   if (name == "learned") {
     if (!manager)
       throw Error(

@@ -46,8 +46,9 @@ class FlatController : public HighLevelController {
 class GraphController : public HighLevelController {
  public:
   // graph and agent must outlive the controller; the graph must not change during an episode
+  // explore (training only, may be null) draws planner.explore_frontier's frontier episodes
   GraphController(const GoalGraph& graph, const LowLevelAgent& agent, PlannerSettings settings,
-                  const Geometry* geometry = nullptr);
+                  const Geometry* geometry = nullptr, Rng* explore = nullptr);
   std::string name() const override { return "graph"; }
   void reset(const GoalObs& obs) override;
   Subgoal subgoal(const GoalObs& obs) override;
@@ -59,6 +60,7 @@ class GraphController : public HighLevelController {
   const GoalGraph& graph_;
   const LowLevelAgent& agent_;
   GraphPlanner planner_;
+  Rng* explore_;
 };
 
 // HRAC's manager as the high level. Every k steps it proposes a subgoal relative to the achieved

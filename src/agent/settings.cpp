@@ -133,6 +133,10 @@ ConfigSchema make_schema(RunConfig* c) {
   s.add("planner.bridge_distance", &p.bridge_distance,
         "join graph components closer than this where the geometry's sweep is free (0: off)", 0,
         1e6);
+  s.add("planner.explore_frontier", &p.explore_frontier,
+        "training: share of episodes that first go to a rarely visited node (drawn by 1/visits), "
+        "then chase their goal (0: off)",
+        0, 1);
 
   HRACSettings& h = c->hrac;
   s.add("hrac.k", &h.k, "env steps per manager subgoal (manager_propose_freq)", 1, 10000);

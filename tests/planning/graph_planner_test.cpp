@@ -72,6 +72,49 @@ TEST(GraphPlanner, UnknownGoalCodeMapsToTheNearestNode) {
   EXPECT_EQ(p.goal_node(), 6);
 }
 
+// explore_frontier: with an exploration stream, that share of episodes targets a node drawn by
+// 1 / visits (the rarely reached one here), then hands out the goal there; without the stream
+// (evaluation) or at 0 the goal's node, with the stream untouched.
+TEST(GraphPlanner, FrontierEpisodesTargetRarelyVisitedNodes) {
+  GoalGraph g = chain(10);
+  for (int i = 0; i < 10; ++i)
+    for (int k = 0; i != 7 && k < 999; ++k) g.add_node({i}, at(i).data());  // node 7: 1 visit
+  PlannerSettings s;
+  s.min_nodes = 2;
+  s.explore_frontier = 0.5;
+  GraphPlanner p(g, s);
+  std::vector<double> goal = at(2);
+  Rng rng(5);
+  int frontier = 0, at_seven = 0;
+  for (int e = 0; e < 400; ++e) {
+    p.reset({2}, goal.data(), &rng);
+    if (p.exploring()) {
+      ++frontier;
+      at_seven += p.goal_node() == 7;
+    } else {
+      EXPECT_EQ(p.goal_node(), 2);
+    }
+  }
+  EXPECT_NEAR(frontier / 400.0, 0.5, 0.1);
+  EXPECT_GT(at_seven, 0.9 * frontier);  // weight 1 against 9 x 1/1000
+  EXPECT_EQ(p.stats().frontier_episodes, frontier);
+  // at the frontier node the planner hands out the episode's goal
+  p.reset({2}, goal.data(), &rng);
+  while (!p.exploring()) p.reset({2}, goal.data(), &rng);
+  EXPECT_TRUE(p.step({p.goal_node()}, at(p.goal_node()).data()).use_goal);
+
+  p.reset({2}, goal.data(), nullptr);  // evaluation
+  EXPECT_FALSE(p.exploring());
+  EXPECT_EQ(p.goal_node(), 2);
+  s.explore_frontier = 0;
+  GraphPlanner off(g, s);
+  Rng a(9), b(9);
+  off.reset({2}, goal.data(), &a);
+  EXPECT_EQ(a.uniform(), b.uniform());  // no draw was taken
+  s.explore_frontier = 1.5;
+  EXPECT_THROW(GraphPlanner(g, s), Error);
+}
+
 TEST(GraphPlanner, SmallGraphsAndSearchLimitsFallBackToTheGoal) {
   GoalGraph g = chain(50);
   PlannerSettings s;
