@@ -6,9 +6,15 @@ For each run directory: the step of its latest metrics row, graph nodes, the 4x4
 (0,0) -> (16,0) -> (16,16) -> (0,16), 48 units long, of any prototype within 4 of that line
 (the goal is at 48; success under the hrac protocol needs the ant within 5 of it).
   bench/scripts/antmaze_coverage.py RUN_DIR... [--csv]
+With --history, the same progress measured on the ant's achieved positions instead, from the
+replay buffer of the run's latest checkpoint (episodes in the order they were collected): the
+furthest progress reached by each multiple of 20k steps.
+  bench/scripts/antmaze_coverage.py --history RUN_DIR...
 """
+import array
 import json
 import math
+import struct
 import sys
 
 SEGMENTS = [((0, 0), (16, 0)), ((16, 0), (16, 16)), ((16, 16), (0, 16))]
@@ -43,7 +49,63 @@ def row(run):
     return step, len(g["nodes"]), len(cells), far
 
 
+def replay_achieved(run):
+    """(episode lengths, achieved goals per episode) from the latest checkpoint's replay."""
+    name = open(run + "/checkpoints/latest").read().strip()
+    with open(run + "/checkpoints/" + name, "rb") as f:
+        data = f.read()
+    assert data[:8] == b"DGRLCKPT", "not a dgrl checkpoint"
+    (hlen,) = struct.unpack_from("<Q", data, 12)
+    header = json.loads(data[20:20 + hlen])
+    pos = 20 + hlen
+    sec = None
+    for s in header["sections"]:
+        if s["name"] == "replay":
+            sec = data[pos:pos + s["size"]]
+        pos += s["size"]
+    cfg = open(run + "/config.yaml").read()
+    slots, T, filled, added, transitions = struct.unpack_from("<QQQqq", sec, 0)
+    off = 40
+    obs_dim = 30  # the ant's observation
+    off += 8 * filled * (T + 1) * obs_dim
+    ag = array.array("d")
+    ag.frombytes(sec[off:off + 8 * filled * (T + 1) * 2])
+    assert added == filled, "the replay ring has wrapped: history is incomplete"
+    off += 8 * filled * (T + 1) * 2
+    act_dim = 8
+    off += 8 * filled * T * act_dim
+    goals = 1 if "goal_source: subgoal" not in cfg else T
+    off += 8 * filled * goals * 2
+    lengths = array.array("i")
+    lengths.frombytes(sec[off:off + 4 * filled])
+    return T, lengths, ag
+
+
+def history(run):
+    T, lengths, ag = replay_achieved(run)
+    step, far, next_mark, out = 0, 0.0, 20000, []
+    for e, n in enumerate(lengths):
+        base = e * (T + 1) * 2
+        for t in range(n + 1):
+            p = progress(ag[base + 2 * t], ag[base + 2 * t + 1])
+            if p is not None and p > far:
+                far = p
+        step += n
+        while step >= next_mark:
+            out.append((next_mark, far))
+            next_mark += 20000
+    return out
+
+
 def main():
+    if "--history" in sys.argv:
+        runs = [a for a in sys.argv[1:] if a != "--history"]
+        curves = {r: dict(history(r)) for r in runs}
+        steps = sorted(set(k for c in curves.values() for k in c))
+        print("step," + ",".join(runs))
+        for k in steps:
+            print(str(k) + "," + ",".join(f"{curves[r][k]:.2f}" if k in curves[r] else "" for r in runs))
+        return
     args = [a for a in sys.argv[1:] if a != "--csv"]
     csv = "--csv" in sys.argv
     if not csv:
