@@ -3,13 +3,14 @@
 # runs/<task>/<agent>_s<seed> (a fresh run, or `--resume` from its latest checkpoint when one
 # exists; finished runs, with final_eval.json, are skipped). Jobs run two at a time (one per core,
 # each pinned to one torch/OpenBLAS thread); append ">> runs/<task>/<name>.log".
-#   bench/scripts/hierarchy_runs.sh antmaze|antpush|antfall|ant-u|groups [seeds, default "0 1 2"]
+#   bench/scripts/hierarchy_runs.sh antmaze|antpush|antfall|ant-u|groups|explore [seeds, default "0 1 2"]
+# (explore: the graph planner with frontier exploration, configs/antmaze_graph_explore.yaml)
 # Afterwards: build/bin/dgrl compare runs/antmaze/* ; build/bin/dgrl plot runs/antmaze/* --out ...
 # and, for the strict protocol, build/bin/dgrl eval RUN --protocol dhrl --episodes 50 per run.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
-which=${1:?task: antmaze | antpush | antfall | ant-u | groups}
+which=${1:?task: antmaze | antpush | antfall | ant-u | groups | explore}
 seeds=${2:-0 1 2}
 jobs=()
 for seed in $seeds; do
@@ -22,11 +23,13 @@ for seed in $seeds; do
       for agent in dgrl_ris ris; do
         jobs+=("configs/ant-u_$agent.yaml|ant-u/${agent}_s$seed|seed=$seed")
       done ;;
+    explore)
+      jobs+=("configs/antmaze_graph_explore.yaml|antmaze_explore/graph_explore_s$seed|seed=$seed") ;;
     groups)  # the seed's ablation over G on AntMaze with the graph planner
       for g in 2 4 8 16 32; do
         jobs+=("configs/antmaze_graph.yaml|antmaze_groups/G${g}_s$seed|seed=$seed low.vq.groups=$g")
       done ;;
-    *) echo "unknown task '$which' (antmaze | antpush | antfall | ant-u | groups)" >&2; exit 2 ;;
+    *) echo "unknown task '$which' (antmaze | antpush | antfall | ant-u | groups | explore)" >&2; exit 2 ;;
   esac
 done
 run_one() {
