@@ -44,12 +44,16 @@ struct Row {
   std::vector<Point> seeds;
 };
 
-// "DGRL+TD3 (graph)": the learner, the bottleneck and the high level it was trained with
+// "DGRL+TD3 [trained: graph]": the learner, the bottleneck and the high level it was trained
+// with
 std::string agent_label(const RunConfig& c) {
   std::string algo = c.low.algo == "td3" ? "TD3" : c.low.algo == "sac" ? "SAC" : "RIS";
   std::string name = (c.low.bottleneck ? "DGRL+" : "") + algo;
   if (c.high_level == "learned") name = (c.low.bottleneck ? "DGRL+HRAC" : "HRAC");
-  return name + " [trained: " + c.high_level + "]";
+  // training-time variants of the graph planner are different agents, never pooled as seeds
+  std::string trained = c.high_level;
+  if (c.high_level == "graph" && c.planner.explore_frontier > 0) trained += "+frontier";
+  return name + " [trained: " + trained + "]";
 }
 
 double first_reach(const Series& s, double level) {
