@@ -1,6 +1,7 @@
 # DGRL + goal-graph planner on HRAC's AntMaze, as antmaze_graph.yaml, with frontier exploration:
-# half of the training episodes first go (by plan) to a rarely visited node of the goal graph,
-# drawn with probability 1/visits, then chase their goal from there. Without it, a goal beyond
+# half of the training episodes first go (by plan) to a node at the edge of what replay reached,
+# drawn with probability 1 / (visits of the nodes within 2 units), then chase their goal from
+# there. Without it, a goal beyond
 # what replay has reached maps to the nearest known node, in the U-maze often across the middle
 # wall. Evaluation never explores.
 env: antmaze
@@ -41,3 +42,4 @@ planner:
   horizon: 20
   stuck_steps: 50
   explore_frontier: 0.5
+  frontier_radius: 2         # world units: visits of nodes this close make a node's density

@@ -22,21 +22,37 @@ GraphPlanner::GraphPlanner(const GoalGraph& graph, PlannerSettings settings)
   if (!(settings_.time_limit_ms >= 0)) throw Error("planner.time_limit_ms: must be >= 0");
   if (!(settings_.explore_frontier >= 0 && settings_.explore_frontier <= 1))
     throw Error("planner.explore_frontier: must be in [0, 1]");
+  if (!(settings_.frontier_radius > 0)) throw Error("planner.frontier_radius: must be > 0");
 }
 
 namespace {
 
-// A node drawn with probability proportional to 1 / visits.
-int draw_rare_node(const GoalGraph& graph, Rng& rng) {
+// A node drawn with probability proportional to 1 / (visits of every node whose prototype lies
+// within `radius` of its own, itself included): the density of what replay reached around it.
+// A node's own visits alone would not do: codes cover cells of very different sizes, and on
+// AntMaze the rarest codes were small cells in the middle of the explored region.
+int draw_frontier_node(const GoalGraph& graph, double radius, Rng& rng) {
+  const int n = graph.num_nodes();
+  std::vector<double> w(n);
   double total = 0;
-  for (int i = 0; i < graph.num_nodes(); ++i)
-    total += 1.0 / static_cast<double>(std::max<long long>(1, graph.node(i).visits));
+  for (int i = 0; i < n; ++i) {
+    const auto& a = graph.node(i).mean_goal;
+    double near = 0;
+    for (int j = 0; j < n; ++j) {
+      const auto& b = graph.node(j).mean_goal;
+      double d2 = 0;
+      for (size_t k = 0; k < a.size(); ++k) d2 += (a[k] - b[k]) * (a[k] - b[k]);
+      if (d2 <= radius * radius) near += static_cast<double>(graph.node(j).visits);
+    }
+    w[i] = 1.0 / std::max(1.0, near);
+    total += w[i];
+  }
   double u = rng.uniform() * total;
-  for (int i = 0; i < graph.num_nodes(); ++i) {
-    u -= 1.0 / static_cast<double>(std::max<long long>(1, graph.node(i).visits));
+  for (int i = 0; i < n; ++i) {
+    u -= w[i];
     if (u < 0) return i;
   }
-  return graph.num_nodes() - 1;
+  return n - 1;
 }
 
 }  // namespace
@@ -60,7 +76,7 @@ void GraphPlanner::reset(const CodeTuple& goal_code, const double* goal, Rng* ex
   // the draw happens only when the option is on, so runs without it keep their random streams
   if (explore && settings_.explore_frontier > 0 &&
       explore->uniform() < settings_.explore_frontier) {
-    goal_node_ = draw_rare_node(graph_, *explore);
+    goal_node_ = draw_frontier_node(graph_, settings_.frontier_radius, *explore);
     exploring_ = true;
     ++stats_.frontier_episodes;
     return;

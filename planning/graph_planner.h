@@ -19,9 +19,10 @@
 // the agent was on (path node it reached -> next node); at prune_after failures the edge is
 // pruned (SGM) and stays out of every later search of this planner.
 // With explore_frontier > 0 and an exploration stream (training only), that share of episodes
-// targets a rarely visited node instead of the goal's node: drawn with probability proportional
-// to 1 / visits, so the frontier of what replay has reached is chosen far more often than the
-// well-trodden middle. On reaching it the low level chases the episode's own goal from there.
+// targets a frontier node instead of the goal's node: drawn with probability proportional to
+// 1 / (visits of all nodes within frontier_radius of its prototype), so the edge of what replay
+// has reached is chosen far more often than the well-trodden middle. On reaching it the low
+// level chases the episode's own goal from there.
 // A goal beyond the frontier otherwise maps to the nearest known node, which in a maze is often
 // on the wrong side of a wall: the agent then spends the episode pushing against it.
 #include <string>
@@ -64,6 +65,7 @@ struct PlannerSettings {
   double bridge_distance = 0;
   // Training only: probability that an episode explores the frontier (see above). 0: off.
   double explore_frontier = 0;
+  double frontier_radius = 2;  // world units: the neighbourhood whose visits make a node's density
 };
 
 struct PlannerDecision {

@@ -134,9 +134,12 @@ ConfigSchema make_schema(RunConfig* c) {
         "join graph components closer than this where the geometry's sweep is free (0: off)", 0,
         1e6);
   s.add("planner.explore_frontier", &p.explore_frontier,
-        "training: share of episodes that first go to a rarely visited node (drawn by 1/visits), "
-        "then chase their goal (0: off)",
+        "training: share of episodes that first go to a frontier node (drawn by 1 / visits "
+        "within planner.frontier_radius), then chase their goal (0: off)",
         0, 1);
+  s.add("planner.frontier_radius", &p.frontier_radius,
+        "world units: nodes within it count towards a node's visit density (explore_frontier)",
+        1e-6, 1e9);
 
   HRACSettings& h = c->hrac;
   s.add("hrac.k", &h.k, "env steps per manager subgoal (manager_propose_freq)", 1, 10000);

@@ -73,35 +73,41 @@ TEST(GraphPlanner, UnknownGoalCodeMapsToTheNearestNode) {
 }
 
 // explore_frontier: with an exploration stream, that share of episodes targets a node drawn by
-// 1 / visits (the rarely reached one here), then hands out the goal there; without the stream
+// 1 / (visits within frontier_radius): the isolated node at the edge, not a rarely hit code in
+// the middle of the well-visited chain; then the goal is handed out there. Without the stream
 // (evaluation) or at 0 the goal's node, with the stream untouched.
-TEST(GraphPlanner, FrontierEpisodesTargetRarelyVisitedNodes) {
+TEST(GraphPlanner, FrontierEpisodesTargetTheEdgeOfWhatWasVisited) {
   GoalGraph g = chain(10);
   for (int i = 0; i < 10; ++i)
-    for (int k = 0; i != 7 && k < 999; ++k) g.add_node({i}, at(i).data());  // node 7: 1 visit
+    for (int k = 0; k < 999; ++k) g.add_node({i}, at(i).data());  // 1000 visits each
+  std::vector<double> middle = {4.5, 0}, edge = {20, 0};
+  g.add_node({10}, middle.data());  // a code hit once, inside the visited chain
+  for (int k = 0; k < 10; ++k) g.add_node({11}, edge.data());  // 10 visits, far from the rest
+  g.add_edge_observation({9}, {11}, 11);
   PlannerSettings s;
   s.min_nodes = 2;
   s.explore_frontier = 0.5;
   GraphPlanner p(g, s);
   std::vector<double> goal = at(2);
   Rng rng(5);
-  int frontier = 0, at_seven = 0;
+  int frontier = 0, at_edge = 0, at_middle = 0;
   for (int e = 0; e < 400; ++e) {
     p.reset({2}, goal.data(), &rng);
     if (p.exploring()) {
       ++frontier;
-      at_seven += p.goal_node() == 7;
+      at_edge += p.goal_node() == 11;
+      at_middle += p.goal_node() == 10;
     } else {
       EXPECT_EQ(p.goal_node(), 2);
     }
   }
   EXPECT_NEAR(frontier / 400.0, 0.5, 0.1);
-  EXPECT_GT(at_seven, 0.9 * frontier);  // weight 1 against 9 x 1/1000
+  EXPECT_GT(at_edge, 0.9 * frontier);  // weight 1/10 against ~1/3000 for each chain node
+  EXPECT_LT(at_middle, 0.05 * frontier);
   EXPECT_EQ(p.stats().frontier_episodes, frontier);
   // at the frontier node the planner hands out the episode's goal
-  p.reset({2}, goal.data(), &rng);
   while (!p.exploring()) p.reset({2}, goal.data(), &rng);
-  EXPECT_TRUE(p.step({p.goal_node()}, at(p.goal_node()).data()).use_goal);
+  EXPECT_TRUE(p.step({p.goal_node()}, g.node(p.goal_node()).mean_goal.data()).use_goal);
 
   p.reset({2}, goal.data(), nullptr);  // evaluation
   EXPECT_FALSE(p.exploring());
@@ -112,6 +118,9 @@ TEST(GraphPlanner, FrontierEpisodesTargetRarelyVisitedNodes) {
   off.reset({2}, goal.data(), &a);
   EXPECT_EQ(a.uniform(), b.uniform());  // no draw was taken
   s.explore_frontier = 1.5;
+  EXPECT_THROW(GraphPlanner(g, s), Error);
+  s.explore_frontier = 0.5;
+  s.frontier_radius = 0;
   EXPECT_THROW(GraphPlanner(g, s), Error);
 }
 
