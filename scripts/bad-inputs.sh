@@ -22,12 +22,13 @@ tiny="total_steps=600 train.warmup_steps=200 train.eval_interval=300 train.eval_
   low.td3.hidden=16 low.td3.batch_size=16 planner.min_nodes=2 replay.capacity=5000"
 # shellcheck disable=SC2086
 $dgrl train $cfg $tiny train.keep_checkpoints=1 --out "$tmp/run" >/dev/null 2>&1
-for d in trunc flipped edited version; do cp -r "$tmp/run" "$tmp/$d"; done
+for d in trunc flipped edited version header; do cp -r "$tmp/run" "$tmp/$d"; done
 ck() { echo "$1/checkpoints/$(cat "$1/checkpoints/latest")"; }
 truncate -s 5000 "$(ck "$tmp/trunc")"
 printf '\x00' | dd of="$(ck "$tmp/flipped")" bs=1 seek=3000 conv=notrunc status=none
 sed -i 's/^seed: 0/seed: 5/' "$tmp/edited/config.yaml"
 printf '\x09' | dd of="$(ck "$tmp/version")" bs=1 seek=8 conv=notrunc status=none
+sed -i '1s/$/,eval\/made_up/' "$tmp/header/metrics.csv"
 printf 'config: %s\nout: %s/sw\nseeds: [0]\ngrid:\n  low.td3.gama: [0.9]\n' "$cfg" "$tmp" \
   >"$tmp/sweep.yaml"
 printf 'config: %s\nseeds: [0]\nworkers: 2\n' "$cfg" >"$tmp/sweep_key.yaml"
@@ -82,6 +83,9 @@ cases=(
   "compare /nonexistent_run_dir"
   "compare $tmp/notrun"
   "bench agents /nonexistent.yaml"
+  "train $cfg replay.goal_source=subgoals --out $tmp/r"
+  "train $cfg planner.explore_frontier=2 --out $tmp/r"
+  "train --resume $tmp/header"
 )
 echo "| command | exit | message |"
 echo "|---|---|---|"
