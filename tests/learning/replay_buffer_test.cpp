@@ -41,6 +41,17 @@ EpisodeRecord walk(int T, double offset = 0) {
   return ep;
 }
 
+// Two buffers give the same batches for the same stream.
+void expect_same_samples(const ReplayBuffer& a, const ReplayBuffer& b, int n, uint64_t seed) {
+  Rng ra(seed), rb(seed);
+  Batch x, y;
+  a.sample(n, ra, &x);
+  b.sample(n, rb, &y);
+  EXPECT_EQ(x.obs, y.obs);
+  EXPECT_EQ(x.goal, y.goal);
+  EXPECT_EQ(x.reward, y.reward);
+}
+
 ReplaySettings her(const std::string& strategy, double ratio) {
   ReplaySettings r;
   r.capacity = 10000;
@@ -88,11 +99,7 @@ TEST(ReplayBuffer, SubgoalSourceKeepsEachStepsSubgoal) {
   }
   ReplayBuffer copy(walk_spec(20), r);
   copy.deserialize(rb.serialize(), "test");
-  Rng r1(4), r2(4);
-  Batch b1, b2;
-  rb.sample(200, r1, &b1);
-  copy.sample(200, r2, &b2);
-  EXPECT_EQ(b1.goal, b2.goal);
+  expect_same_samples(rb, copy, 200, 4);
   // a buffer that keeps one goal per episode cannot read it
   ReplayBuffer per_episode(walk_spec(20), her("none", 0.0));
   EXPECT_THROW(per_episode.deserialize(rb.serialize(), "test"), Error);
@@ -175,13 +182,7 @@ TEST(ReplayBuffer, SerializeRoundTripIsExact) {
   a.add(walk(7, 50));
   ReplayBuffer b(walk_spec(10), her("future", 0.8));
   b.deserialize(a.serialize(), "test");
-  Rng ra(7), rb(7);
-  Batch x, y;
-  a.sample(256, ra, &x);
-  b.sample(256, rb, &y);
-  EXPECT_EQ(x.obs, y.obs);
-  EXPECT_EQ(x.goal, y.goal);
-  EXPECT_EQ(x.reward, y.reward);
+  expect_same_samples(a, b, 256, 7);
   EXPECT_EQ(a.transitions(), b.transitions());
 }
 
