@@ -792,9 +792,9 @@ RunSummary Trainer::run(long long stop_after_steps) {
       ep.achieved.insert(ep.achieved.end(), obs.achieved_goal.begin(), obs.achieved_goal.end());
       bool success = false;
       const bool step_goals = cfg_.replay.goal_source == "subgoal";
+      Vec step_goal;  // the goal the low level is asked to reach (stored with goal_source=subgoal)
       while (true) {
-        // the goal the low level is asked to reach at this step (stored with goal_source=subgoal)
-        Vec step_goal = obs.desired_goal;
+        step_goal = obs.desired_goal;  // same size every step: no allocation after the first
         if (step_ < ts.warmup_steps) {
           // a learned high level records every step, the random ones included
           if (hl->learns()) step_goal = hl->subgoal(obs).goal;

@@ -164,6 +164,7 @@ int cmd_bench_update(const std::vector<int>& hidden, int batch, int obs_dim, int
   auto t0 = std::chrono::steady_clock::now();
   for (int i = 0; i < iters; ++i) agent.update(b, rng);
   double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const BlasKernels blas = blas_kernels();
   double ups = iters / secs;
   std::string h;
   for (size_t i = 0; i < hidden.size(); ++i) h += (i ? "," : "") + std::to_string(hidden[i]);
@@ -179,13 +180,13 @@ int cmd_bench_update(const std::vector<int>& hidden, int batch, int obs_dim, int
                         {"bottleneck", bottleneck},
                         {"torch_threads", at::get_num_threads()},
                         {"openblas", blas_is_openblas()},
-                        {"blas", blas_kernels().describe()},
-                        {"blas_core", blas_kernels().core}};
+                        {"blas", blas.describe()},
+                        {"blas_core", blas.core}};
     std::cout << j.dump(2) << "\n";
   } else {
     std::printf(
         "updates_per_s %.1f  (%d iters, hidden %s, batch %d, obs %d, goal %d, act %d; %s)\n", ups,
-        iters, h.c_str(), batch, obs_dim, goal_dim, act_dim, blas_kernels().describe().c_str());
+        iters, h.c_str(), batch, obs_dim, goal_dim, act_dim, blas.describe().c_str());
   }
   return 0;
 }
