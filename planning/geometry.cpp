@@ -4,6 +4,7 @@
 #include <octomap/OcTree.h>
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "core/error.h"
@@ -95,8 +96,8 @@ std::unique_ptr<Geometry> maze_geometry(const MazeSpec& maze, double radius) {
   return scene;
 }
 
-std::unique_ptr<Geometry> occupancy_geometry(const double* points, int n, int dim,
-                                             const Rect& bounds, const OccupancySettings& s) {
+OccupancyGrid occupancy_grid(const double* points, int n, int dim, const Rect& bounds,
+                             const OccupancySettings& s) {
   const std::string where = "occupancy geometry: ";
   if (!(s.resolution > 0) || !std::isfinite(s.resolution))
     throw Error(where + "resolution must be > 0");
@@ -105,13 +106,17 @@ std::unique_ptr<Geometry> occupancy_geometry(const double* points, int n, int di
   if (n < 1 || dim < 2) throw Error(where + "needs at least one visited point with x and y");
   if (!(bounds.x_max > bounds.x_min) || !(bounds.y_max > bounds.y_min))
     throw Error(where + "bounds are empty");
+  OccupancyGrid g;
+  g.bounds = bounds;
+  g.resolution = s.resolution;
   const double res = s.resolution;
-  const int nx = static_cast<int>(std::ceil((bounds.x_max - bounds.x_min) / res));
-  const int ny = static_cast<int>(std::ceil((bounds.y_max - bounds.y_min) / res));
-  if (static_cast<long long>(nx) * ny > 4'000'000)
+  const double nx = std::ceil((bounds.x_max - bounds.x_min) / res);
+  const double ny = std::ceil((bounds.y_max - bounds.y_min) / res);
+  if (nx * ny > 4'000'000)
     throw Error(where + "bounds / resolution give over 4M cells; raise the resolution");
-  // visited cells on the bounds' grid (cell centres become voxel centres below)
-  std::vector<char> visited(static_cast<size_t>(nx) * ny, 0);
+  g.nx = static_cast<int>(nx);
+  g.ny = static_cast<int>(ny);
+  g.visited.assign(static_cast<size_t>(g.nx) * g.ny, 0);
   for (int i = 0; i < n; ++i) {
     const double x = points[static_cast<size_t>(i) * dim],
                  y = points[static_cast<size_t>(i) * dim + 1];
@@ -121,22 +126,79 @@ std::unique_ptr<Geometry> occupancy_geometry(const double* points, int n, int di
     for (int ddx = -s.dilate; ddx <= s.dilate; ++ddx)
       for (int ddy = -s.dilate; ddy <= s.dilate; ++ddy) {
         const int gx = cx + ddx, gy = cy + ddy;
-        if (gx >= 0 && gx < nx && gy >= 0 && gy < ny)
-          visited[static_cast<size_t>(gy) * nx + gx] = 1;
+        if (gx >= 0 && gx < g.nx && gy >= 0 && gy < g.ny)
+          g.visited[static_cast<size_t>(gy) * g.nx + gx] = 1;
       }
   }
-  auto tree = std::make_shared<octomap::OcTree>(res);
-  for (int gy = 0; gy < ny; ++gy)
-    for (int gx = 0; gx < nx; ++gx) {
-      const octomap::point3d c(static_cast<float>(bounds.x_min + (gx + 0.5) * res),
-                               static_cast<float>(bounds.y_min + (gy + 0.5) * res), 0.0f);
-      tree->updateNode(c, visited[static_cast<size_t>(gy) * nx + gx] == 0);
+  return g;
+}
+
+std::unique_ptr<Geometry> occupancy_geometry(const OccupancyGrid& g, const OccupancySettings& s) {
+  if (!(s.radius >= 0) || !std::isfinite(s.radius))
+    throw Error("occupancy geometry: radius must be >= 0");
+  if (g.nx < 1 || g.ny < 1 || g.visited.size() != static_cast<size_t>(g.nx) * g.ny)
+    throw Error("occupancy geometry: the grid is empty or its cells do not match nx * ny");
+  auto tree = std::make_shared<octomap::OcTree>(g.resolution);
+  for (int gy = 0; gy < g.ny; ++gy)
+    for (int gx = 0; gx < g.nx; ++gx) {
+      const octomap::point3d c(static_cast<float>(g.bounds.x_min + (gx + 0.5) * g.resolution),
+                               static_cast<float>(g.bounds.y_min + (gy + 0.5) * g.resolution),
+                               0.0f);
+      tree->updateNode(c, g.visited[static_cast<size_t>(gy) * g.nx + gx] == 0);
     }
   tree->updateInnerOccupancy();
-  auto scene = std::make_unique<FclScene>("octomap", bounds, s.radius);
+  auto scene = std::make_unique<FclScene>("octomap", g.bounds, s.radius);
   scene->add(std::make_shared<fcl::OcTreed>(tree), fcl::Transform3d::Identity());
   scene->finish();
   return scene;
+}
+
+std::unique_ptr<Geometry> occupancy_geometry(const double* points, int n, int dim,
+                                             const Rect& bounds, const OccupancySettings& s) {
+  return occupancy_geometry(occupancy_grid(points, n, dim, bounds, s), s);
+}
+
+std::string OccupancyGrid::to_json() const {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int gy = 0; gy < ny; ++gy) {
+    std::string row(static_cast<size_t>(nx), '0');
+    for (int gx = 0; gx < nx; ++gx)
+      if (visited[static_cast<size_t>(gy) * nx + gx]) row[gx] = '1';
+    rows.push_back(row);
+  }
+  nlohmann::json j = {{"bounds", {bounds.x_min, bounds.y_min, bounds.x_max, bounds.y_max}},
+                      {"resolution", resolution},
+                      {"nx", nx},
+                      {"ny", ny},
+                      {"rows", rows}};
+  return j.dump();
+}
+
+OccupancyGrid OccupancyGrid::from_json(const std::string& text, const std::string& where) {
+  OccupancyGrid g;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(text);
+    const auto b = j.at("bounds").get<std::vector<double>>();
+    if (b.size() != 4) throw Error(where + ": occupancy grid bounds need 4 numbers");
+    g.bounds = {b[0], b[1], b[2], b[3]};
+    g.resolution = j.at("resolution");
+    g.nx = j.at("nx");
+    g.ny = j.at("ny");
+    const auto rows = j.at("rows").get<std::vector<std::string>>();
+    if (g.nx < 1 || g.ny < 1 || rows.size() != static_cast<size_t>(g.ny) || !(g.resolution > 0))
+      throw Error(where + ": occupancy grid has " + std::to_string(rows.size()) +
+                  " rows for ny = " + std::to_string(g.ny) + " (or an empty size)");
+    g.visited.assign(static_cast<size_t>(g.nx) * g.ny, 0);
+    for (int gy = 0; gy < g.ny; ++gy) {
+      if (rows[gy].size() != static_cast<size_t>(g.nx))
+        throw Error(where + ": occupancy grid row " + std::to_string(gy) + " is not nx long");
+      for (int gx = 0; gx < g.nx; ++gx)
+        g.visited[static_cast<size_t>(gy) * g.nx + gx] = rows[gy][gx] == '1';
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(where + ": occupancy grid is corrupted (" + std::string(e.what()) + ")");
+  }
+  return g;
 }
 
 }  // namespace dgrl

@@ -10,6 +10,7 @@
 // unlike sampling the segment, it cannot cut a wall corner).
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/maze_spec.h"
 
@@ -36,8 +37,27 @@ struct OccupancySettings {
   int dilate = 1;           // voxels around each visited one also marked free (fills sparse data)
 };
 
-// OctoMap from n visited points (row-major, `dim` values each; x and y are the first two) inside
+// The cells of a grid over `bounds` (cell size = resolution) that the visited points freed,
+// dilation included: all an occupancy geometry is built from, so a checkpoint keeps it exactly
+// (the replay it came from may have moved on, or evicted those points, by then).
+struct OccupancyGrid {
+  Rect bounds;
+  double resolution = 0.5;
+  int nx = 0, ny = 0;
+  std::vector<char> visited;  // nx * ny, row-major in y: 1 where a visited point freed the cell
+  // JSON {bounds, resolution, nx, ny, rows}: rows of '0'/'1', one string per grid row
+  std::string to_json() const;
+  // where: the file the JSON came from, for errors
+  static OccupancyGrid from_json(const std::string& text, const std::string& where);
+};
+
+// The grid of n visited points (row-major, `dim` values each; x and y are the first two) inside
 // `bounds`. Throws dgrl::Error on bad settings, n < 1 or non-finite points.
+OccupancyGrid occupancy_grid(const double* points, int n, int dim, const Rect& bounds,
+                             const OccupancySettings& s);
+// OctoMap of the grid: visited cells free, every other cell occupied; s.radius is the disc.
+std::unique_ptr<Geometry> occupancy_geometry(const OccupancyGrid& grid, const OccupancySettings& s);
+// occupancy_geometry(occupancy_grid(points, ...), s)
 std::unique_ptr<Geometry> occupancy_geometry(const double* points, int n, int dim,
                                              const Rect& bounds, const OccupancySettings& s);
 

@@ -206,6 +206,15 @@ PlannerDecision GraphPlanner::step(const CodeTuple& current, const double* achie
   while (k + 1 < static_cast<int>(path_.size()) &&
          prefix_cost_[k + 1] - prefix_cost_[progress_] <= settings_.horizon)
     ++k;
+  // ... that the agent can see: a node around a corner gives way to an earlier one
+  if (geometry_ && settings_.line_of_sight && graph_.goal_dim() >= 2) {
+    while (k > progress_ + 1) {
+      const std::vector<double>& p = graph_.node(path_[k]).mean_goal;
+      if (geometry_->motion_free(achieved[0], achieved[1], p[0], p[1])) break;
+      --k;
+      ++stats_.sight_checks_failed;
+    }
+  }
   if (k >= static_cast<int>(path_.size()) - 1) return d;  // the goal node is within reach
   d.use_goal = false;
   d.node = path_[k];

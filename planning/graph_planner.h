@@ -55,6 +55,11 @@ struct PlannerSettings {
                                       // (a clipped corner is ~1.0-1.2; going around a wall more)
   double motion_time_limit_ms = 20;   // OMPL time per edge whose straight segment is blocked
   int max_geometry_replans = 8;       // searches per plan() with blocked edges before giving up
+  // With a geometry: the handed-out waypoint is the farthest path node within the horizon that
+  // the agent sees, i.e. whose straight sweep from the agent's achieved goal is free (at least
+  // the next node). Without it the low level chases a node around a corner in a straight line
+  // and pins the agent against the wall's edge (AntMaze's inner corner). false: horizon only.
+  bool line_of_sight = true;
   // SGM-style pruning: an edge the agent failed to traverse (no progress past its source for
   // stuck_steps) this many times is pruned for the planner's lifetime, i.e. until the graph is
   // rebuilt (training) or for the whole evaluation; the planner then replans. 0: never prune.
@@ -85,8 +90,9 @@ struct PlannerStats {
   long long edges_blocked = 0;      // edges the geometry rejected
   long long edges_pruned = 0;       // edges pruned after failed traversals (prune_after)
   long long frontier_episodes = 0;  // episodes that targeted a frontier node (explore_frontier)
-  double search_seconds = 0;        // total wall time in search
-  long long expanded = 0;           // nodes expanded in total
+  long long sight_checks_failed = 0;  // waypoints given up for an earlier one (line_of_sight)
+  double search_seconds = 0;          // total wall time in search
+  long long expanded = 0;             // nodes expanded in total
 };
 
 // Joins the graph's weakly connected components (over usable edges) where the geometry allows:

@@ -86,6 +86,9 @@ cases=(
   "train $cfg replay.goal_source=subgoals --out $tmp/r"
   "train $cfg planner.explore_frontier=2 --out $tmp/r"
   "train --resume $tmp/header"
+  "eval $tmp/run low.td3.gamma=0.5 --episodes 1"
+  "eval $tmp/run planner.horizon=ten --episodes 1"
+  "eval $tmp/run planner.explore_frontier=0.5 planner.frontier_radius=0 --episodes 1"
 )
 echo "| command | exit | message |"
 echo "|---|---|---|"

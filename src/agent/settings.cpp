@@ -128,6 +128,9 @@ ConfigSchema make_schema(RunConfig* c) {
         1e5);
   s.add("planner.max_geometry_replans", &p.max_geometry_replans,
         "searches per plan with blocked edges", 0, 10000);
+  s.add("planner.line_of_sight", &p.line_of_sight,
+        "with a geometry: hand out the farthest waypoint within the horizon whose straight sweep "
+        "from the agent is free");
   s.add("planner.prune_after", &p.prune_after,
         "failed traversals that prune an edge (SGM; 0: never)", 0, 1 << 20);
   s.add("planner.bridge_distance", &p.bridge_distance,

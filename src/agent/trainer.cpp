@@ -203,12 +203,7 @@ Trainer::Trainer(const RunConfig& cfg, const std::string& run_dir, bool fresh)
   // a throwaway planner validates the planner settings now rather than at the first episode
   GraphPlanner{graph_, cfg_.planner};
   set_motion_seed(derive_seed(cfg_.seed, "motion"));  // OMPL's process-wide seed (first wins)
-  if (uses_map(cfg_.planner.geometry)) {
-    if (!env_->maze())
-      throw Error("planner.geometry=" + cfg_.planner.geometry + ": env " + cfg_.env +
-                  " has no maze; use planner.geometry=octomap or none");
-    geometry_ = maze_geometry(*env_->maze(), cfg_.planner.geometry_radius);
-  }
+  refresh_geometry();  // the map now; an occupancy map once replay holds visits
   env_->reset(derive_seed(cfg_.seed, "env"), ResetMode::kTrain);
   next_eval_ = cfg_.train.eval_interval;
   next_ckpt_ = cfg_.train.checkpoint_interval;
@@ -389,6 +384,14 @@ void Trainer::load_latest(const std::string& chosen) {
   }
   replay_->deserialize(ck.sections["replay"], path);
   graph_ = GoalGraph::from_json(ck.sections["graph"], path);
+  // the occupancy map as of the last graph rebuild; checkpoints written before it was kept get
+  // one learned from their replay
+  occupancy_ = OccupancyGrid{};
+  if (ck.sections.count("occupancy"))
+    occupancy_ = OccupancyGrid::from_json(ck.sections["occupancy"], path);
+  else if (uses_octomap(cfg_.planner.geometry))
+    occupancy_from_replay();
+  refresh_geometry();
   nlohmann::json st;
   try {
     st = nlohmann::json::parse(ck.sections["state"]);
@@ -462,6 +465,7 @@ void Trainer::checkpoint() {
   if (manager_) ck.sections["manager"] = manager_->save();
   ck.sections["replay"] = replay_->serialize();
   ck.sections["graph"] = graph_.to_json();
+  if (occupancy_.nx > 0) ck.sections["occupancy"] = occupancy_.to_json();
   ck.sections["state"] = st.dump();
   char name[64];
   std::snprintf(name, sizeof(name), "ckpt_%012lld.bin", step_);
@@ -520,20 +524,73 @@ void Trainer::rebuild_graph() {
   }
   // the occupancy map is learned from the same replay, so it is rebuilt with the graph
   if (uses_octomap(cfg_.planner.geometry) && !visited.empty()) {
-    Rect b;
-    if (const MazeSpec* m = env_->maze()) {
-      b = m->bounds();
-    } else {
-      const EnvSpec& s = env_->spec();
-      b = {s.goal_low[0], s.goal_low[1], s.goal_high[0], s.goal_high[1]};
-    }
-    OccupancySettings os;
-    os.resolution = cfg_.planner.occupancy_resolution;
-    os.radius = cfg_.planner.geometry_radius;
-    geometry_ =
-        occupancy_geometry(visited.data(), static_cast<int>(visited.size() / gd), gd, b, os);
+    set_occupancy(visited);
+    refresh_geometry();
   }
   // the geometry proposes edges between components the replay never connected
+  if (geometry_ && cfg_.planner.bridge_distance > 0)
+    bridge_components(graph_, *geometry_, cfg_.planner.bridge_distance, cfg_.graph.window);
+}
+
+OccupancySettings Trainer::occupancy_settings() const {
+  OccupancySettings os;
+  os.resolution = cfg_.planner.occupancy_resolution;
+  os.radius = cfg_.planner.geometry_radius;
+  return os;
+}
+
+void Trainer::set_occupancy(const std::vector<double>& visited) {
+  Rect b;
+  if (const MazeSpec* m = env_->maze()) {
+    b = m->bounds();
+  } else {
+    const EnvSpec& s = env_->spec();
+    b = {s.goal_low[0], s.goal_low[1], s.goal_high[0], s.goal_high[1]};
+  }
+  const int gd = env_->spec().goal_dim;
+  occupancy_ = occupancy_grid(visited.data(), static_cast<int>(visited.size() / gd), gd, b,
+                              occupancy_settings());
+}
+
+void Trainer::occupancy_from_replay() {
+  std::vector<double> visited;
+  const int gd = env_->spec().goal_dim;
+  for (int i = 0; i < replay_->num_episodes(); ++i) {
+    const double* ag = replay_->episode_achieved(i);
+    visited.insert(visited.end(), ag, ag + (replay_->episode_steps(i) + 1) * gd);
+  }
+  if (!visited.empty()) set_occupancy(visited);
+}
+
+void Trainer::refresh_geometry() {
+  geometry_.reset();
+  if (uses_map(cfg_.planner.geometry)) {
+    if (!env_->maze())
+      throw Error("planner.geometry=" + cfg_.planner.geometry + ": env " + cfg_.env +
+                  " has no maze; use planner.geometry=octomap or none");
+    geometry_ = maze_geometry(*env_->maze(), cfg_.planner.geometry_radius);
+  } else if (uses_octomap(cfg_.planner.geometry) && occupancy_.nx > 0) {
+    geometry_ = occupancy_geometry(occupancy_, occupancy_settings());
+  }
+}
+
+void Trainer::override_planner(const std::vector<std::string>& overrides) {
+  if (overrides.empty()) return;
+  RunConfig c = cfg_;
+  ConfigSchema schema = make_schema(&c);
+  for (const std::string& o : overrides) {
+    const size_t eq = o.find('=');
+    if (o.rfind("planner.", 0) != 0 || eq == std::string::npos)
+      throw Error("command line: '" + o +
+                  "': only planner.KEY=VALUE may be changed for an evaluation (the rest shaped "
+                  "the learned state; train a new run to change it)");
+    schema.set(o.substr(0, eq), o.substr(eq + 1), "command line");
+  }
+  GraphPlanner{graph_, c.planner};  // validates the new settings
+  cfg_.planner = c.planner;
+  // an occupancy map asked for only now is learned from this checkpoint's replay
+  if (uses_octomap(cfg_.planner.geometry) && occupancy_.nx == 0) occupancy_from_replay();
+  refresh_geometry();
   if (geometry_ && cfg_.planner.bridge_distance > 0)
     bridge_components(graph_, *geometry_, cfg_.planner.bridge_distance, cfg_.graph.window);
 }
@@ -756,9 +813,24 @@ std::string Trainer::plans_jsonl(const std::vector<EpisodeTrace>& traces) const 
               {{"node", n}, {"code", graph_.node(n).code}, {"goal", graph_.node(n).mean_goal}});
       plans.push_back(p);
     }
-    nlohmann::json line = {
-        {"episode", i},          {"start", tr.start},           {"goal", tr.goal},
-        {"success", tr.success}, {"steps", tr.achieved.size()}, {"plans", plans}};
+    // where the episode ended and how close it came: a failure's story without a picture
+    const Vec& end = tr.achieved.empty() ? tr.start : tr.achieved.back();
+    auto to_goal = [&](const Vec& a) {
+      double d2 = 0;
+      for (size_t k = 0; k < a.size() && k < tr.goal.size(); ++k)
+        d2 += (a[k] - tr.goal[k]) * (a[k] - tr.goal[k]);
+      return std::sqrt(d2);
+    };
+    double closest = to_goal(tr.start);
+    for (const Vec& a : tr.achieved) closest = std::min(closest, to_goal(a));
+    nlohmann::json line = {{"episode", i},
+                           {"start", tr.start},
+                           {"goal", tr.goal},
+                           {"success", tr.success},
+                           {"steps", tr.achieved.size()},
+                           {"end", end},
+                           {"closest_distance", closest},
+                           {"plans", plans}};
     out += line.dump() + "\n";
   }
   return out;

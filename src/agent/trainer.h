@@ -106,12 +106,17 @@ class Trainer {
   const GoalEnv& env() const { return *env_; }
   long long steps() const { return step_; }
   TimeSplit time_split() const { return {t_env_, t_update_, t_plan_, t_graph_, t_eval_, t_total_}; }
-  // One JSON line per traced episode: start, goal, success, steps, and each plan as
+  // One JSON line per traced episode: start, goal, success, steps, end (the last achieved
+  // goal), closest_distance (the least distance to the goal over the episode), and each plan as
   // [{node, code, goal}, ...] (what RUN_DIR/plans.jsonl holds).
   std::string plans_jsonl(const std::vector<EpisodeTrace>& traces) const;
   // Rebuilds the goal graph from every achieved goal in replay with the current encoder.
   void rebuild_graph();
   const Geometry* geometry() const { return geometry_.get(); }
+  // Changes planner.KEY=VALUE settings of an opened run for evaluation (horizon, geometry, ...):
+  // they shape no learned state. Anything else is a one-line dgrl::Error. A geometry=octomap
+  // asked for here by a run trained without it is learned from the checkpoint's replay.
+  void override_planner(const std::vector<std::string>& overrides);
   // the learned high level, or null when the run was trained with another high level
   const HRACManager* manager() const { return manager_.get(); }
 
@@ -137,7 +142,12 @@ class Trainer {
   std::unique_ptr<ReplayBuffer> replay_;
   std::unique_ptr<LowLevelAgent> agent_;
   GoalGraph graph_;
-  std::unique_ptr<Geometry> geometry_;    // planner.geometry (null for none)
+  std::unique_ptr<Geometry> geometry_;  // planner.geometry (null for none)
+  OccupancyGrid occupancy_;             // geometry=octomap: the cells replay freed (nx 0: none)
+  OccupancySettings occupancy_settings() const;
+  void set_occupancy(const std::vector<double>& visited);  // goal_dim values per point
+  void occupancy_from_replay();                            // every achieved goal in replay
+  void refresh_geometry();                // geometry_ from planner.geometry (and occupancy_)
   std::unique_ptr<HRACManager> manager_;  // the learned high level (high_level: learned)
   // OMPL geodesics of evaluation tasks, by start and goal rounded to 0.5 (eval starts differ by
   // their small noise only), so periodic evaluations plan each task once

@@ -6,7 +6,9 @@
 //     (marked "partial", with the step it reached);
 //   - every RUN_DIR/eval_<high level>.json written by `dgrl eval RUN_DIR --high-level X`: the
 //     same low level under another high level (the file records the step it evaluated), and
-//     eval_<high level>@<protocol>.json from `--protocol P` (a stricter success threshold, say).
+//     eval_<high level>@<protocol>.json from `--protocol P` (a stricter success threshold, say),
+//     and eval_<high level>[@<protocol>]~<changes>.json from `dgrl eval RUN planner.KEY=V ...`
+//     (the same policy under other planner settings: high level "graph~horizon=10", say).
 // Columns: seeds; success rate mean with its 95% Student-t interval over seeds (viz mean_ci95);
 // env steps at which the evaluation success first reached 0.5 and 0.8 (mean over the seeds that
 // did, "k/n" of them; from metrics.csv, so only for the run's own high level); path length over
@@ -37,6 +39,7 @@ struct Point {
   long long step = 0;
   bool partial = false;
   double reach05 = NAN, reach08 = NAN;  // own high level only
+  std::string geometry;                 // as the evaluation file records it (empty: the run's)
 };
 
 struct Row {
@@ -76,6 +79,7 @@ Point from_eval_json(const std::string& path) {
   p.search_ms = j.value("search_ms_per_decision", 0.0);
   p.replans = j.value("replans_per_episode", 0.0);
   p.step = j.value("step", 0LL);
+  p.geometry = j.value("geometry", std::string());
   return p;
 }
 
@@ -148,7 +152,9 @@ int compare(const std::vector<std::string>& run_dirs, bool as_json) {
       r.protocol = protocol;
       r.agent = agent_label(c);
       r.high_level = hl;
-      r.geometry = hl == "graph" ? c.planner.geometry : "-";
+      r.geometry = hl.rfind("graph", 0) != 0 ? "-"
+                   : p.geometry.empty()      ? c.planner.geometry
+                                             : p.geometry;
       r.seeds.push_back(p);
     };
     // the run's own high level
@@ -181,9 +187,18 @@ int compare(const std::vector<std::string>& run_dirs, bool as_json) {
         protocol = stem.substr(at + 1);
         stem = stem.substr(0, at);
       }
+      // eval_<hl>[@<protocol>][~<planner changes>].json: `dgrl eval RUN planner.KEY=V ...`
+      std::string changes;
+      if (size_t t = protocol.empty() ? stem.find('~') : protocol.find('~');
+          t != std::string::npos) {
+        std::string& s = protocol.empty() ? stem : protocol;
+        changes = s.substr(t);
+        s = s.substr(0, t);
+      }
       if (stem != "graph" && stem != "learned" && stem != "none") continue;
-      if (stem == c.high_level && protocol.empty()) continue;  // the run's own, counted above
-      add(stem, from_eval_json(dir + "/" + f), protocol);
+      if (stem == c.high_level && protocol.empty() && changes.empty())
+        continue;  // the run's own, counted above
+      add(stem + changes, from_eval_json(dir + "/" + f), protocol);
     }
   }
 

@@ -73,14 +73,21 @@ int cmd_train(const std::string& config, const std::vector<std::string>& overrid
   return 0;
 }
 
-int cmd_eval(const std::string& dir, int episodes, const std::string& high_level,
-             const std::string& protocol, bool json) {
+int cmd_eval(const std::string& dir, const std::vector<std::string>& planner_overrides,
+             int episodes, const std::string& high_level, const std::string& protocol, bool json) {
   auto t = Trainer::open(dir);
+  t->override_planner(planner_overrides);
   std::string hl = high_level.empty() ? t->config().high_level : high_level;
   std::vector<EpisodeTrace> traces;
   EvalResult r = t->evaluate(hl, episodes, &traces, {}, protocol);
-  // eval_<hl>.json, or eval_<hl>@<protocol>.json under another protocol
-  const std::string stem = dir + "/eval_" + hl + (protocol.empty() ? "" : "@" + protocol);
+  // eval_<hl>.json, eval_<hl>@<protocol>.json under another protocol, and ~<changes> appended
+  // under other planner settings ("~horizon=10,geometry=octomap"), so none overwrites another
+  std::string changes;
+  for (const std::string& o : planner_overrides)
+    changes += (changes.empty() ? "~" : ",") + o.substr(std::string("planner.").size());
+  for (char& ch : changes)
+    if (ch == '/' || ch == ' ') ch = '_';
+  const std::string stem = dir + "/eval_" + hl + (protocol.empty() ? "" : "@" + protocol) + changes;
   write_file_atomic(stem + "_plans.jsonl", t->plans_jsonl(traces));
   // kept in the run for `dgrl compare` (the same low level under each high level)
   nlohmann::json j = nlohmann::json::parse(r.to_json());
@@ -283,7 +290,12 @@ int main(int argc, char** argv) {
   std::string eval_dir, eval_hl;
   int episodes = 50;
   bool eval_json = false;
+  std::vector<std::string> eval_overrides;
   eval->add_option("run_dir", eval_dir, "run directory")->required();
+  eval->add_option("planner_overrides", eval_overrides,
+                   "planner.KEY=VALUE settings to evaluate under instead of the run's (e.g. "
+                   "planner.horizon=10 planner.geometry=octomap); results go to "
+                   "eval_<hl>~<changes>.json");
   eval->add_option("--episodes", episodes, "evaluation episodes")->check(CLI::Range(1, 1000000));
   eval->add_option("--high-level", eval_hl, "graph | learned | none (default: the run's)")
       ->check(CLI::IsMember({"graph", "learned", "none"}));
@@ -413,7 +425,8 @@ int main(int argc, char** argv) {
   }
   try {
     if (*train) return cmd_train(config, overrides, out, resume, help_config);
-    if (*eval) return cmd_eval(eval_dir, episodes, eval_hl, eval_protocol, eval_json);
+    if (*eval)
+      return cmd_eval(eval_dir, eval_overrides, episodes, eval_hl, eval_protocol, eval_json);
     if (*gstats) return cmd_graph_stats(graph_dir, graph_json);
     if (*gexport) return cli::graph_export(gx);
     if (*plotc) return cli::plot(pc);

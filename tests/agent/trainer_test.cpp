@@ -265,7 +265,52 @@ TEST(Trainer, GeometryCheckedPlannerTrainsAndEvaluates) {
     EXPECT_FALSE(t.geometry()->free(0, 4)) << geometry;  // inside the wall in both
     EvalResult r = t.evaluate("graph", 2);
     EXPECT_EQ(r.episodes, 2);
+    // an opened run checks with the same map it trained with
+    auto opened = Trainer::open(dir);
+    ASSERT_NE(opened->geometry(), nullptr) << geometry;
+    for (double x = -2; x <= 10; x += 0.9)
+      for (double y = -2; y <= 10; y += 0.9)
+        EXPECT_EQ(opened->geometry()->motion_free(0, 0, x, y),
+                  t.geometry()->motion_free(0, 0, x, y))
+            << geometry << " " << x << "," << y;
   }
+  // the learned map is checkpointed as it was at the last graph rebuild, so an interrupted
+  // run resumes exactly (the replay has moved on since that rebuild)
+  RunConfig c = tiny_config();
+  c.planner.geometry = "octomap";
+  std::string a = fresh_dir("octomap_straight"), b = fresh_dir("octomap_interrupted");
+  { Trainer(c, a).run(); }
+  { Trainer(c, b).run(/*stop_after_steps=*/700); }
+  { Trainer::resume(b)->run(); }
+  EXPECT_EQ(learning_rows(a), learning_rows(b));
+}
+
+TEST(Trainer, EvaluationMayChangeOnlyThePlannerSettings) {
+  pin_compute_threads();
+  std::string dir = fresh_dir("planner_overrides");
+  RunConfig c = tiny_config();  // trained without a geometry
+  { Trainer(c, dir).run(); }
+  auto t = Trainer::open(dir);
+  ASSERT_EQ(t->geometry(), nullptr);
+  t->override_planner({"planner.horizon=3", "planner.geometry=octomap"});
+  EXPECT_EQ(t->config().planner.horizon, 3);
+  // the occupancy map is learned from the checkpoint's replay
+  ASSERT_NE(t->geometry(), nullptr);
+  EXPECT_EQ(t->geometry()->name(), "octomap");
+  EXPECT_FALSE(t->geometry()->free(0, 4));
+  EXPECT_EQ(t->evaluate("graph", 2).geometry, "octomap");
+  t->override_planner({"planner.geometry=none"});
+  EXPECT_EQ(t->geometry(), nullptr);
+  for (const std::string bad : {"low.td3.gamma=0.5", "seed=3", "planner.horizon=ten",
+                                "planner.no_such_key=1", "planner.horizon"}) {
+    try {
+      t->override_planner({bad});
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("planner"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(t->config().planner.horizon, 3);  // a refused change leaves the settings as they were
 }
 
 RunConfig tiny_learned_config() {
@@ -425,7 +470,14 @@ TEST(Trainer, CriticEdgeCostsReplaceTheObservedSteps) {
   ASSERT_GE(g.num_nodes(), 2);
   std::vector<EpisodeTrace> traces(1);
   traces[0].plans = {{0, 1}};
+  traces[0].start = {0, 0};
+  traces[0].goal = {3, 4};
+  traces[0].achieved = {{1, 0}, {3, 1}, {2, 2}};
   auto j = nlohmann::json::parse(t.plans_jsonl(traces));
+  // where it ended and how close it came (sqrt 5 from the goal at the end, (2, 2))
+  EXPECT_EQ(j["end"].get<std::vector<double>>(), (std::vector<double>{2, 2}));
+  EXPECT_DOUBLE_EQ(j["closest_distance"].get<double>(), std::sqrt(5.0));
+  EXPECT_EQ(j["steps"], 3);
   ASSERT_EQ(j["plans"].size(), 1u);
   for (int n : {0, 1}) {
     EXPECT_EQ(j["plans"][0][n]["node"], n);

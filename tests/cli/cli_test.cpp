@@ -170,15 +170,28 @@ TEST(Cli, CompareTablesEveryHighLevelOfTheSameLowLevel) {
     ASSERT_EQ(e.code, 0) << e.out;
     EXPECT_NE(e.out.find("path/geodesic"), std::string::npos) << e.out;
     EXPECT_TRUE(fs::exists(dir + "/eval_none.json"));
+    // the same policy under other planner settings: its own file and row
+    Result o = run("eval " + dir + " planner.horizon=3 planner.geometry=octomap --episodes 2");
+    ASSERT_EQ(o.code, 0) << o.out;
+    EXPECT_NE(o.out.find("geometry octomap"), std::string::npos) << o.out;
+    EXPECT_TRUE(fs::exists(dir + "/eval_graph~horizon=3,geometry=octomap.json"));
+    EXPECT_TRUE(fs::exists(dir + "/eval_graph~horizon=3,geometry=octomap_plans.jsonl"));
     dirs.push_back(dir);
   }
+  Result bad_override = run("eval " + dirs[0] + " low.td3.gamma=0.5 --episodes 1");
+  EXPECT_EQ(bad_override.code, 2);
+  EXPECT_NE(bad_override.out.find("only planner.KEY=VALUE"), std::string::npos) << bad_override.out;
   Result c = run("compare " + dirs[0] + " " + dirs[1] + " --json");
   ASSERT_EQ(c.code, 0) << c.out;
   auto j = nlohmann::json::parse(c.out);
-  ASSERT_EQ(j.size(), 2u);  // graph (trained) and none (dgrl eval), two seeds each
+  // graph (trained), none (dgrl eval) and graph under other planner settings, two seeds each
+  ASSERT_EQ(j.size(), 3u);
   std::set<std::string> hls;
   for (const auto& row : j) {
     hls.insert(row["high_level"].get<std::string>());
+    if (row["high_level"] == "graph~horizon=3,geometry=octomap") {
+      EXPECT_EQ(row["geometry"], "octomap");
+    }
     EXPECT_EQ(row["seeds"], 2);
     EXPECT_EQ(row["env"], "pointmaze-u");
     EXPECT_EQ(row["success_rate"].size(), 2u);
@@ -186,7 +199,7 @@ TEST(Cli, CompareTablesEveryHighLevelOfTheSameLowLevel) {
                 row.contains("path_ratio") && row.contains("search_ms_per_decision") &&
                 row.contains("replans_per_episode") && row.contains("success_ci95"));
   }
-  EXPECT_EQ(hls, (std::set<std::string>{"graph", "none"}));
+  EXPECT_EQ(hls, (std::set<std::string>{"graph", "none", "graph~horizon=3,geometry=octomap"}));
   Result table = run("compare " + dirs[0] + " " + dirs[1]);
   ASSERT_EQ(table.code, 0) << table.out;
   EXPECT_NE(table.out.find("success (95% CI)"), std::string::npos) << table.out;

@@ -90,6 +90,24 @@ TEST(Geometry, OccupancyFromVisitedPointsTrustsOnlyVisitedSpace) {
   EXPECT_THROW(occupancy_geometry(pts.data(), 0, 2, m.bounds(), s), Error);
   double bad[2] = {NAN, 0};
   EXPECT_THROW(occupancy_geometry(bad, 1, 2, m.bounds(), s), Error);
+
+  // the grid alone rebuilds the same map (what a checkpoint keeps), through its JSON too
+  OccupancyGrid grid =
+      occupancy_grid(pts.data(), static_cast<int>(pts.size() / 2), 2, m.bounds(), s);
+  OccupancyGrid back = OccupancyGrid::from_json(grid.to_json(), "ckpt.bin");
+  EXPECT_EQ(back.visited, grid.visited);
+  EXPECT_EQ(back.nx, grid.nx);
+  EXPECT_EQ(back.ny, grid.ny);
+  auto rebuilt = occupancy_geometry(back, s);
+  for (double x = -2; x <= 10; x += 0.7)
+    for (double y = -2; y <= 10; y += 0.7) {
+      EXPECT_EQ(rebuilt->free(x, y), g->free(x, y)) << x << "," << y;
+      EXPECT_EQ(rebuilt->motion_free(0, 0, x, y), g->motion_free(0, 0, x, y)) << x << "," << y;
+    }
+  EXPECT_THROW(OccupancyGrid::from_json("{\"nx\": 2}", "ckpt.bin"), Error);
+  std::string cut = grid.to_json();
+  cut.replace(cut.find("\"ny\":"), 5, "\"ny\":1");  // rows no longer match ny
+  EXPECT_THROW(OccupancyGrid::from_json(cut, "ckpt.bin"), Error);
 }
 
 }  // namespace

@@ -198,6 +198,36 @@ TEST(GraphPlanner, GeometryBlocksEdgesThroughWallsButKeepsCornerCuts) {
   EXPECT_TRUE(none_left.step({0}, pts[0]).use_goal);
 }
 
+// The ant hooks its legs on a wall's corner when its waypoint lies around it: with a geometry,
+// the waypoint is the farthest one within the horizon that the agent sees.
+TEST(GraphPlanner, WaypointsAroundACornerGiveWayToOnesInSight) {
+  MazeSpec m =
+      parse_maze("cell_size: 4\ngrid: |\n  #####\n  #S..#\n  ###.#\n  #G..#\n  #####\n", "u");
+  GoalGraph g(2);
+  const double pts[7][2] = {{0, 0}, {4, 0}, {8, 0}, {8, 4}, {8, 8}, {4, 8}, {0, 8}};
+  for (int i = 0; i < 7; ++i) g.add_node({i}, pts[i]);
+  for (int i = 0; i + 1 < 7; ++i) g.add_edge_observation({i}, {i + 1}, 4);
+  PlannerSettings s;
+  s.min_nodes = 2;
+  s.horizon = 8;  // two nodes ahead
+  auto geom = maze_geometry(m, 0.1);
+  s.geometry = "map";
+  const double near_corner[2] = {4, 1};  // at node 1; node 3 (8, 4) lies behind the corner (6, 2)
+  for (bool sight : {false, true}) {
+    s.line_of_sight = sight;
+    GraphPlanner p(g, s);
+    p.set_geometry(geom.get());
+    p.reset({6}, pts[6]);
+    p.step({0}, pts[0]);
+    PlannerDecision d = p.step({1}, near_corner);
+    EXPECT_EQ(d.node, sight ? 2 : 3);
+    EXPECT_EQ(p.stats().sight_checks_failed, sight ? 1 : 0);
+    // in the open it still looks as far as the horizon: from (8, 0) on to (8, 8)
+    d = p.step({2}, pts[2]);
+    EXPECT_EQ(d.node, 4);
+  }
+}
+
 TEST(GraphPlanner, PrunesAnEdgeTheAgentFailsToTraverseAndReplansAroundIt) {
   // two routes from 0 to 3: 0 -> 1 -> 3 (cost 2) and 0 -> 2 -> 3 (cost 4)
   GoalGraph g(2);
