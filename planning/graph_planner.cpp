@@ -23,6 +23,7 @@ GraphPlanner::GraphPlanner(const GoalGraph& graph, PlannerSettings settings)
   if (!(settings_.explore_frontier >= 0 && settings_.explore_frontier <= 1))
     throw Error("planner.explore_frontier: must be in [0, 1]");
   if (!(settings_.frontier_radius > 0)) throw Error("planner.frontier_radius: must be > 0");
+  if (!(settings_.frontier_reach > 0)) throw Error("planner.frontier_reach: must be > 0");
 }
 
 namespace {
@@ -31,12 +32,20 @@ namespace {
 // within `radius` of its own, itself included): the density of what replay reached around it.
 // A node's own visits alone would not do: codes cover cells of very different sizes, and on
 // AntMaze the rarest codes were small cells in the middle of the explored region.
-int draw_frontier_node(const GoalGraph& graph, double radius, Rng& rng) {
+// With center != null only nodes whose prototype lies within `reach` of it, other than `skip`,
+// can be drawn; -1 when none can.
+int draw_frontier_node(const GoalGraph& graph, double radius, Rng& rng,
+                       const double* center = nullptr, double reach = 0, int skip = -1) {
   const int n = graph.num_nodes();
-  std::vector<double> w(n);
+  std::vector<double> w(n, 0.0);
   double total = 0;
   for (int i = 0; i < n; ++i) {
     const auto& a = graph.node(i).mean_goal;
+    if (center) {
+      double d2 = 0;
+      for (size_t k = 0; k < a.size(); ++k) d2 += (a[k] - center[k]) * (a[k] - center[k]);
+      if (i == skip || d2 > reach * reach) continue;
+    }
     double near = 0;
     for (int j = 0; j < n; ++j) {
       const auto& b = graph.node(j).mean_goal;
@@ -47,12 +56,16 @@ int draw_frontier_node(const GoalGraph& graph, double radius, Rng& rng) {
     w[i] = 1.0 / std::max(1.0, near);
     total += w[i];
   }
+  if (!(total > 0)) return -1;
   double u = rng.uniform() * total;
+  int last = -1;
   for (int i = 0; i < n; ++i) {
+    if (w[i] <= 0) continue;
+    last = i;
     u -= w[i];
     if (u < 0) return i;
   }
-  return n - 1;
+  return last;
 }
 
 }  // namespace
@@ -65,6 +78,7 @@ void GraphPlanner::reset(const CodeTuple& goal_code, const double* goal, Rng* ex
   planned_this_episode_ = false;
   goal_node_ = -1;
   exploring_ = false;
+  explore_ = explore;
   // the graph may have been rebuilt since the last episode: edge verdicts start over
   blocked_.assign(graph_.num_edges(), 0);
   edge_state_.assign(graph_.num_edges(), 0);
@@ -160,6 +174,19 @@ PlannerDecision GraphPlanner::step(const CodeTuple& current, const double* achie
   if (goal_node_ < 0) return d;  // graph too small: chase the goal
   int cur = graph_.find(current);
   if (cur < 0) cur = graph_.nearest_node(achieved);
+  if (cur == goal_node_ && exploring_ && settings_.frontier_stay && explore_) {
+    // stay at the edge: the next frontier node near this one, so the rest of the episode's
+    // exploration noise is spent where it can reach new ground
+    const int next =
+        draw_frontier_node(graph_, settings_.frontier_radius, *explore_,
+                           graph_.node(cur).mean_goal.data(), settings_.frontier_reach, cur);
+    if (next >= 0) {
+      goal_node_ = next;
+      ++stats_.frontier_hops;
+      path_.clear();
+      planned_this_episode_ = false;  // plan to it now (a new target, not a replan)
+    }
+  }
   if (cur == goal_node_) return d;
 
   // Where is the agent on the current path? Only forward positions count as progress.
@@ -215,7 +242,12 @@ PlannerDecision GraphPlanner::step(const CodeTuple& current, const double* achie
       ++stats_.sight_checks_failed;
     }
   }
-  if (k >= static_cast<int>(path_.size()) - 1) return d;  // the goal node is within reach
+  if (k >= static_cast<int>(path_.size()) - 1) {
+    // the goal node is within reach: chase the goal itself, except on a frontier_stay episode,
+    // whose target is the frontier node (its goal lies elsewhere)
+    if (!(exploring_ && settings_.frontier_stay)) return d;
+    k = static_cast<int>(path_.size()) - 1;
+  }
   d.use_goal = false;
   d.node = path_[k];
   return d;

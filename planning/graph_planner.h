@@ -22,7 +22,8 @@
 // targets a frontier node instead of the goal's node: drawn with probability proportional to
 // 1 / (visits of all nodes within frontier_radius of its prototype), so the edge of what replay
 // has reached is chosen far more often than the well-trodden middle. On reaching it the low
-// level chases the episode's own goal from there.
+// level chases the episode's own goal from there, or, with frontier_stay, the planner draws the
+// next frontier node near it.
 // A goal beyond the frontier otherwise maps to the nearest known node, which in a maze is often
 // on the wrong side of a wall: the agent then spends the episode pushing against it.
 #include <string>
@@ -71,6 +72,11 @@ struct PlannerSettings {
   // Training only: probability that an episode explores the frontier (see above). 0: off.
   double explore_frontier = 0;
   double frontier_radius = 2;  // world units: the neighbourhood whose visits make a node's density
+  // A frontier episode that reaches its node draws the next one among the nodes within
+  // frontier_reach of it (same weights) and goes on, for the rest of the episode, instead of
+  // chasing the episode's goal (which a goal beyond the graph turns into a trip back).
+  bool frontier_stay = false;
+  double frontier_reach = 4;  // world units
 };
 
 struct PlannerDecision {
@@ -90,6 +96,7 @@ struct PlannerStats {
   long long edges_blocked = 0;      // edges the geometry rejected
   long long edges_pruned = 0;       // edges pruned after failed traversals (prune_after)
   long long frontier_episodes = 0;  // episodes that targeted a frontier node (explore_frontier)
+  long long frontier_hops = 0;      // further frontier nodes drawn on arrival (frontier_stay)
   long long sight_checks_failed = 0;  // waypoints given up for an earlier one (line_of_sight)
   double search_seconds = 0;          // total wall time in search
   long long expanded = 0;             // nodes expanded in total
@@ -126,6 +133,7 @@ class GraphPlanner {
   PlannerSettings settings_;
   int goal_node_ = -1;
   bool exploring_ = false;
+  Rng* explore_ = nullptr;  // the exploration stream of this episode (null: evaluation)
   std::vector<int> path_;
   std::vector<double> prefix_cost_;  // cumulative path cost up to each path index
   int progress_ = 0;                 // furthest path index the agent has reached

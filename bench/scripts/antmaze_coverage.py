@@ -10,8 +10,12 @@ With --history, the same progress measured on the ant's achieved positions inste
 replay buffer of the run's latest checkpoint (episodes in the order they were collected): the
 furthest progress reached by each multiple of 20k steps.
   bench/scripts/antmaze_coverage.py --history RUN_DIR...
+With --success, each run's evaluation success (metrics.csv) every 50k steps, and the mean of its
+evaluations in its last 100k steps (the periodic evaluations are 10 episodes each).
+  bench/scripts/antmaze_coverage.py --success RUN_DIR...
 """
 import array
+import csv as csvmod
 import json
 import math
 import struct
@@ -97,7 +101,29 @@ def history(run):
     return out
 
 
+def success_table(runs):
+    cols = {}
+    for r in runs:
+        with open(r + "/metrics.csv") as f:
+            rows = list(csvmod.DictReader(f))
+        cols[r] = {int(x["step"]): float(x["eval/success_rate"]) for x in rows}
+    steps = sorted({k for c in cols.values() for k in c if k % 50000 == 0})
+    print("step," + ",".join(runs))
+    for k in steps:
+        print(str(k) + "," + ",".join(f"{cols[r][k]:.1f}" if k in cols[r] else "" for r in runs))
+    last = []
+    for r in runs:
+        c = cols[r]
+        end = max(c) if c else 0
+        v = [y for k, y in c.items() if k > end - 100000]
+        last.append(f"{sum(v) / len(v):.2f} (to {end // 1000}k)" if v else "")
+    print("last 100k," + ",".join(last))
+
+
 def main():
+    if "--success" in sys.argv:
+        success_table([a for a in sys.argv[1:] if a != "--success"])
+        return
     if "--history" in sys.argv:
         runs = [a for a in sys.argv[1:] if a != "--history"]
         curves = {r: dict(history(r)) for r in runs}

@@ -140,6 +140,11 @@ ConfigSchema make_schema(RunConfig* c) {
         "training: share of episodes that first go to a frontier node (drawn by 1 / visits "
         "within planner.frontier_radius), then chase their goal (0: off)",
         0, 1);
+  s.add("planner.frontier_stay", &p.frontier_stay,
+        "training: a frontier episode that reaches its node goes on to another frontier node "
+        "within planner.frontier_reach, instead of chasing its goal");
+  s.add("planner.frontier_reach", &p.frontier_reach,
+        "world units: how far the next frontier node may be (frontier_stay)", 1e-6, 1e9);
   s.add("planner.frontier_radius", &p.frontier_radius,
         "world units: nodes within it count towards a node's visit density (explore_frontier)",
         1e-6, 1e9);

@@ -56,6 +56,8 @@ std::string agent_label(const RunConfig& c) {
   // training-time variants of the graph planner are different agents, never pooled as seeds
   std::string trained = c.high_level;
   if (c.high_level == "graph" && c.planner.explore_frontier > 0) trained += "+frontier";
+  if (c.high_level == "graph" && c.planner.explore_frontier > 0 && c.planner.frontier_stay)
+    trained += "-stay";
   return name + " [trained: " + trained + "]";
 }
 

@@ -124,6 +124,55 @@ TEST(GraphPlanner, FrontierEpisodesTargetTheEdgeOfWhatWasVisited) {
   EXPECT_THROW(GraphPlanner(g, s), Error);
 }
 
+TEST(GraphPlanner, FrontierStayGoesOnToTheNextFrontierNodeNearby) {
+  GoalGraph g = chain(10);
+  for (int i = 0; i < 10; ++i)
+    for (int k = 0; k < 999; ++k) g.add_node({i}, at(i).data());
+  const double far_a[2] = {20, 0}, far_b[2] = {22, 0}, farther[2] = {40, 0};
+  for (int k = 0; k < 10; ++k) {
+    g.add_node({11}, far_a);
+    g.add_node({12}, far_b);
+    g.add_node({13}, farther);
+  }
+  g.add_edge_observation({9}, {11}, 11);
+  g.add_edge_observation({11}, {12}, 2);
+  g.add_edge_observation({12}, {11}, 2);
+  g.add_edge_observation({12}, {13}, 18);
+  PlannerSettings s;
+  s.min_nodes = 2;
+  s.explore_frontier = 1;
+  s.frontier_stay = true;
+  s.frontier_reach = 4;
+  GraphPlanner p(g, s);
+  const int a = g.find({11}), b = g.find({12});
+  std::vector<double> goal = at(2);
+  Rng rng(3);
+  do p.reset({2}, goal.data(), &rng);
+  while (p.goal_node() != a);
+  // on the way, the frontier node itself is the target, not the episode's goal
+  PlannerDecision d = p.step({9}, at(9).data());
+  EXPECT_FALSE(d.use_goal);
+  EXPECT_EQ(d.node, a);
+  // there, the next one is drawn within reach: 12 (13 is 20 away, the chain 11 or more)
+  d = p.step({11}, far_a);
+  EXPECT_EQ(p.goal_node(), b);
+  EXPECT_FALSE(d.use_goal);
+  EXPECT_EQ(d.node, b);
+  EXPECT_EQ(p.stats().frontier_hops, 1);
+  d = p.step({12}, far_b);
+  EXPECT_EQ(p.goal_node(), a);
+  EXPECT_EQ(p.stats().frontier_hops, 2);
+  EXPECT_EQ(p.stats().replans, 0);  // new targets, not replans
+  // without it the planner hands out the episode's goal there (and on the last leg)
+  s.frontier_stay = false;
+  GraphPlanner q(g, s);
+  do q.reset({2}, goal.data(), &rng);
+  while (q.goal_node() != a);
+  EXPECT_TRUE(q.step({9}, at(9).data()).use_goal);
+  EXPECT_TRUE(q.step({11}, far_a).use_goal);
+  EXPECT_EQ(q.stats().frontier_hops, 0);
+}
+
 TEST(GraphPlanner, SmallGraphsAndSearchLimitsFallBackToTheGoal) {
   GoalGraph g = chain(50);
   PlannerSettings s;

@@ -1,0 +1,47 @@
+# DGRL + goal-graph planner on HRAC's AntMaze, as antmaze_graph_explore.yaml (frontier
+# exploration in half the training episodes), with planner.frontier_stay: a frontier episode that
+# reaches its node goes on to another frontier node within 4 units, for the rest of the episode,
+# instead of chasing the episode's goal. The goal of an episode that starts at the maze's start
+# mostly lies back in explored space, so without it the exploring episodes spend their remaining
+# steps walking back. Evaluation never explores.
+env: antmaze
+env_protocol: hrac
+seed: 0
+high_level: graph
+total_steps: 1000000
+train:
+  warmup_steps: 10000
+  explore_noise: 0.2
+  random_eps: 0.1
+  updates_per_step: 0.5
+  end_on_success: false     # HRAC ends training episodes only at the time limit
+  eval_interval: 10000
+  eval_episodes: 10
+  final_eval_episodes: 50
+  checkpoint_interval: 20000
+  graph_interval: 10000
+low:
+  bottleneck: true
+  td3:
+    hidden: [300, 300]
+    batch_size: 128
+    gamma: 0.95
+    actor_lr: 0.0001
+    critic_lr: 0.001
+  vq:
+    groups: 2
+    codes: 32
+    group_dim: 4
+replay:
+  capacity: 1000000
+graph:
+  window: 10
+  edge_cost: mean_steps
+planner:
+  search: astar
+  horizon: 20
+  stuck_steps: 50
+  explore_frontier: 0.5
+  frontier_radius: 2         # world units: visits of nodes this close make a node's density
+  frontier_stay: true
+  frontier_reach: 4          # world units: how far the next frontier node may be
