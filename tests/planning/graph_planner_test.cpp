@@ -211,13 +211,23 @@ namespace dgrl {
 namespace {
 
 // U-maze cells (configs/mazes/pointmaze-u.yaml) around the wall at y in [2, 6], x <= 6.
-TEST(GraphPlanner, GeometryBlocksEdgesThroughWallsButKeepsCornerCuts) {
-  MazeSpec m =
-      parse_maze("cell_size: 4\ngrid: |\n  #####\n  #S..#\n  ###.#\n  #G..#\n  #####\n", "u");
+MazeSpec small_u_maze() {
+  return parse_maze("cell_size: 4\ngrid: |\n  #####\n  #S..#\n  ###.#\n  #G..#\n  #####\n", "u");
+}
+
+// Nodes {0} .. {6} along the U's corridor from start to goal, edges i -> i+1 of 4 steps each.
+constexpr double kAroundTheU[7][2] = {{0, 0}, {4, 0}, {8, 0}, {8, 4}, {8, 8}, {4, 8}, {0, 8}};
+GoalGraph around_the_u() {
   GoalGraph g(2);
-  const double pts[7][2] = {{0, 0}, {4, 0}, {8, 0}, {8, 4}, {8, 8}, {4, 8}, {0, 8}};
-  for (int i = 0; i < 7; ++i) g.add_node({i}, pts[i]);
+  for (int i = 0; i < 7; ++i) g.add_node({i}, kAroundTheU[i]);
   for (int i = 0; i + 1 < 7; ++i) g.add_edge_observation({i}, {i + 1}, 4);
+  return g;
+}
+
+TEST(GraphPlanner, GeometryBlocksEdgesThroughWallsButKeepsCornerCuts) {
+  MazeSpec m = small_u_maze();
+  GoalGraph g = around_the_u();
+  const auto& pts = kAroundTheU;
   g.add_edge_observation({0}, {6}, 1);  // a "teleport" through the wall: cheapest, and wrong
   g.add_edge_observation({1}, {3}, 5);  // (4,0) -> (8,4) clips the wall's corner at (6, 2)
   PlannerSettings s;
@@ -250,12 +260,9 @@ TEST(GraphPlanner, GeometryBlocksEdgesThroughWallsButKeepsCornerCuts) {
 // The ant hooks its legs on a wall's corner when its waypoint lies around it: with a geometry,
 // the waypoint is the farthest one within the horizon that the agent sees.
 TEST(GraphPlanner, WaypointsAroundACornerGiveWayToOnesInSight) {
-  MazeSpec m =
-      parse_maze("cell_size: 4\ngrid: |\n  #####\n  #S..#\n  ###.#\n  #G..#\n  #####\n", "u");
-  GoalGraph g(2);
-  const double pts[7][2] = {{0, 0}, {4, 0}, {8, 0}, {8, 4}, {8, 8}, {4, 8}, {0, 8}};
-  for (int i = 0; i < 7; ++i) g.add_node({i}, pts[i]);
-  for (int i = 0; i + 1 < 7; ++i) g.add_edge_observation({i}, {i + 1}, 4);
+  MazeSpec m = small_u_maze();
+  GoalGraph g = around_the_u();
+  const auto& pts = kAroundTheU;
   PlannerSettings s;
   s.min_nodes = 2;
   s.horizon = 8;  // two nodes ahead
