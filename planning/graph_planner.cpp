@@ -24,6 +24,7 @@ GraphPlanner::GraphPlanner(const GoalGraph& graph, PlannerSettings settings)
     throw Error("planner.explore_frontier: must be in [0, 1]");
   if (!(settings_.frontier_radius > 0)) throw Error("planner.frontier_radius: must be > 0");
   if (!(settings_.frontier_reach > 0)) throw Error("planner.frontier_reach: must be > 0");
+  if (settings_.explore_random_steps < 0) throw Error("planner.explore_random_steps: must be >= 0");
 }
 
 namespace {
@@ -78,6 +79,9 @@ void GraphPlanner::reset(const CodeTuple& goal_code, const double* goal, Rng* ex
   planned_this_episode_ = false;
   goal_node_ = -1;
   exploring_ = false;
+  goal_beyond_ = false;
+  random_left_ = 0;
+  random_done_ = false;
   explore_ = explore;
   // the graph may have been rebuilt since the last episode: edge verdicts start over
   blocked_.assign(graph_.num_edges(), 0);
@@ -97,6 +101,10 @@ void GraphPlanner::reset(const CodeTuple& goal_code, const double* goal, Rng* ex
   }
   goal_node_ = graph_.find(goal_code);
   if (goal_node_ < 0) goal_node_ = graph_.nearest_node(goal);
+  const std::vector<double>& proto = graph_.node(goal_node_).mean_goal;
+  double d2 = 0;
+  for (size_t k = 0; k < proto.size(); ++k) d2 += (proto[k] - goal[k]) * (proto[k] - goal[k]);
+  goal_beyond_ = d2 > settings_.frontier_radius * settings_.frontier_radius;
 }
 
 void GraphPlanner::plan(int from) {
@@ -174,6 +182,18 @@ PlannerDecision GraphPlanner::step(const CodeTuple& current, const double* achie
   if (goal_node_ < 0) return d;  // graph too small: chase the goal
   int cur = graph_.find(current);
   if (cur < 0) cur = graph_.nearest_node(achieved);
+  if (random_left_ == 0 && !random_done_ && cur == goal_node_ && explore_ &&
+      settings_.explore_random_steps > 0 && (exploring_ || goal_beyond_)) {
+    random_done_ = true;
+    random_left_ = settings_.explore_random_steps;
+    ++stats_.random_phases;
+  }
+  if (random_left_ > 0) {
+    --random_left_;
+    ++stats_.random_steps;
+    d.random = true;
+    return d;
+  }
   if (cur == goal_node_ && exploring_ && settings_.frontier_stay && explore_) {
     // stay at the edge: the next frontier node near this one, so the rest of the episode's
     // exploration noise is spent where it can reach new ground

@@ -24,6 +24,10 @@
 // has reached is chosen far more often than the well-trodden middle. On reaching it the low
 // level chases the episode's own goal from there, or, with frontier_stay, the planner draws the
 // next frontier node near it.
+// With explore_random_steps > 0 (training only), an episode that arrives at the edge of the
+// graph (its frontier node, or the goal's node when the goal lies beyond it) acts at random for
+// that many steps (Go-Explore's explore-after-return): the low level conditioned on an edge code
+// only goes back to that code's centre, so new ground comes from the random steps alone.
 // A goal beyond the frontier otherwise maps to the nearest known node, which in a maze is often
 // on the wrong side of a wall: the agent then spends the episode pushing against it.
 #include <string>
@@ -77,6 +81,12 @@ struct PlannerSettings {
   // chasing the episode's goal (which a goal beyond the graph turns into a trip back).
   bool frontier_stay = false;
   double frontier_reach = 4;  // world units
+  // Training only: steps of random actions, once per episode, on arriving at the node the
+  // episode targets when that node is the edge of the graph: a frontier episode's node, or the
+  // goal's node when the goal lies more than frontier_radius from its prototype. On AntMaze the
+  // ant's random actions carry it 1-2 units in 100-200 steps (warm-up episodes), about one code
+  // cell past the edge. 0: off.
+  int explore_random_steps = 0;
 };
 
 struct PlannerDecision {
@@ -84,6 +94,7 @@ struct PlannerDecision {
   int node = -1;         // target node index when !use_goal
   SearchStatus status = SearchStatus::kUnreachable;  // status of the latest search
   bool replanned = false;                            // a search ran at this step
+  bool random = false;  // training: act at random this step (explore_random_steps)
 };
 
 struct PlannerStats {
@@ -98,6 +109,8 @@ struct PlannerStats {
   long long frontier_episodes = 0;  // episodes that targeted a frontier node (explore_frontier)
   long long frontier_hops = 0;      // further frontier nodes drawn on arrival (frontier_stay)
   long long sight_checks_failed = 0;  // waypoints given up for an earlier one (line_of_sight)
+  long long random_phases = 0;        // episodes that explored at random (explore_random_steps)
+  long long random_steps = 0;         // steps handed out as random ones
   double search_seconds = 0;          // total wall time in search
   long long expanded = 0;             // nodes expanded in total
 };
@@ -133,7 +146,10 @@ class GraphPlanner {
   PlannerSettings settings_;
   int goal_node_ = -1;
   bool exploring_ = false;
-  Rng* explore_ = nullptr;  // the exploration stream of this episode (null: evaluation)
+  bool goal_beyond_ = false;  // the goal lies beyond its node (farther than frontier_radius)
+  int random_left_ = 0;       // random steps left in this episode's phase
+  bool random_done_ = false;  // the episode has had its random phase
+  Rng* explore_ = nullptr;    // the exploration stream of this episode (null: evaluation)
   std::vector<int> path_;
   std::vector<double> prefix_cost_;  // cumulative path cost up to each path index
   int progress_ = 0;                 // furthest path index the agent has reached

@@ -3,15 +3,18 @@
 # runs/<task>/<agent>_s<seed> (a fresh run, or `--resume` from its latest checkpoint when one
 # exists; finished runs, with final_eval.json, are skipped). Jobs run two at a time (one per core,
 # each pinned to one torch/OpenBLAS thread); append ">> runs/<task>/<name>.log".
-#   bench/scripts/hierarchy_runs.sh antmaze|antpush|antfall|ant-u|groups|explore|stay [seeds, default "0 1 2"]
+#   bench/scripts/hierarchy_runs.sh antmaze|antpush|antfall|ant-u|groups|explore|stay|goexplore [seeds, default "0 1 2"]
 # (explore: the graph planner with frontier exploration, configs/antmaze_graph_explore.yaml;
-#  stay: the same with planner.frontier_stay, configs/antmaze_graph_stay.yaml)
+#  stay: the same with planner.frontier_stay, configs/antmaze_graph_stay.yaml;
+#  goexplore: frontier exploration with random steps at the edge, configs/antmaze_graph_goexplore.yaml)
 # Afterwards: build/bin/dgrl compare runs/antmaze/* ; build/bin/dgrl plot runs/antmaze/* --out ...
 # and, for the strict protocol, build/bin/dgrl eval RUN --protocol dhrl --episodes 50 per run.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
-which=${1:?task: antmaze | antpush | antfall | ant-u | groups | explore | stay}
+# DGRL names the binary: a copy (e.g. runs/bin/dgrl) lets build/ be rebuilt while runs go on.
+export DGRL=${DGRL:-build/bin/dgrl}
+which=${1:?task: antmaze | antpush | antfall | ant-u | groups | explore | stay | goexplore}
 seeds=${2:-0 1 2}
 jobs=()
 for seed in $seeds; do
@@ -28,11 +31,13 @@ for seed in $seeds; do
       jobs+=("configs/antmaze_graph_explore.yaml|antmaze_explore/graph_explore_s$seed|seed=$seed") ;;
     stay)
       jobs+=("configs/antmaze_graph_stay.yaml|antmaze_explore/graph_stay_s$seed|seed=$seed") ;;
+    goexplore)
+      jobs+=("configs/antmaze_graph_goexplore.yaml|antmaze_explore/graph_goexplore_s$seed|seed=$seed") ;;
     groups)  # the seed's ablation over G on AntMaze with the graph planner
       for g in 2 4 8 16 32; do
         jobs+=("configs/antmaze_graph.yaml|antmaze_groups/G${g}_s$seed|seed=$seed low.vq.groups=$g")
       done ;;
-    *) echo "unknown task '$which' (antmaze | antpush | antfall | ant-u | groups | explore | stay)" >&2; exit 2 ;;
+    *) echo "unknown task '$which' (antmaze | antpush | antfall | ant-u | groups | explore | stay | goexplore)" >&2; exit 2 ;;
   esac
 done
 run_one() {
@@ -42,11 +47,11 @@ run_one() {
   if [[ -f $dir/final_eval.json ]]; then echo "skip $name (done)"; return; fi
   start=$(date +%s)
   if [[ -f $dir/checkpoints/latest ]]; then
-    build/bin/dgrl train --resume "$dir" >>"$dir.log" 2>&1 || true
+    "$DGRL" train --resume "$dir" >>"$dir.log" 2>&1 || true
   else
     rm -rf "$dir"
     # shellcheck disable=SC2086
-    build/bin/dgrl train "$cfg" $overrides --out "$dir" >>"$dir.log" 2>&1 || true
+    "$DGRL" train "$cfg" $overrides --out "$dir" >>"$dir.log" 2>&1 || true
   fi
   echo "$name: $(( $(date +%s) - start )) s this call; $(tail -1 "$dir.log")"
 }

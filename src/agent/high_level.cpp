@@ -23,6 +23,7 @@ void GraphController::reset(const GoalObs& obs) {
 Subgoal GraphController::subgoal(const GoalObs& obs) {
   PlannerDecision d =
       planner_.step(agent_.encode(obs.achieved_goal.data()), obs.achieved_goal.data());
+  random_ = d.random;
   Subgoal s;
   if (d.use_goal) {
     s.goal = obs.desired_goal;

@@ -22,6 +22,9 @@ class HighLevelController {
   virtual void reset(const GoalObs& obs) = 0;
   // subgoal for the current observation
   virtual Subgoal subgoal(const GoalObs& obs) = 0;
+  // Training: whether the step of the latest subgoal() is to be a random action instead of the
+  // low level's (the graph planner's explore_random_steps at the edge of the graph).
+  virtual bool act_at_random() const { return false; }
   // planner statistics, when the controller plans
   virtual const PlannerStats* stats() const { return nullptr; }
   // the current plan as graph-node indices, when the controller plans
@@ -52,6 +55,7 @@ class GraphController : public HighLevelController {
   std::string name() const override { return "graph"; }
   void reset(const GoalObs& obs) override;
   Subgoal subgoal(const GoalObs& obs) override;
+  bool act_at_random() const override { return random_; }
   const PlannerStats* stats() const override { return &planner_.stats(); }
   const std::vector<int>* plan() const override { return &planner_.path(); }
   const GraphPlanner& planner() const { return planner_; }
@@ -61,6 +65,7 @@ class GraphController : public HighLevelController {
   const LowLevelAgent& agent_;
   GraphPlanner planner_;
   Rng* explore_;
+  bool random_ = false;
 };
 
 // HRAC's manager as the high level. Every k steps it proposes a subgoal relative to the achieved

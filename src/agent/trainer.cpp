@@ -50,6 +50,9 @@ const std::vector<std::string> kMetricColumns = {"step",
 const std::vector<std::string> kManagerMetricColumns = {"hl/critic_loss", "hl/actor_loss",
                                                         "hl/adjacency_constraint",
                                                         "hl/correction_kept", "hl/adjacency_loss"};
+// with planner.explore_random_steps: the share of training steps since the last row that the
+// planner's explore phase took at random
+const std::vector<std::string> kExploreMetricColumns = {"train/random_share"};
 
 namespace {
 
@@ -212,6 +215,9 @@ Trainer::Trainer(const RunConfig& cfg, const std::string& run_dir, bool fresh)
   if (manager_)
     metric_columns_.insert(metric_columns_.end(), kManagerMetricColumns.begin(),
                            kManagerMetricColumns.end());
+  if (cfg_.high_level == "graph" && cfg_.planner.explore_random_steps > 0)
+    metric_columns_.insert(metric_columns_.end(), kExploreMetricColumns.begin(),
+                           kExploreMetricColumns.end());
   if (!fresh) return;
   if (file_exists(dir_ + "/checkpoints/latest") || file_exists(dir_ + "/metrics.csv"))
     throw Error(dir_ + ": already holds a run (use `dgrl train --resume " + dir_ +
@@ -271,12 +277,10 @@ void Trainer::truncate_logs() {
   // it began with (e.g. HRAC runs from before the hl/ columns), so its rows stay aligned.
   if (std::getline(in, line) && !line.empty()) {
     std::vector<std::string> header = split_csv_line(line);
+    // the columns this config writes (set by the constructor); the file may hold fewer
+    const std::vector<std::string> expected = metric_columns_;
     for (const auto& c : header) {
-      bool known =
-          std::find(kMetricColumns.begin(), kMetricColumns.end(), c) != kMetricColumns.end() ||
-          (manager_ && std::find(kManagerMetricColumns.begin(), kManagerMetricColumns.end(), c) !=
-                           kManagerMetricColumns.end());
-      if (!known)
+      if (std::find(expected.begin(), expected.end(), c) == expected.end())
         throw Error(dir_ + "/metrics.csv: unknown column '" + c +
                     "' in the header (restore the file's first line from another run of the "
                     "same agent)");
@@ -403,6 +407,8 @@ void Trainer::load_latest(const std::string& chosen) {
     next_graph_ = st.at("next_graph");
     roll_episodes_ = st.at("roll_episodes");
     roll_successes_ = st.at("roll_successes");
+    roll_steps_ = st.value("roll_steps", 0LL);
+    roll_random_steps_ = st.value("roll_random_steps", 0LL);
     rollbacks_ = st.value("rollbacks", 0);
     tb_file_ = st.value("tb_file", std::string());
     tb_t0_ = st.value("tb_t0", 0.0);
@@ -445,6 +451,8 @@ void Trainer::checkpoint() {
       {"next_graph", next_graph_},
       {"roll_episodes", roll_episodes_},
       {"roll_successes", roll_successes_},
+      {"roll_steps", roll_steps_},
+      {"roll_random_steps", roll_random_steps_},
       {"rollbacks", rollbacks_},
       {"tb_file", tb_file_},
       {"tb_t0", tb_t0_},
@@ -753,13 +761,17 @@ void Trainer::eval_and_log() {
       continue;
     }
     auto h = std::find(kManagerMetricColumns.begin(), kManagerMetricColumns.end(), c);
-    out.push_back(hl_values[static_cast<size_t>(h - kManagerMetricColumns.begin())]);
+    if (h != kManagerMetricColumns.end()) {
+      out.push_back(hl_values[static_cast<size_t>(h - kManagerMetricColumns.begin())]);
+      continue;
+    }
+    out.push_back(roll_steps_ ? static_cast<double>(roll_random_steps_) / roll_steps_ : 0);
   }
   std::string line;
   for (size_t i = 0; i < out.size(); ++i) line += (i ? "," : "") + fmt(out[i]);
   append_line(dir_ + "/metrics.csv", line);
   if (tb_) tb_->add_scalars(row_scalars(metric_columns_, out), step_, tb_t0_ + t_total_);
-  roll_episodes_ = roll_successes_ = 0;
+  roll_episodes_ = roll_successes_ = roll_steps_ = roll_random_steps_ = 0;
 
   double rate = t_total_ > 0 ? step_ / t_total_ : 0;
   double eta = rate > 0 ? (cfg_.train.total_steps - step_) / rate : 0;
@@ -876,16 +888,22 @@ RunSummary Trainer::run(long long stop_after_steps) {
           Subgoal sg = hl->subgoal(obs);
           step_goal = sg.goal;
           t_plan_ += since(tp);
-          // a stochastic learner (SAC, RIS) explores by sampling its own policy; a deterministic
-          // one (TD3) with Gaussian noise
-          const bool sampled =
-              agent_->act_sample(obs.observation.data(), sg, explore_rng_, action.data());
-          if (!sampled) agent_->act(obs.observation.data(), sg, action.data());
-          if (explore_rng_.uniform() < ts.random_eps) {
+          if (hl->act_at_random()) {
+            // the planner's explore phase at the edge of the graph (planner.explore_random_steps)
             for (auto& a : action) a = explore_rng_.uniform(-1.0, 1.0);
-          } else if (!sampled) {
-            for (auto& a : action)
-              a = std::clamp(a + ts.explore_noise * explore_rng_.normal(), -1.0, 1.0);
+            ++roll_random_steps_;
+          } else {
+            // a stochastic learner (SAC, RIS) explores by sampling its own policy; a deterministic
+            // one (TD3) with Gaussian noise
+            const bool sampled =
+                agent_->act_sample(obs.observation.data(), sg, explore_rng_, action.data());
+            if (!sampled) agent_->act(obs.observation.data(), sg, action.data());
+            if (explore_rng_.uniform() < ts.random_eps) {
+              for (auto& a : action) a = explore_rng_.uniform(-1.0, 1.0);
+            } else if (!sampled) {
+              for (auto& a : action)
+                a = std::clamp(a + ts.explore_noise * explore_rng_.normal(), -1.0, 1.0);
+            }
           }
         }
         auto te = Clock::now();
@@ -897,6 +915,7 @@ RunSummary Trainer::run(long long stop_after_steps) {
         }
         check_step_finite(res, step_ + 1);
         ++step_;
+        ++roll_steps_;
         const bool episode_end =
             (res.terminated && ts.end_on_success) || res.truncated || step_ >= ts.total_steps;
         hl->observe(action, res.reward, res.obs, res.terminated, episode_end);

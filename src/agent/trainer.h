@@ -164,6 +164,7 @@ class Trainer {
   long long next_eval_ = 0, next_ckpt_ = 0, next_graph_ = 0;
   // rollout statistics since the last metrics row
   long long roll_episodes_ = 0, roll_successes_ = 0;
+  long long roll_steps_ = 0, roll_random_steps_ = 0;  // since the last metrics row
   UpdateStats last_update_;
   ManagerStats last_manager_;                // the learned high level's latest update (hl/ columns)
   std::vector<std::string> metric_columns_;  // this run's metrics.csv columns, in order

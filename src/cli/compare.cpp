@@ -58,6 +58,7 @@ std::string agent_label(const RunConfig& c) {
   if (c.high_level == "graph" && c.planner.explore_frontier > 0) trained += "+frontier";
   if (c.high_level == "graph" && c.planner.explore_frontier > 0 && c.planner.frontier_stay)
     trained += "-stay";
+  if (c.high_level == "graph" && c.planner.explore_random_steps > 0) trained += "+random";
   return name + " [trained: " + trained + "]";
 }
 

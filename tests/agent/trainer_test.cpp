@@ -154,6 +154,51 @@ TEST(Trainer, ResumeAfterInterruptionMatchesAnUninterruptedRun) {
   EXPECT_EQ(ta->graph().to_json(), tb->graph().to_json());
 }
 
+// The share of random steps column of a run's metrics.csv (planner.explore_random_steps).
+std::vector<double> random_shares(const std::string& dir) {
+  std::istringstream in(read_file(dir + "/metrics.csv"));
+  std::string line, cell;
+  std::getline(in, line);
+  std::istringstream head(line);
+  int col = -1;
+  for (int i = 0; std::getline(head, cell, ','); ++i)
+    if (cell == "train/random_share") col = i;
+  std::vector<double> out;
+  if (col < 0) return out;
+  while (std::getline(in, line)) {
+    std::istringstream cells(line);
+    for (int i = 0; std::getline(cells, cell, ','); ++i)
+      if (i == col) out.push_back(std::atof(cell.c_str()));
+  }
+  return out;
+}
+
+TEST(Trainer, RandomStepsAtTheEdgeOfTheGraphAreLoggedAndResumeExactly) {
+  pin_compute_threads();
+  RunConfig c = tiny_config();
+  c.planner.explore_frontier = 1;
+  c.planner.explore_random_steps = 40;
+  c.train.total_steps = 3000;  // 9 episodes after the warm-up, for an untrained policy to arrive
+  c.train.eval_interval = 1000;
+  c.train.checkpoint_interval = 1000;
+  std::string a = fresh_dir("random_straight"), b = fresh_dir("random_interrupted");
+  { Trainer(c, a).run(); }
+  const std::vector<double> shares = random_shares(a);
+  ASSERT_EQ(shares.size(), 3u);
+  EXPECT_GT(*std::max_element(shares.begin(), shares.end()), 0);
+  for (double x : shares) EXPECT_LE(x, 1);
+  {
+    Trainer t(c, b);
+    t.run(/*stop_after_steps=*/1500);
+  }
+  { Trainer::resume(b)->run(); }
+  EXPECT_EQ(learning_rows(a), learning_rows(b));
+  // without the option the column is absent
+  std::string d = fresh_dir("random_off");
+  { Trainer t(tiny_config(), d); }
+  EXPECT_EQ(read_file(d + "/metrics.csv").find("random_share"), std::string::npos);
+}
+
 // Number of metrics rows (without the header) and whether their steps strictly increase.
 std::pair<int, bool> metric_steps(const std::string& dir) {
   std::istringstream in(read_file(dir + "/metrics.csv"));

@@ -173,6 +173,45 @@ TEST(GraphPlanner, FrontierStayGoesOnToTheNextFrontierNodeNearby) {
   EXPECT_EQ(q.stats().frontier_hops, 0);
 }
 
+TEST(GraphPlanner, ExploresAtRandomOnArrivingAtTheEdgeOfTheGraph) {
+  GoalGraph g = chain(10);
+  PlannerSettings s;
+  s.min_nodes = 2;
+  s.horizon = 3;
+  s.explore_random_steps = 3;
+  GraphPlanner p(g, s);
+  Rng rng(5);
+  // a goal beyond the graph maps to the last node, 21 from it: the edge
+  const double beyond[2] = {30, 0};
+  p.reset({30}, beyond, &rng);
+  EXPECT_EQ(p.goal_node(), 9);
+  PlannerDecision d = p.step({5}, at(5).data());
+  EXPECT_FALSE(d.random);
+  EXPECT_EQ(d.node, 8);
+  for (int k = 0; k < 3; ++k) EXPECT_TRUE(p.step({9}, at(9).data()).random) << k;
+  d = p.step({9}, at(9).data());  // then the goal again, and only one phase per episode
+  EXPECT_FALSE(d.random);
+  EXPECT_TRUE(d.use_goal);
+  p.step({8}, at(8).data());
+  EXPECT_FALSE(p.step({9}, at(9).data()).random);
+  EXPECT_EQ(p.stats().random_phases, 1);
+  EXPECT_EQ(p.stats().random_steps, 3);
+  // a goal its node stands for is no edge; nor is anything during evaluation (no stream)
+  p.reset({4}, at(4).data(), &rng);
+  EXPECT_FALSE(p.step({4}, at(4).data()).random);
+  p.reset({30}, beyond, nullptr);
+  EXPECT_FALSE(p.step({9}, at(9).data()).random);
+  EXPECT_EQ(p.stats().random_phases, 1);
+  // a frontier episode explores at its frontier node
+  s.explore_frontier = 1;
+  GraphPlanner f(g, s);
+  f.reset({4}, at(4).data(), &rng);
+  const int node = f.goal_node();
+  EXPECT_TRUE(f.step(g.node(node).code, g.node(node).mean_goal.data()).random);
+  s.explore_random_steps = -1;
+  EXPECT_THROW(GraphPlanner(g, s), Error);
+}
+
 TEST(GraphPlanner, SmallGraphsAndSearchLimitsFallBackToTheGoal) {
   GoalGraph g = chain(50);
   PlannerSettings s;
