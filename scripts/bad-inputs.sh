@@ -89,6 +89,7 @@ cases=(
   "eval $tmp/run low.td3.gamma=0.5 --episodes 1"
   "eval $tmp/run planner.horizon=ten --episodes 1"
   "eval $tmp/run planner.explore_frontier=0.5 planner.frontier_radius=0 --episodes 1"
+  "train $cfg planner.explore_random_steps=-5 --out $tmp/r"
 )
 echo "| command | exit | message |"
 echo "|---|---|---|"
