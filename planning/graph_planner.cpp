@@ -182,8 +182,7 @@ PlannerDecision GraphPlanner::step(const CodeTuple& current, const double* achie
   if (goal_node_ < 0) return d;  // graph too small: chase the goal
   int cur = graph_.find(current);
   if (cur < 0) cur = graph_.nearest_node(achieved);
-  if (random_left_ == 0 && !random_done_ && cur == goal_node_ && explore_ &&
-      settings_.explore_random_steps > 0 && (exploring_ || goal_beyond_)) {
+  if (random_left_ == 0 && random_pending() && cur == goal_node_ && (exploring_ || goal_beyond_)) {
     random_done_ = true;
     random_left_ = settings_.explore_random_steps;
     ++stats_.random_phases;
@@ -263,9 +262,11 @@ PlannerDecision GraphPlanner::step(const CodeTuple& current, const double* achie
     }
   }
   if (k >= static_cast<int>(path_.size()) - 1) {
-    // the goal node is within reach: chase the goal itself, except on a frontier_stay episode,
-    // whose target is the frontier node (its goal lies elsewhere)
-    if (!(exploring_ && settings_.frontier_stay)) return d;
+    // The goal node is within reach: chase the goal itself, except when the node is the target
+    // (a frontier_stay episode, whose goal lies elsewhere; an episode at the edge of the graph
+    // still owed its random phase, which starts on arrival at the node, not near the goal).
+    const bool edge_target = (exploring_ || goal_beyond_) && random_pending();
+    if (!(exploring_ && settings_.frontier_stay) && !edge_target) return d;
     k = static_cast<int>(path_.size()) - 1;
   }
   d.use_goal = false;

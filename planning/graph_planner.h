@@ -24,10 +24,11 @@
 // has reached is chosen far more often than the well-trodden middle. On reaching it the low
 // level chases the episode's own goal from there, or, with frontier_stay, the planner draws the
 // next frontier node near it.
-// With explore_random_steps > 0 (training only), an episode that arrives at the edge of the
-// graph (its frontier node, or the goal's node when the goal lies beyond it) acts at random for
-// that many steps (Go-Explore's explore-after-return): the low level conditioned on an edge code
-// only goes back to that code's centre, so new ground comes from the random steps alone.
+// With explore_random_steps > 0 (training only), an episode whose target is the edge of the
+// graph (its frontier node, or the goal's node when the goal lies beyond it) chases that node
+// itself to the end, and on arrival acts at random for that many steps (Go-Explore's
+// explore-after-return): the low level conditioned on an edge code only goes back to that code's
+// centre, so new ground comes from the random steps alone.
 // A goal beyond the frontier otherwise maps to the nearest known node, which in a maze is often
 // on the wrong side of a wall: the agent then spends the episode pushing against it.
 #include <string>
@@ -161,6 +162,10 @@ class GraphPlanner {
   std::vector<char> edge_state_;  // per edge: 0 unchecked, 1 stands, 2 rejected
   std::vector<int> failures_;     // per edge: failed traversals (kept across episodes)
 
+  // training with explore_random_steps, and this episode has not had its random phase yet
+  bool random_pending() const {
+    return explore_ && settings_.explore_random_steps > 0 && !random_done_;
+  }
   // index in path_ of the first edge the geometry rejects, or -1
   int first_rejected_edge(const std::vector<int>& path);
   PlannerStats stats_;

@@ -188,6 +188,10 @@ TEST(GraphPlanner, ExploresAtRandomOnArrivingAtTheEdgeOfTheGraph) {
   PlannerDecision d = p.step({5}, at(5).data());
   EXPECT_FALSE(d.random);
   EXPECT_EQ(d.node, 8);
+  // the last leg chases the edge node itself, not the goal beyond it
+  d = p.step({7}, at(7).data());
+  EXPECT_FALSE(d.use_goal);
+  EXPECT_EQ(d.node, 9);
   for (int k = 0; k < 3; ++k) EXPECT_TRUE(p.step({9}, at(9).data()).random) << k;
   d = p.step({9}, at(9).data());  // then the goal again, and only one phase per episode
   EXPECT_FALSE(d.random);
@@ -200,6 +204,7 @@ TEST(GraphPlanner, ExploresAtRandomOnArrivingAtTheEdgeOfTheGraph) {
   p.reset({4}, at(4).data(), &rng);
   EXPECT_FALSE(p.step({4}, at(4).data()).random);
   p.reset({30}, beyond, nullptr);
+  EXPECT_TRUE(p.step({7}, at(7).data()).use_goal);
   EXPECT_FALSE(p.step({9}, at(9).data()).random);
   EXPECT_EQ(p.stats().random_phases, 1);
   // a frontier episode explores at its frontier node
