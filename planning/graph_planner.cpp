@@ -69,6 +69,13 @@ int draw_frontier_node(const GoalGraph& graph, double radius, Rng& rng,
   return last;
 }
 
+// whether a (goal_dim values) lies within r of b
+bool within(const std::vector<double>& a, const double* b, double r) {
+  double d2 = 0;
+  for (size_t k = 0; k < a.size(); ++k) d2 += (a[k] - b[k]) * (a[k] - b[k]);
+  return d2 <= r * r;
+}
+
 }  // namespace
 
 void GraphPlanner::reset(const CodeTuple& goal_code, const double* goal, Rng* explore) {
@@ -101,10 +108,7 @@ void GraphPlanner::reset(const CodeTuple& goal_code, const double* goal, Rng* ex
   }
   goal_node_ = graph_.find(goal_code);
   if (goal_node_ < 0) goal_node_ = graph_.nearest_node(goal);
-  const std::vector<double>& proto = graph_.node(goal_node_).mean_goal;
-  double d2 = 0;
-  for (size_t k = 0; k < proto.size(); ++k) d2 += (proto[k] - goal[k]) * (proto[k] - goal[k]);
-  goal_beyond_ = d2 > settings_.frontier_radius * settings_.frontier_radius;
+  goal_beyond_ = !within(graph_.node(goal_node_).mean_goal, goal, settings_.frontier_radius);
 }
 
 void GraphPlanner::plan(int from) {
@@ -182,7 +186,11 @@ PlannerDecision GraphPlanner::step(const CodeTuple& current, const double* achie
   if (goal_node_ < 0) return d;  // graph too small: chase the goal
   int cur = graph_.find(current);
   if (cur < 0) cur = graph_.nearest_node(achieved);
-  if (random_left_ == 0 && random_pending() && cur == goal_node_ && (exploring_ || goal_beyond_)) {
+  // Arrival at the edge: its code, or within frontier_radius of its prototype (an edge node is a
+  // rare code, often a small cell the ant passes beside).
+  if (random_left_ == 0 && random_pending() && (exploring_ || goal_beyond_) &&
+      (cur == goal_node_ ||
+       within(graph_.node(goal_node_).mean_goal, achieved, settings_.frontier_radius))) {
     random_done_ = true;
     random_left_ = settings_.explore_random_steps;
     ++stats_.random_phases;

@@ -26,11 +26,11 @@
 // next frontier node near it.
 // With explore_random_steps > 0 (training only), an episode whose target is the edge of the
 // graph (its frontier node, or the goal's node when the goal lies beyond it) chases that node
-// itself to the end, and on arrival acts at random for that many steps (Go-Explore's
-// explore-after-return): the low level conditioned on an edge code only goes back to that code's
-// centre, so new ground comes from the random steps alone.
-// A goal beyond the frontier otherwise maps to the nearest known node, which in a maze is often
-// on the wrong side of a wall: the agent then spends the episode pushing against it.
+// itself to the end, and on arrival (its code, or within frontier_radius of it) acts at random for
+// that many steps (Go-Explore's explore-after-return): the low level conditioned on an edge code
+// only goes back to that code's centre, so new ground comes from the random steps alone. A goal
+// beyond the frontier otherwise maps to the nearest known node, which in a maze is often on the
+// wrong side of a wall: the agent then spends the episode pushing against it.
 #include <string>
 #include <vector>
 

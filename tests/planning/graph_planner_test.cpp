@@ -189,7 +189,7 @@ TEST(GraphPlanner, ExploresAtRandomOnArrivingAtTheEdgeOfTheGraph) {
   EXPECT_FALSE(d.random);
   EXPECT_EQ(d.node, 8);
   // the last leg chases the edge node itself, not the goal beyond it
-  d = p.step({7}, at(7).data());
+  d = p.step({6}, at(6).data());
   EXPECT_FALSE(d.use_goal);
   EXPECT_EQ(d.node, 9);
   for (int k = 0; k < 3; ++k) EXPECT_TRUE(p.step({9}, at(9).data()).random) << k;
@@ -207,6 +207,10 @@ TEST(GraphPlanner, ExploresAtRandomOnArrivingAtTheEdgeOfTheGraph) {
   EXPECT_TRUE(p.step({7}, at(7).data()).use_goal);
   EXPECT_FALSE(p.step({9}, at(9).data()).random);
   EXPECT_EQ(p.stats().random_phases, 1);
+  // arriving near the edge node counts too: within frontier_radius (2) of its prototype
+  p.reset({30}, beyond, &rng);
+  EXPECT_FALSE(p.step({6}, at(6).data()).random);
+  EXPECT_TRUE(p.step({7}, at(7).data()).random);
   // a frontier episode explores at its frontier node
   s.explore_frontier = 1;
   GraphPlanner f(g, s);
