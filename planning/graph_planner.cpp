@@ -89,6 +89,7 @@ void GraphPlanner::reset(const CodeTuple& goal_code, const double* goal, Rng* ex
   goal_beyond_ = false;
   random_left_ = 0;
   random_done_ = false;
+  hop_after_random_ = false;
   explore_ = explore;
   // the graph may have been rebuilt since the last episode: edge verdicts start over
   blocked_.assign(graph_.num_edges(), 0);
@@ -108,7 +109,8 @@ void GraphPlanner::reset(const CodeTuple& goal_code, const double* goal, Rng* ex
   }
   goal_node_ = graph_.find(goal_code);
   if (goal_node_ < 0) goal_node_ = graph_.nearest_node(goal);
-  goal_beyond_ = !within(graph_.node(goal_node_).mean_goal, goal, settings_.frontier_radius);
+  if (goal_node_ >= 0 && settings_.explore_random_steps > 0)
+    goal_beyond_ = !within(graph_.node(goal_node_).mean_goal, goal, settings_.frontier_radius);
 }
 
 void GraphPlanner::plan(int from) {
@@ -196,12 +198,23 @@ PlannerDecision GraphPlanner::step(const CodeTuple& current, const double* achie
     ++stats_.random_phases;
   }
   if (random_left_ > 0) {
-    --random_left_;
+    if (--random_left_ == 0) {
+      // the phase is over: the next leg is a fresh plan from wherever the random steps left the
+      // agent (no stall is charged to the edge it came by), and a frontier_stay episode hops on
+      path_.clear();
+      planned_this_episode_ = false;
+      progress_ = since_progress_ = 0;
+      hop_after_random_ = true;
+    }
     ++stats_.random_steps;
     d.random = true;
+    d.use_goal = false;  // the step's subgoal is the edge node (replay.goal_source=subgoal)
+    d.node = goal_node_;
     return d;
   }
-  if (cur == goal_node_ && exploring_ && settings_.frontier_stay && explore_) {
+  const bool hop = cur == goal_node_ || hop_after_random_;
+  hop_after_random_ = false;
+  if (hop && exploring_ && settings_.frontier_stay && explore_) {
     // stay at the edge: the next frontier node near this one, so the rest of the episode's
     // exploration noise is spent where it can reach new ground
     const int next =

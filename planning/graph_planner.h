@@ -9,7 +9,8 @@
 //   - advances along the path as soon as the agent's code is a later node of it;
 //   - hands out the farthest path node whose path cost from the agent's node is <= horizon (at
 //     least the next node), so the low level chases waypoints a few steps ahead;
-//   - hands out the goal itself once the agent is at the goal node, or when no path exists.
+//   - hands out the goal itself once the agent is at the goal node, or when no path exists
+//     (except on the last leg to an edge node, below).
 // With a Geometry (set_geometry), every edge of a found path is checked between its nodes'
 // prototypes: it stands if the disc sweep along the segment is free, or if OMPL finds an exact
 // motion no longer than geodesic_slack times the segment (a corner the straight line clips);
@@ -23,14 +24,16 @@
 // 1 / (visits of all nodes within frontier_radius of its prototype), so the edge of what replay
 // has reached is chosen far more often than the well-trodden middle. On reaching it the low
 // level chases the episode's own goal from there, or, with frontier_stay, the planner draws the
-// next frontier node near it.
+// next frontier node near it. A goal beyond the frontier otherwise maps to the nearest known
+// node, which in a maze is often on the wrong side of a wall: the agent then spends the episode
+// pushing against it.
 // With explore_random_steps > 0 (training only), an episode whose target is the edge of the
-// graph (its frontier node, or the goal's node when the goal lies beyond it) chases that node
-// itself to the end, and on arrival (its code, or within frontier_radius of it) acts at random for
-// that many steps (Go-Explore's explore-after-return): the low level conditioned on an edge code
-// only goes back to that code's centre, so new ground comes from the random steps alone. A goal
-// beyond the frontier otherwise maps to the nearest known node, which in a maze is often on the
-// wrong side of a wall: the agent then spends the episode pushing against it.
+// graph (its frontier node, or the goal's node when the goal lies more than frontier_radius from
+// that node's prototype) chases that node itself on its last leg, and on arrival (its code, or
+// within frontier_radius of its prototype) acts at random for that many steps, once (Go-Explore's
+// explore-after-return): the low level conditioned on an edge code only goes back to that code's
+// centre, so new ground comes from the random steps alone. Then it plans afresh from where it
+// is: to the episode's goal, or, with frontier_stay, to the next frontier node.
 #include <string>
 #include <vector>
 
@@ -76,15 +79,19 @@ struct PlannerSettings {
   double bridge_distance = 0;
   // Training only: probability that an episode explores the frontier (see above). 0: off.
   double explore_frontier = 0;
-  double frontier_radius = 2;  // world units: the neighbourhood whose visits make a node's density
+  // World units: the neighbourhood whose visits make a node's density (explore_frontier); with
+  // explore_random_steps also how far a goal may lie from its node before it counts as beyond
+  // the graph, and how near the edge node counts as arriving.
+  double frontier_radius = 2;
   // A frontier episode that reaches its node draws the next one among the nodes within
   // frontier_reach of it (same weights) and goes on, for the rest of the episode, instead of
   // chasing the episode's goal (which a goal beyond the graph turns into a trip back).
   bool frontier_stay = false;
   double frontier_reach = 4;  // world units
-  // Training only: steps of random actions, once per episode, on arriving at the node the
-  // episode targets when that node is the edge of the graph: a frontier episode's node, or the
-  // goal's node when the goal lies more than frontier_radius from its prototype. On AntMaze the
+  // Training only: steps of random actions, once per episode, on arriving (its code, or within
+  // frontier_radius of its prototype) at the node the episode targets when that node is the edge
+  // of the graph: a frontier episode's node, or the goal's node when the goal lies more than
+  // frontier_radius from its prototype. On AntMaze the
   // ant's random actions carry it 1-2 units in 100-200 steps (warm-up episodes), about one code
   // cell past the edge. 0: off.
   int explore_random_steps = 0;
@@ -147,10 +154,11 @@ class GraphPlanner {
   PlannerSettings settings_;
   int goal_node_ = -1;
   bool exploring_ = false;
-  bool goal_beyond_ = false;  // the goal lies beyond its node (farther than frontier_radius)
-  int random_left_ = 0;       // random steps left in this episode's phase
-  bool random_done_ = false;  // the episode has had its random phase
-  Rng* explore_ = nullptr;    // the exploration stream of this episode (null: evaluation)
+  bool goal_beyond_ = false;       // the goal lies beyond its node (farther than frontier_radius)
+  int random_left_ = 0;            // random steps left in this episode's phase
+  bool random_done_ = false;       // the episode has had its random phase
+  bool hop_after_random_ = false;  // the phase just ended: a frontier_stay episode hops on
+  Rng* explore_ = nullptr;         // the exploration stream of this episode (null: evaluation)
   std::vector<int> path_;
   std::vector<double> prefix_cost_;  // cumulative path cost up to each path index
   int progress_ = 0;                 // furthest path index the agent has reached

@@ -17,6 +17,7 @@ GraphController::GraphController(const GoalGraph& graph, const LowLevelAgent& ag
 }
 
 void GraphController::reset(const GoalObs& obs) {
+  random_ = false;
   planner_.reset(agent_.encode(obs.desired_goal.data()), obs.desired_goal.data(), explore_);
 }
 

@@ -146,8 +146,8 @@ ConfigSchema make_schema(RunConfig* c) {
   s.add("planner.frontier_reach", &p.frontier_reach,
         "world units: how far the next frontier node may be (frontier_stay)", 1e-6, 1e9);
   s.add("planner.explore_random_steps", &p.explore_random_steps,
-        "training: random steps, once per episode, on arriving at the edge of the graph (a "
-        "frontier node, or the node of a goal beyond the graph; 0: off)",
+        "training: random steps, once per episode, on arriving within planner.frontier_radius of "
+        "the edge of the graph (a frontier node, or the node of a goal beyond the graph; 0: off)",
         0, 1 << 20);
   s.add("planner.frontier_radius", &p.frontier_radius,
         "world units: nodes within it count towards a node's visit density (explore_frontier)",

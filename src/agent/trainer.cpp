@@ -50,8 +50,8 @@ const std::vector<std::string> kMetricColumns = {"step",
 const std::vector<std::string> kManagerMetricColumns = {"hl/critic_loss", "hl/actor_loss",
                                                         "hl/adjacency_constraint",
                                                         "hl/correction_kept", "hl/adjacency_loss"};
-// with planner.explore_random_steps: the share of training steps since the last row that the
-// planner's explore phase took at random
+// with planner.explore_random_steps: the share of training steps since the last row (warm-up
+// steps included) that the planner's explore phase took at random
 const std::vector<std::string> kExploreMetricColumns = {"train/random_share"};
 
 namespace {
@@ -765,6 +765,8 @@ void Trainer::eval_and_log() {
       out.push_back(hl_values[static_cast<size_t>(h - kManagerMetricColumns.begin())]);
       continue;
     }
+    if (c != kExploreMetricColumns[0])
+      throw Error(dir_ + "/metrics.csv: no value for column '" + c + "'");  // header checked
     out.push_back(roll_steps_ ? static_cast<double>(roll_random_steps_) / roll_steps_ : 0);
   }
   std::string line;

@@ -173,7 +173,8 @@ class Trainer {
 };
 
 // Column names of metrics.csv, in order; runs with a learned high level (HRAC) append
-// kManagerMetricColumns. A resumed run keeps the columns its file's header names.
+// kManagerMetricColumns, graph runs with planner.explore_random_steps train/random_share. A
+// resumed run keeps the columns its file's header names.
 extern const std::vector<std::string> kMetricColumns;
 extern const std::vector<std::string> kManagerMetricColumns;
 

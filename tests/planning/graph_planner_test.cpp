@@ -221,6 +221,45 @@ TEST(GraphPlanner, ExploresAtRandomOnArrivingAtTheEdgeOfTheGraph) {
   EXPECT_THROW(GraphPlanner(g, s), Error);
 }
 
+TEST(GraphPlanner, AfterTheRandomPhaseAFrontierStayEpisodePlansOnFromWhereItIs) {
+  GoalGraph g = chain(10);
+  for (int i = 0; i < 10; ++i)
+    for (int k = 0; k < 999; ++k) g.add_node({i}, at(i).data());
+  const double far_a[2] = {20, 0}, far_b[2] = {22, 0};
+  for (int k = 0; k < 10; ++k) {
+    g.add_node({11}, far_a);
+    g.add_node({12}, far_b);
+  }
+  g.add_edge_observation({9}, {11}, 11);
+  g.add_edge_observation({11}, {12}, 2);
+  g.add_edge_observation({12}, {11}, 2);
+  PlannerSettings s;
+  s.min_nodes = 2;
+  s.explore_frontier = 1;
+  s.frontier_stay = true;
+  s.explore_random_steps = 2;
+  GraphPlanner p(g, s);
+  const int a = g.find({11}), b = g.find({12});
+  Rng rng(3);
+  std::vector<double> goal = at(2);
+  do p.reset({2}, goal.data(), &rng);
+  while (p.goal_node() != a);
+  EXPECT_EQ(p.step({9}, at(9).data()).node, a);
+  PlannerDecision d = p.step({11}, far_a);  // arrived: the random phase, its node the subgoal
+  EXPECT_TRUE(d.random);
+  EXPECT_EQ(d.node, a);
+  EXPECT_TRUE(p.step({11}, far_a).random);
+  // the phase is over: it hops on to the next frontier node near where the random steps left it,
+  // with a fresh plan (no replan counted), and no second phase
+  d = p.step({11}, far_a);
+  EXPECT_FALSE(d.random);
+  EXPECT_EQ(p.goal_node(), b);
+  EXPECT_EQ(p.stats().frontier_hops, 1);
+  EXPECT_EQ(p.stats().replans, 0);
+  EXPECT_FALSE(p.step({12}, far_b).random);
+  EXPECT_EQ(p.stats().random_phases, 1);
+}
+
 TEST(GraphPlanner, SmallGraphsAndSearchLimitsFallBackToTheGoal) {
   GoalGraph g = chain(50);
   PlannerSettings s;
