@@ -178,6 +178,7 @@ TEST(Trainer, RandomStepsAtTheEdgeOfTheGraphAreLoggedAndResumeExactly) {
   RunConfig c = tiny_config();
   c.planner.explore_frontier = 1;
   c.planner.explore_random_steps = 40;
+  c.planner.frontier_radius = 4;  // an untrained policy has to arrive near its edge node
   c.train.total_steps = 3000;  // 9 episodes after the warm-up, for an untrained policy to arrive
   c.train.eval_interval = 1000;
   c.train.checkpoint_interval = 1000;
