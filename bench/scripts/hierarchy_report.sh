@@ -2,12 +2,15 @@
 # Writes bench/results/<task>.md from the runs under runs/<task>/ (bench/scripts/hierarchy_runs.sh):
 # the `dgrl compare` table (each run's own high level, plus any `dgrl eval --high-level` /
 # `--protocol` files in the run directories) and curves of the evaluation and training-rollout
-# success. Runs that are still going are reported as they stand (marked "partial").
+# success. Runs that are still going are reported as they stand (marked "partial"). The
+# hand-written bench/results/<task>_notes.md, when there is one, is appended.
 #   bench/scripts/hierarchy_report.sh antmaze
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 task=${1:?task: antmaze | antpush | antfall | ant-u | antmaze_groups}
-dirs=$(find "runs/$task" -mindepth 1 -maxdepth 1 -type d | sort)
+# runs with at least one evaluation row (a run stopped before its first one has nothing to show)
+dirs=$(for d in $(find "runs/$task" -mindepth 1 -maxdepth 1 -type d | sort); do
+  if [[ -f $d/metrics.csv && $(wc -l <"$d/metrics.csv") -gt 1 ]]; then echo "$d"; fi; done)
 out=bench/results/$task.md
 for m in eval/success_rate rollout/success_rate eval/final_distance; do
   name=$(echo "$m" | tr '/' '_')
@@ -37,5 +40,8 @@ done
     tail -1 "$d/metrics.csv" | awk -F, -v r="$(basename "$d")" \
       '{printf "| %s | %d | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f |\n", r, $1, $18, $20, $21, $22, $23, $24}'
   done
-} >"$out"
+  # the hand-written reading of the results, kept beside the generated part
+  if [[ -f bench/results/${task}_notes.md ]]; then echo; cat "bench/results/${task}_notes.md"; fi
+} >"$out.tmp"
+mv "$out.tmp" "$out"  # a failed report leaves the last good one
 echo "wrote $out"
