@@ -39,9 +39,35 @@ out=bench/results/antmaze_explore.md
   python3 bench/scripts/antmaze_coverage.py --success $base $expl $stay $goex | column -t -s,
   echo '```'
   echo
+  if [[ -n $goex ]]; then
+    echo "Share of training steps the explore phase took at random (train/random_share, mean per"
+    echo "100k steps; configs/antmaze_graph_goexplore.yaml):"
+    echo
+    echo '```'
+    # shellcheck disable=SC2086
+    python3 - $goex <<'PYEOF2' | column -t -s,
+import csv, sys
+runs = sys.argv[1:]
+cols = {}
+for r in runs:
+    with open(r + "/metrics.csv") as f:
+        for x in csv.DictReader(f):
+            k = (int(x["step"]) - 1) // 100000
+            cols.setdefault(r, {}).setdefault(k, []).append(float(x["train/random_share"]))
+print("steps," + ",".join(runs))
+for k in sorted({k for c in cols.values() for k in c}):
+    cells = [f"{sum(v) / len(v):.3f}" if (v := cols[r].get(k)) else "" for r in runs]
+    print(f"{k * 100}k-{(k + 1) * 100}k," + ",".join(cells))
+PYEOF2
+    echo '```'
+    echo
+  fi
   echo '```'
   # shellcheck disable=SC2086
   build/bin/dgrl compare $base $expl $stay $goex
   echo '```'
-} >"$out"
+  # the hand-written reading of the results
+  if [[ -f bench/results/antmaze_explore_notes.md ]]; then echo; cat bench/results/antmaze_explore_notes.md; fi
+} >"$out.tmp"
+mv "$out.tmp" "$out"
 echo "wrote $out"
