@@ -124,11 +124,13 @@ TEST(GraphPlanner, FrontierEpisodesTargetTheEdgeOfWhatWasVisited) {
   EXPECT_THROW(GraphPlanner(g, s), Error);
 }
 
-TEST(GraphPlanner, FrontierStayGoesOnToTheNextFrontierNodeNearby) {
+// chain(10) with 1000 visits per node, then the rare frontier: {11} at far_a and {12} at far_b
+// (2 apart, edges both ways, reached from {9}) and {13} at farther (18 steps on from {12}).
+const double far_a[2] = {20, 0}, far_b[2] = {22, 0}, farther[2] = {40, 0};
+GoalGraph frontier_graph() {
   GoalGraph g = chain(10);
   for (int i = 0; i < 10; ++i)
     for (int k = 0; k < 999; ++k) g.add_node({i}, at(i).data());
-  const double far_a[2] = {20, 0}, far_b[2] = {22, 0}, farther[2] = {40, 0};
   for (int k = 0; k < 10; ++k) {
     g.add_node({11}, far_a);
     g.add_node({12}, far_b);
@@ -138,6 +140,11 @@ TEST(GraphPlanner, FrontierStayGoesOnToTheNextFrontierNodeNearby) {
   g.add_edge_observation({11}, {12}, 2);
   g.add_edge_observation({12}, {11}, 2);
   g.add_edge_observation({12}, {13}, 18);
+  return g;
+}
+
+TEST(GraphPlanner, FrontierStayGoesOnToTheNextFrontierNodeNearby) {
+  GoalGraph g = frontier_graph();
   PlannerSettings s;
   s.min_nodes = 2;
   s.explore_frontier = 1;
@@ -222,17 +229,7 @@ TEST(GraphPlanner, ExploresAtRandomOnArrivingAtTheEdgeOfTheGraph) {
 }
 
 TEST(GraphPlanner, AfterTheRandomPhaseAFrontierStayEpisodePlansOnFromWhereItIs) {
-  GoalGraph g = chain(10);
-  for (int i = 0; i < 10; ++i)
-    for (int k = 0; k < 999; ++k) g.add_node({i}, at(i).data());
-  const double far_a[2] = {20, 0}, far_b[2] = {22, 0};
-  for (int k = 0; k < 10; ++k) {
-    g.add_node({11}, far_a);
-    g.add_node({12}, far_b);
-  }
-  g.add_edge_observation({9}, {11}, 11);
-  g.add_edge_observation({11}, {12}, 2);
-  g.add_edge_observation({12}, {11}, 2);
+  GoalGraph g = frontier_graph();
   PlannerSettings s;
   s.min_nodes = 2;
   s.explore_frontier = 1;
