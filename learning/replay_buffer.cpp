@@ -95,8 +95,12 @@ void ReplayBuffer::sample(int n, Rng& rng, Batch* out) const {
         &dg_[(static_cast<size_t>(slot) * goals_per_slot_ + (goals_per_slot_ > 1 ? t : 0)) * gd];
     if (strategy_ != HerStrategy::kNone && rng.uniform() < settings_.her_ratio) {
       int tg = len;
-      if (strategy_ == HerStrategy::kFuture)
-        tg = t + 1 + static_cast<int>(rng.index(len - t));
+      if (strategy_ == HerStrategy::kFuture) {
+        const int reach = settings_.her_future_steps > 0
+                              ? std::min(len - t, settings_.her_future_steps)
+                              : len - t;
+        tg = t + 1 + static_cast<int>(rng.index(reach));
+      }
       else if (strategy_ == HerStrategy::kEpisode)
         tg = static_cast<int>(rng.index(len + 1));
       g = ag + static_cast<size_t>(tg) * gd;

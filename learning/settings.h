@@ -38,6 +38,11 @@ struct ReplaySettings {
   long long capacity = 1000000;         // transitions kept (oldest episodes are dropped first)
   std::string her_strategy = "future";  // future | final | episode | none
   double her_ratio = 0.8;  // probability that a sampled transition's goal is relabelled
+  // future: the relabelled goal is achieved at most this many steps after the transition (L3P's
+  // future_step, 100 on AntMaze). A low level that chases a graph planner's waypoints a few
+  // steps ahead learns from goals at that range instead of ones hundreds of steps away (the
+  // mean of an unbounded future draw in a 500-step episode). 0: up to the episode's end (HER).
+  int her_future_steps = 0;
   // The goal a transition keeps when it is not relabelled: "episode", the episode's goal, or
   // "subgoal", the goal the high level set at that step (HRAC's controller learns to reach the
   // manager's subgoals, rewarded by the task's reward against them).

@@ -91,6 +91,9 @@ ConfigSchema make_schema(RunConfig* c) {
   s.add("replay.her_strategy", &r.her_strategy, "HER goal relabelling",
         {"future", "final", "episode", "none"});
   s.add("replay.her_ratio", &r.her_ratio, "probability of relabelling a sampled goal", 0, 1);
+  s.add("replay.her_future_steps", &r.her_future_steps,
+        "future: relabel with a goal at most this many steps later (0: up to the episode end)", 0,
+        1000000);
   s.add("replay.goal_source", &r.goal_source,
         "goal of a transition that is not relabelled: the episode's, or the high level's subgoal "
         "at that step (HRAC's controller)",

@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "core/error.h"
 
@@ -75,6 +77,26 @@ TEST(ReplayBuffer, FutureGoalsComeFromLaterStepsOfTheSameEpisode) {
     double expect = std::abs((x + 1) - gx) <= 0.5 ? 0.0 : -1.0;
     EXPECT_EQ(b.reward[i], expect);
   }
+}
+
+// her_future_steps bounds how far ahead the relabelled goal lies, and every offset within the
+// bound is drawn; near the episode's end the bound is the end.
+TEST(ReplayBuffer, FutureGoalsStayWithinHerFutureSteps) {
+  ReplaySettings s = her("future", 1.0);
+  s.her_future_steps = 3;
+  ReplayBuffer rb(walk_spec(20), s);
+  rb.add(walk(20));
+  Rng rng(1);
+  Batch b;
+  rb.sample(4000, rng, &b);
+  std::vector<int> seen(4, 0);
+  for (int i = 0; i < b.n; ++i) {
+    const double x = b.obs[i], gx = b.goal[2 * i];
+    EXPECT_GT(gx, x);
+    EXPECT_LE(gx, std::min(x + 3, 20.0));
+    ++seen[static_cast<int>(gx - x)];
+  }
+  for (int k = 1; k <= 3; ++k) EXPECT_GT(seen[k], 0) << "offset " << k;
 }
 
 // goal_source=subgoal: a transition that is not relabelled keeps the subgoal of its own step (the
