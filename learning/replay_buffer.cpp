@@ -100,9 +100,9 @@ void ReplayBuffer::sample(int n, Rng& rng, Batch* out) const {
                               ? std::min(len - t, settings_.her_future_steps)
                               : len - t;
         tg = t + 1 + static_cast<int>(rng.index(reach));
-      }
-      else if (strategy_ == HerStrategy::kEpisode)
+      } else if (strategy_ == HerStrategy::kEpisode) {
         tg = static_cast<int>(rng.index(len + 1));
+      }
       g = ag + static_cast<size_t>(tg) * gd;
     }
     for (int k = 0; k < od; ++k) {
