@@ -53,6 +53,9 @@ std::string agent_label(const RunConfig& c) {
   std::string algo = c.low.algo == "td3" ? "TD3" : c.low.algo == "sac" ? "SAC" : "RIS";
   std::string name = (c.low.bottleneck ? "DGRL+" : "") + algo;
   if (c.high_level == "learned") name = (c.low.bottleneck ? "DGRL+HRAC" : "HRAC");
+  // a low level trained on nearer HER goals is another learner, never pooled with HER's own
+  if (c.replay.her_future_steps > 0)
+    name += " (HER future <= " + std::to_string(c.replay.her_future_steps) + ")";
   // training-time variants of the graph planner are different agents, never pooled as seeds
   std::string trained = c.high_level;
   if (c.high_level == "graph" && c.planner.explore_frontier > 0) trained += "+frontier";

@@ -204,6 +204,17 @@ TEST(Cli, CompareTablesEveryHighLevelOfTheSameLowLevel) {
   ASSERT_EQ(table.code, 0) << table.out;
   EXPECT_NE(table.out.find("success (95% CI)"), std::string::npos) << table.out;
   EXPECT_NE(table.out.find("DGRL+TD3 [trained: graph]"), std::string::npos) << table.out;
+  // a low level trained on nearer HER goals is its own row, not a third seed
+  const std::string near = base + "/near_s0";
+  Result n = run("train " + config() + " " + tiny_overrides() +
+                 " replay.her_future_steps=5 --out " + near);
+  ASSERT_EQ(n.code, 0) << n.out;
+  Result both = run("compare " + dirs[0] + " " + near + " --json");
+  ASSERT_EQ(both.code, 0) << both.out;
+  std::set<std::string> agents;
+  for (const auto& row : nlohmann::json::parse(both.out)) agents.insert(row["agent"]);
+  EXPECT_TRUE(agents.count("DGRL+TD3 [trained: graph]")) << both.out;
+  EXPECT_TRUE(agents.count("DGRL+TD3 (HER future <= 5) [trained: graph]")) << both.out;
   Result bad = run("compare " + base + "/nothing");
   EXPECT_EQ(bad.code, 2);
   EXPECT_EQ(std::count(bad.out.begin(), bad.out.end(), '\n'), 1) << bad.out;
