@@ -109,7 +109,7 @@ void GraphPlanner::reset(const CodeTuple& goal_code, const double* goal, Rng* ex
   }
   goal_node_ = graph_.find(goal_code);
   if (goal_node_ < 0) goal_node_ = graph_.nearest_node(goal);
-  if (goal_node_ >= 0 && settings_.explore_random_steps > 0)
+  if (goal_node_ >= 0 && (settings_.explore_random_steps > 0 || settings_.reach_goal_node))
     goal_beyond_ = !within(graph_.node(goal_node_).mean_goal, goal, settings_.frontier_radius);
 }
 
@@ -287,7 +287,10 @@ PlannerDecision GraphPlanner::step(const CodeTuple& current, const double* achie
     // (a frontier_stay episode, whose goal lies elsewhere; an episode at the edge of the graph
     // still owed its random phase, which starts on arrival at the node, not near the goal).
     const bool edge_target = (exploring_ || goal_beyond_) && random_pending();
-    if (!(exploring_ && settings_.frontier_stay) && !edge_target) return d;
+    const bool short_of_edge =
+        settings_.reach_goal_node && goal_beyond_ &&
+        !within(graph_.node(goal_node_).mean_goal, achieved, settings_.frontier_radius);
+    if (!(exploring_ && settings_.frontier_stay) && !edge_target && !short_of_edge) return d;
     k = static_cast<int>(path_.size()) - 1;
   }
   d.use_goal = false;

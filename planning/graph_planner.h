@@ -9,8 +9,9 @@
 //   - advances along the path as soon as the agent's code is a later node of it;
 //   - hands out the farthest path node whose path cost from the agent's node is <= horizon (at
 //     least the next node), so the low level chases waypoints a few steps ahead;
-//   - hands out the goal itself once the agent is at the goal node, or when no path exists
-//     (except on the last leg to an edge node, below).
+//   - hands out the goal itself once the goal node is within the horizon, or the agent is at
+//     it, or no path exists (except on the last leg to an edge node, below, and with
+//     reach_goal_node for a goal beyond the graph).
 // With a Geometry (set_geometry), every edge of a found path is checked between its nodes'
 // prototypes: it stands if the disc sweep along the segment is free, or if OMPL finds an exact
 // motion no longer than geodesic_slack times the segment (a corner the straight line clips);
@@ -95,6 +96,13 @@ struct PlannerSettings {
   // ant's random actions carry it 1-2 units in 100-200 steps (warm-up episodes), about one code
   // cell past the edge. 0: off.
   int explore_random_steps = 0;
+  // A goal beyond the graph (more than frontier_radius from the prototype of the node it maps
+  // to) is chased only from within frontier_radius of that node; until then the node itself is
+  // the last waypoint. false: the goal is handed out as soon as its node is within the horizon.
+  // Why: a goal beyond the graph has a code the low level never reached, and conditioned on it
+  // the ant stops short of the graph's own edge (AntMaze graph_s1 at 1M: most episodes end at
+  // x = 8-9 of the top arm, its last node at x = 5.5). Evaluation and training alike.
+  bool reach_goal_node = false;
 };
 
 struct PlannerDecision {

@@ -152,6 +152,9 @@ ConfigSchema make_schema(RunConfig* c) {
         "training: random steps, once per episode, on arriving within planner.frontier_radius of "
         "the edge of the graph (a frontier node, or the node of a goal beyond the graph; 0: off)",
         0, 1 << 20);
+  s.add("planner.reach_goal_node", &p.reach_goal_node,
+        "a goal beyond the graph (farther than planner.frontier_radius from its node's "
+        "prototype) is chased only from within planner.frontier_radius of that node");
   s.add("planner.frontier_radius", &p.frontier_radius,
         "world units: nodes within it count towards a node's visit density (explore_frontier)",
         1e-6, 1e9);

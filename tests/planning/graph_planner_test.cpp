@@ -228,6 +228,29 @@ TEST(GraphPlanner, ExploresAtRandomOnArrivingAtTheEdgeOfTheGraph) {
   EXPECT_THROW(GraphPlanner(g, s), Error);
 }
 
+// reach_goal_node: a goal beyond the graph is handed out only near its node; before that the
+// node itself is the last waypoint. A goal its node stands for is handed out as before.
+TEST(GraphPlanner, AGoalBeyondTheGraphIsChasedOnlyFromItsNode) {
+  GoalGraph g = chain(10);
+  PlannerSettings s;
+  s.min_nodes = 2;
+  s.horizon = 3;
+  const double beyond[2] = {30, 0};
+  GraphPlanner plain(g, s);
+  plain.reset({30}, beyond);
+  EXPECT_TRUE(plain.step({6}, at(6).data()).use_goal);  // node 9 within the horizon
+  s.reach_goal_node = true;
+  GraphPlanner p(g, s);
+  p.reset({30}, beyond);
+  EXPECT_EQ(p.goal_node(), 9);
+  PlannerDecision d = p.step({6}, at(6).data());
+  EXPECT_FALSE(d.use_goal);
+  EXPECT_EQ(d.node, 9);
+  EXPECT_TRUE(p.step({7}, at(7).data()).use_goal);  // within frontier_radius (2) of node 9
+  p.reset({4}, at(4).data());
+  EXPECT_TRUE(p.step({2}, at(2).data()).use_goal);
+}
+
 TEST(GraphPlanner, AfterTheRandomPhaseAFrontierStayEpisodePlansOnFromWhereItIs) {
   GoalGraph g = frontier_graph();
   PlannerSettings s;
