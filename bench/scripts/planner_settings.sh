@@ -21,13 +21,22 @@ settings=(
   "planner.geometry=map"
   "planner.geometry=map planner.geometry_radius=1 planner.line_of_sight=false"
   "planner.geometry=map planner.geometry_radius=1"
+  "planner.reach_goal_node=true"
+  "planner.geometry=map planner.geometry_radius=1 planner.reach_goal_node=true"
 )
 rows=()
 for s in "${settings[@]}"; do
-  # shellcheck disable=SC2086
-  build/bin/dgrl eval "$run" $s --episodes "$episodes" --high-level graph --json >/dev/null
   changes=""
   for kv in $s; do changes+="${changes:+,}${kv#planner.}"; done
+  file=$run/eval_graph${changes:+~$changes}.json
+  # an evaluation of the same checkpoint with the same settings and episodes is deterministic
+  if [[ $file -nt $run/checkpoints/latest ]] &&
+    python3 -c "import json,sys; sys.exit(json.load(open('$file'))['episodes'] != $episodes)"; then
+    echo "reusing $file"
+  else
+    # shellcheck disable=SC2086
+    build/bin/dgrl eval "$run" $s --episodes "$episodes" --high-level graph --json >/dev/null
+  fi
   rows+=("${changes:-(as trained)}|$run/eval_graph${changes:+~$changes}")
 done
 {
