@@ -3,11 +3,12 @@
 # runs/<task>/<agent>_s<seed> (a fresh run, or `--resume` from its latest checkpoint when one
 # exists; finished runs, with final_eval.json, are skipped). Jobs run two at a time (one per core,
 # each pinned to one torch/OpenBLAS thread); append ">> runs/<task>/<name>.log".
-#   bench/scripts/hierarchy_runs.sh antmaze|antpush|antfall|ant-u|groups|explore|stay|goexplore|near [seeds, default "0 1 2"]
+#   bench/scripts/hierarchy_runs.sh antmaze|antpush|antfall|ant-u|groups|explore|stay|goexplore|near|sub [seeds, default "0 1 2"]
 # (explore: the graph planner with frontier exploration, configs/antmaze_graph_explore.yaml;
 #  stay: the same with planner.frontier_stay, configs/antmaze_graph_stay.yaml;
 #  goexplore: frontier exploration with random steps at the edge, configs/antmaze_graph_goexplore.yaml;
-#  near: HER future goals at most 50 steps ahead, configs/antmaze_graph_near.yaml)
+#  near: HER future goals at most 50 steps ahead, configs/antmaze_graph_near.yaml;
+#  sub: the planner's waypoints as the goals HER leaves alone, configs/antmaze_graph_sub.yaml)
 # Afterwards: build/bin/dgrl compare runs/antmaze/* ; build/bin/dgrl plot runs/antmaze/* --out ...
 # and, for the strict protocol, build/bin/dgrl eval RUN --protocol dhrl --episodes 50 per run.
 set -euo pipefail
@@ -15,7 +16,7 @@ cd "$(dirname "$0")/../.."
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
 # DGRL names the binary: a copy (e.g. runs/bin/dgrl) lets build/ be rebuilt while runs go on.
 export DGRL=${DGRL:-build/bin/dgrl}
-which=${1:?task: antmaze | antpush | antfall | ant-u | groups | explore | stay | goexplore | near}
+which=${1:?task: antmaze | antpush | antfall | ant-u | groups | explore | stay | goexplore | near | sub}
 seeds=${2:-0 1 2}
 jobs=()
 for seed in $seeds; do
@@ -36,11 +37,13 @@ for seed in $seeds; do
       jobs+=("configs/antmaze_graph_goexplore.yaml|antmaze_explore/graph_goexplore_s$seed|seed=$seed") ;;
     near)
       jobs+=("configs/antmaze_graph_near.yaml|antmaze/graph_near_s$seed|seed=$seed") ;;
+    sub)
+      jobs+=("configs/antmaze_graph_sub.yaml|antmaze/graph_sub_s$seed|seed=$seed") ;;
     groups)  # the seed's ablation over G on AntMaze with the graph planner
       for g in 2 4 8 16 32; do
         jobs+=("configs/antmaze_graph.yaml|antmaze_groups/G${g}_s$seed|seed=$seed low.vq.groups=$g")
       done ;;
-    *) echo "unknown task '$which' (antmaze | antpush | antfall | ant-u | groups | explore | stay | goexplore | near)" >&2; exit 2 ;;
+    *) echo "unknown task '$which' (antmaze | antpush | antfall | ant-u | groups | explore | stay | goexplore | near | sub)" >&2; exit 2 ;;
   esac
 done
 run_one() {

@@ -56,6 +56,8 @@ std::string agent_label(const RunConfig& c) {
   // a low level trained on nearer HER goals is another learner, never pooled with HER's own
   if (c.replay.her_future_steps > 0)
     name += " (HER future <= " + std::to_string(c.replay.her_future_steps) + ")";
+  // HRAC's controller always learns from its subgoals; for the graph planner it is a variant
+  if (c.replay.goal_source == "subgoal" && c.high_level != "learned") name += " (subgoal replay)";
   // training-time variants of the graph planner are different agents, never pooled as seeds
   std::string trained = c.high_level;
   if (c.high_level == "graph" && c.planner.explore_frontier > 0) trained += "+frontier";
