@@ -7,7 +7,7 @@
 # --history, from the replay of the latest checkpoint), and the `dgrl compare` table.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-base=$(find runs/antmaze -mindepth 1 -maxdepth 1 -type d -name 'graph_s*' | sort)
+base=$(find runs/antmaze -mindepth 1 -maxdepth 1 -type d -name 'graph_s[0-9]*' | sort)
 expl=$(find runs/antmaze_explore -mindepth 1 -maxdepth 1 -type d -name 'graph_explore_s*' | sort)
 stay=$(find runs/antmaze_explore -mindepth 1 -maxdepth 1 -type d -name 'graph_stay_s*' | sort)
 goex=$(find runs/antmaze_explore -mindepth 1 -maxdepth 1 -type d -name 'graph_goexplore_s*' | sort)

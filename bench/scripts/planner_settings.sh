@@ -25,6 +25,7 @@ settings=(
   "planner.geometry=map planner.geometry_radius=1 planner.reach_goal_node=true"
 )
 rows=()
+reused=()
 for s in "${settings[@]}"; do
   changes=""
   for kv in $s; do changes+="${changes:+,}${kv#planner.}"; done
@@ -33,6 +34,7 @@ for s in "${settings[@]}"; do
   if [[ $file -nt $run/checkpoints/latest ]] &&
     python3 -c "import json,sys; sys.exit(json.load(open('$file'))['episodes'] != $episodes)"; then
     echo "reusing $file"
+    reused+=("${changes:-(as trained)}")
   else
     # shellcheck disable=SC2086
     build/bin/dgrl eval "$run" $s --episodes "$episodes" --high-level graph --json >/dev/null
@@ -47,6 +49,10 @@ done
   echo "Each row: \`build/bin/dgrl eval $run [settings] --episodes $episodes --high-level graph\`,"
   echo "the run's own config otherwise ($(grep -E '^  (horizon|stuck_steps|geometry):' "$run/config.yaml" | sed 's/ *#.*//' | xargs))."
   echo "map is privileged (the task's walls); octomap is learned from the checkpoint's replay."
+  if ((${#reused[@]})); then
+    echo "Rows kept from an earlier evaluation of the same checkpoint, settings and episodes (the"
+    echo "evaluation is deterministic; the file is newer than the checkpoint): $(IFS=';'; echo "${reused[*]}" | sed 's/;/; /g')."
+  fi
   echo
 } >"$out.tmp"
 python3 - "${rows[@]}" >>"$out.tmp" <<'EOF'
