@@ -26,7 +26,7 @@ for seed in $seeds; do
         jobs+=("configs/${which}_$agent.yaml|$which/${agent}_s$seed|seed=$seed")
       done ;;
     ant-u)
-      for agent in dgrl_ris ris; do
+      for agent in graph dgrl_ris ris; do
         jobs+=("configs/ant-u_$agent.yaml|ant-u/${agent}_s$seed|seed=$seed")
       done ;;
     explore)
