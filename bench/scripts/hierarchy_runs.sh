@@ -39,9 +39,14 @@ for seed in $seeds; do
       jobs+=("configs/antmaze_graph_near.yaml|antmaze/graph_near_s$seed|seed=$seed") ;;
     sub)
       jobs+=("configs/antmaze_graph_sub.yaml|antmaze/graph_sub_s$seed|seed=$seed") ;;
-    groups)  # the seed's ablation over G on AntMaze with the graph planner
+    groups)
+      # The seed's ablation over G (its Fig. 13: DGRL+HRAC on the Ant tasks). Not with the graph
+      # planner: its nodes are the code tuples seen in replay, and with many groups nearly every
+      # achieved goal is its own tuple (3k steps of AntMaze: 587 nodes at G = 8, 1623 at G = 32,
+      # against ~700 at G = 2 after 1M), so G would change the graph's granularity, not the
+      # representation alone.
       for g in 2 4 8 16 32; do
-        jobs+=("configs/antmaze_graph.yaml|antmaze_groups/G${g}_s$seed|seed=$seed low.vq.groups=$g")
+        jobs+=("configs/antmaze_dgrl_hrac.yaml|antmaze_groups/dgrl_hrac_G${g}_s$seed|seed=$seed low.vq.groups=$g")
       done ;;
     *) echo "unknown task '$which' (antmaze | antpush | antfall | ant-u | groups | explore | stay | goexplore | near | sub)" >&2; exit 2 ;;
   esac
