@@ -42,9 +42,9 @@ for seed in $seeds; do
     groups)
       # The seed's ablation over G (its Fig. 13: DGRL+HRAC on the Ant tasks). Not with the graph
       # planner: its nodes are the code tuples seen in replay, and with many groups nearly every
-      # achieved goal is its own tuple (3k steps of AntMaze: 587 nodes at G = 8, 1623 at G = 32,
-      # against ~700 at G = 2 after 1M), so G would change the graph's granularity, not the
-      # representation alone.
+      # achieved goal is its own tuple (after 3k steps of AntMaze: 167 nodes at G = 2, 587 at
+      # G = 8, 1623 at G = 32), so G would change the graph's granularity, not the representation
+      # alone.
       for g in 2 4 8 16 32; do
         jobs+=("configs/antmaze_dgrl_hrac.yaml|antmaze_groups/dgrl_hrac_G${g}_s$seed|seed=$seed low.vq.groups=$g")
       done ;;
