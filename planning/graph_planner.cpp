@@ -25,6 +25,7 @@ GraphPlanner::GraphPlanner(const GoalGraph& graph, PlannerSettings settings)
   if (!(settings_.frontier_radius > 0)) throw Error("planner.frontier_radius: must be > 0");
   if (!(settings_.frontier_reach > 0)) throw Error("planner.frontier_reach: must be > 0");
   if (settings_.explore_random_steps < 0) throw Error("planner.explore_random_steps: must be >= 0");
+  if (settings_.recover_steps < 0) throw Error("planner.recover_steps: must be >= 0");
 }
 
 namespace {
@@ -90,6 +91,9 @@ void GraphPlanner::reset(const CodeTuple& goal_code, const double* goal, Rng* ex
   random_left_ = 0;
   random_done_ = false;
   hop_after_random_ = false;
+  recover_left_ = 0;
+  recovered_ = false;
+  recover_node_ = -1;
   explore_ = explore;
   // the graph may have been rebuilt since the last episode: edge verdicts start over
   blocked_.assign(graph_.num_edges(), 0);
@@ -212,6 +216,14 @@ PlannerDecision GraphPlanner::step(const CodeTuple& current, const double* achie
     d.node = goal_node_;
     return d;
   }
+  if (recover_left_ > 0) {
+    --recover_left_;
+    ++stats_.recover_steps;
+    d.random = true;
+    d.use_goal = recover_node_ < 0;
+    d.node = recover_node_;
+    return d;
+  }
   const bool hop = cur == goal_node_ || hop_after_random_;
   hop_after_random_ = false;
   if (hop && exploring_ && settings_.frontier_stay && explore_) {
@@ -239,6 +251,7 @@ PlannerDecision GraphPlanner::step(const CodeTuple& current, const double* achie
   if (pos > progress_) {
     progress_ = pos;
     since_progress_ = 0;
+    recovered_ = false;  // a later stall gets its own recovery
   } else {
     ++since_progress_;
   }
@@ -247,7 +260,24 @@ PlannerDecision GraphPlanner::step(const CodeTuple& current, const double* achie
   // After a failed search the agent chases the goal for stuck_steps before the next try.
   const bool due = !planned_this_episode_ || since_progress_ > settings_.stuck_steps;
   if (path_.empty() && !due) return d;
+  const bool stalled = planned_this_episode_ && since_progress_ > settings_.stuck_steps;
+  if (stalled && settings_.recover_steps > 0 && !recovered_) {
+    // random steps first; if they carry the agent onto a later path node it goes on, otherwise
+    // the next step is due again and replans
+    recovered_ = true;
+    recover_left_ = settings_.recover_steps - 1;
+    ++stats_.recoveries;
+    ++stats_.recover_steps;
+    recover_node_ = path_.empty() ? -1
+                                  : path_[std::min(progress_ + 1,
+                                                   static_cast<int>(path_.size()) - 1)];
+    d.random = true;
+    d.use_goal = recover_node_ < 0;
+    d.node = recover_node_;
+    return d;
+  }
   if (due) {
+    recovered_ = false;
     if (settings_.prune_after > 0 && planned_this_episode_ &&
         progress_ + 1 < static_cast<int>(path_.size())) {
       // the agent stalled on the edge out of the last path node it reached

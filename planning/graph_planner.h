@@ -103,6 +103,14 @@ struct PlannerSettings {
   // the ant stops short of the graph's own edge (AntMaze graph_s1 at 1M: most episodes end at
   // x = 8-9 of the top arm, its last node at x = 5.5). Evaluation and training alike.
   bool reach_goal_node = false;
+  // Recovery (a navigation stack's recovery behaviour, e.g. ROS move_base's): on a stall
+  // (stuck_steps without progress along the path) the agent first acts at random for this many
+  // steps, once per stall, and the replan follows only if it is still stuck then. Training and
+  // evaluation (the caller draws the actions from its own seeded stream). Why: at AntMaze's inner
+  // corner the ant pins itself on the wall's edge and stays there for the rest of the episode
+  // under every waypoint the planner hands out (graph_s0 at 1M: 17/50 final episodes); a replan
+  // from the same spot gives the same waypoints. 0: off.
+  int recover_steps = 0;
 };
 
 struct PlannerDecision {
@@ -110,7 +118,7 @@ struct PlannerDecision {
   int node = -1;         // target node index when !use_goal
   SearchStatus status = SearchStatus::kUnreachable;  // status of the latest search
   bool replanned = false;                            // a search ran at this step
-  bool random = false;  // training: act at random this step (explore_random_steps)
+  bool random = false;  // act at random this step (explore_random_steps, recover_steps)
 };
 
 struct PlannerStats {
@@ -126,7 +134,9 @@ struct PlannerStats {
   long long frontier_hops = 0;      // further frontier nodes drawn on arrival (frontier_stay)
   long long sight_checks_failed = 0;  // waypoints given up for an earlier one (line_of_sight)
   long long random_phases = 0;        // episodes that explored at random (explore_random_steps)
-  long long random_steps = 0;         // steps handed out as random ones
+  long long random_steps = 0;         // steps handed out as random ones (explore_random_steps)
+  long long recoveries = 0;           // stalls met with random steps first (recover_steps)
+  long long recover_steps = 0;        // steps handed out as random ones by those
   double search_seconds = 0;          // total wall time in search
   long long expanded = 0;             // nodes expanded in total
 };
@@ -166,6 +176,9 @@ class GraphPlanner {
   int random_left_ = 0;            // random steps left in this episode's phase
   bool random_done_ = false;       // the episode has had its random phase
   bool hop_after_random_ = false;  // the phase just ended: a frontier_stay episode hops on
+  int recover_left_ = 0;           // random steps left in the current recovery (recover_steps)
+  bool recovered_ = false;         // this stall has had its recovery: the next due step replans
+  int recover_node_ = -1;          // the waypoint the agent stalled on (the steps' subgoal)
   Rng* explore_ = nullptr;         // the exploration stream of this episode (null: evaluation)
   std::vector<int> path_;
   std::vector<double> prefix_cost_;  // cumulative path cost up to each path index

@@ -23,6 +23,8 @@ settings=(
   "planner.geometry=map planner.geometry_radius=1"
   "planner.reach_goal_node=true"
   "planner.geometry=map planner.geometry_radius=1 planner.reach_goal_node=true"
+  "planner.recover_steps=10"
+  "planner.recover_steps=30"
 )
 rows=()
 reused=()

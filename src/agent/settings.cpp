@@ -152,6 +152,10 @@ ConfigSchema make_schema(RunConfig* c) {
         "training: random steps, once per episode, on arriving within planner.frontier_radius of "
         "the edge of the graph (a frontier node, or the node of a goal beyond the graph; 0: off)",
         0, 1 << 20);
+  s.add("planner.recover_steps", &p.recover_steps,
+        "on a stall (planner.stuck_steps without progress), act at random for this many steps "
+        "before replanning, once per stall (training and evaluation; 0: off)",
+        0, 1 << 20);
   s.add("planner.reach_goal_node", &p.reach_goal_node,
         "a goal beyond the graph (farther than planner.frontier_radius from its node's "
         "prototype) is chased only from within planner.frontier_radius of that node");

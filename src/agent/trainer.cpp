@@ -630,6 +630,7 @@ EvalResult Trainer::evaluate(const std::string& high_level, int episodes,
   double ratio_sum = 0, geodesic_sum = 0, decision_s = 0;
   int ratio_n = 0, geodesic_n = 0;
   const uint64_t base = derive_seed(cfg_.seed, "eval");
+  Rng recover_rng(derive_seed(cfg_.seed, "eval-recover"));  // drawn only by recover_steps
   const int ad = env->spec().act_dim;
   Vec action(ad);
   int successes = 0;
@@ -676,7 +677,12 @@ EvalResult Trainer::evaluate(const std::string& high_level, int episodes,
         if (const std::vector<int>* plan = hl->plan(); plan && !plan->empty())
           trace->plans.push_back(*plan);
       }
-      agent_->act(obs.observation.data(), sg, action.data());
+      if (hl->act_at_random()) {
+        // the planner's recovery from a stall (planner.recover_steps), from its own stream
+        for (auto& a : action) a = recover_rng.uniform(-1.0, 1.0);
+      } else {
+        agent_->act(obs.observation.data(), sg, action.data());
+      }
       res = env->step(action);
       ++t;
       if (!success)

@@ -62,6 +62,49 @@ TEST(GraphPlanner, ReplansAfterStuckSteps) {
   EXPECT_EQ(p.stats().replans, 2);
 }
 
+// recover_steps: a stall is met first with random steps (evaluation too: no exploration stream
+// needed), with the stalled waypoint as their subgoal; still stuck after them, the planner
+// replans; progress along the path gives the next stall its own recovery.
+TEST(GraphPlanner, AStallIsMetWithRandomStepsBeforeTheReplan) {
+  GoalGraph g = chain(10);
+  PlannerSettings s;
+  s.horizon = 2;
+  s.stuck_steps = 3;
+  s.min_nodes = 2;
+  s.recover_steps = 2;
+  GraphPlanner p(g, s);
+  p.reset({9}, at(9).data());
+  p.step({1}, at(1).data());  // the first plan
+  std::vector<int> random, replanned;
+  for (int t = 0; t < 8; ++t) {
+    PlannerDecision d = p.step({1}, at(1).data());
+    random.push_back(d.random);
+    replanned.push_back(d.replanned);
+    if (d.random) {
+      EXPECT_FALSE(d.use_goal);
+      EXPECT_EQ(d.node, 2);  // the waypoint it stalled on
+    }
+  }
+  EXPECT_EQ(random, (std::vector<int>{0, 0, 0, 1, 1, 0, 0, 0}));
+  EXPECT_EQ(replanned, (std::vector<int>{0, 0, 0, 0, 0, 1, 0, 0}));
+  EXPECT_EQ(p.stats().recoveries, 1);
+  EXPECT_EQ(p.stats().recover_steps, 2);
+  // a second stall's random steps carry the agent on to a later path node: no replan, and the
+  // stall after that gets its own recovery instead of an immediate replan
+  EXPECT_FALSE(p.step({1}, at(1).data()).random);  // stuck_steps not yet exceeded
+  EXPECT_TRUE(p.step({1}, at(1).data()).random);
+  EXPECT_TRUE(p.step({1}, at(1).data()).random);
+  PlannerDecision on = p.step({3}, at(3).data());
+  EXPECT_FALSE(on.random);
+  EXPECT_FALSE(on.replanned);
+  std::vector<int> later;
+  for (int t = 0; t < 6; ++t) later.push_back(p.step({3}, at(3).data()).random);
+  EXPECT_EQ(later, (std::vector<int>{0, 0, 0, 1, 1, 0}));
+  EXPECT_EQ(p.stats().recoveries, 3);
+  s.recover_steps = -1;
+  EXPECT_THROW(GraphPlanner(g, s), Error);
+}
+
 TEST(GraphPlanner, UnknownGoalCodeMapsToTheNearestNode) {
   GoalGraph g = chain(10);
   PlannerSettings s;
