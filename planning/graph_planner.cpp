@@ -268,9 +268,8 @@ PlannerDecision GraphPlanner::step(const CodeTuple& current, const double* achie
     recover_left_ = settings_.recover_steps - 1;
     ++stats_.recoveries;
     ++stats_.recover_steps;
-    recover_node_ = path_.empty() ? -1
-                                  : path_[std::min(progress_ + 1,
-                                                   static_cast<int>(path_.size()) - 1)];
+    recover_node_ =
+        path_.empty() ? -1 : path_[std::min(progress_ + 1, static_cast<int>(path_.size()) - 1)];
     d.random = true;
     d.use_goal = recover_node_ < 0;
     d.node = recover_node_;
