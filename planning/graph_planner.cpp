@@ -26,6 +26,7 @@ GraphPlanner::GraphPlanner(const GoalGraph& graph, PlannerSettings settings)
   if (!(settings_.frontier_reach > 0)) throw Error("planner.frontier_reach: must be > 0");
   if (settings_.explore_random_steps < 0) throw Error("planner.explore_random_steps: must be >= 0");
   if (settings_.recover_steps < 0) throw Error("planner.recover_steps: must be >= 0");
+  if (!(settings_.reach_radius >= 0)) throw Error("planner.reach_radius: must be >= 0");
 }
 
 namespace {
@@ -248,6 +249,14 @@ PlannerDecision GraphPlanner::step(const CodeTuple& current, const double* achie
       pos = i;
       break;
     }
+  // ... or near a later path node's prototype (reach_radius): a code the agent passes beside
+  // counts as passed
+  if (settings_.reach_radius > 0)
+    for (int i = static_cast<int>(path_.size()) - 1; i > std::max(pos, progress_); --i)
+      if (within(graph_.node(path_[i]).mean_goal, achieved, settings_.reach_radius)) {
+        pos = i;
+        break;
+      }
   if (pos > progress_) {
     progress_ = pos;
     since_progress_ = 0;

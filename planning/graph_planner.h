@@ -6,7 +6,8 @@
 // code of the agent's achieved goal; the planner
 //   - plans from the agent's node to the goal node when it has no path, or after `stuck_steps`
 //     steps without progress along it (a replan from wherever the agent is then);
-//   - advances along the path as soon as the agent's code is a later node of it;
+//   - advances along the path as soon as the agent's code is a later node of it (or, with
+//     reach_radius, its achieved goal lies that near a later node's prototype);
 //   - hands out the farthest path node whose path cost from the agent's node is <= horizon (at
 //     least the next node), so the low level chases waypoints a few steps ahead;
 //   - hands out the goal itself once the goal node is within the horizon, or the agent is at
@@ -111,6 +112,12 @@ struct PlannerSettings {
   // under every waypoint the planner hands out (graph_s0 at 1M: 17/50 final episodes); a replan
   // from the same spot gives the same waypoints. 0: off.
   int recover_steps = 0;
+  // World units: the agent also counts as having reached a path node when its achieved goal is
+  // within this distance of the node's prototype (and the goal node likewise), not only when its
+  // code is the node's. Why: path nodes are small code cells; at AntMaze's inner corner the ant
+  // stands ~0.7 from its waypoint's prototype in a neighbouring cell and never enters it, so the
+  // planner never hands out the next waypoint. 0: the code alone.
+  double reach_radius = 0;
 };
 
 struct PlannerDecision {

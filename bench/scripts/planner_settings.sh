@@ -25,6 +25,7 @@ settings=(
   "planner.geometry=map planner.geometry_radius=1 planner.reach_goal_node=true"
   "planner.recover_steps=10"
   "planner.recover_steps=30"
+  "planner.reach_radius=1"
 )
 rows=()
 reused=()

@@ -156,6 +156,10 @@ ConfigSchema make_schema(RunConfig* c) {
         "on a stall (planner.stuck_steps without progress), act at random for this many steps "
         "before replanning, once per stall (training and evaluation; 0: off)",
         0, 1 << 20);
+  s.add("planner.reach_radius", &p.reach_radius,
+        "world units: a path node also counts as reached within this distance of its prototype "
+        "(0: only by its code)",
+        0, 1e9);
   s.add("planner.reach_goal_node", &p.reach_goal_node,
         "a goal beyond the graph (farther than planner.frontier_radius from its node's "
         "prototype) is chased only from within planner.frontier_radius of that node");

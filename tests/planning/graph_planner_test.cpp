@@ -105,6 +105,32 @@ TEST(GraphPlanner, AStallIsMetWithRandomStepsBeforeTheReplan) {
   EXPECT_THROW(GraphPlanner(g, s), Error);
 }
 
+// reach_radius: an achieved goal near a later path node's prototype counts as reaching it, so
+// the waypoint moves on though the agent's code is off the path.
+TEST(GraphPlanner, NearALaterPathNodeCountsAsReachingIt) {
+  GoalGraph g = chain(20);
+  const double off_path[2] = {2.1, 0.9};  // a code beside the chain, on no path
+  g.add_node({100}, off_path);
+  PlannerSettings s;
+  s.horizon = 3;
+  s.min_nodes = 2;
+  const double beside[2] = {2.1, 0.3};   // in code 100's cell, 0.32 from node 2
+  const double between[2] = {3.5, 0.0};  // 0.5 from nodes 3 and 4: the later one counts
+  GraphPlanner codes_only(g, s);
+  codes_only.reset({19}, at(19).data());
+  EXPECT_EQ(codes_only.step({0}, at(0).data()).node, 3);
+  EXPECT_EQ(codes_only.step({100}, beside).node, 3);  // off the path: no progress
+  s.reach_radius = 0.5;
+  GraphPlanner p(g, s);
+  p.reset({19}, at(19).data());
+  EXPECT_EQ(p.step({0}, at(0).data()).node, 3);
+  EXPECT_EQ(p.step({100}, beside).node, 5);  // node 2 reached: the waypoint moves on
+  EXPECT_EQ(p.step({100}, between).node, 7);
+  EXPECT_EQ(p.step({100}, off_path).node, 7);  // near no later node: no progress
+  s.reach_radius = -1;
+  EXPECT_THROW(GraphPlanner(g, s), Error);
+}
+
 TEST(GraphPlanner, UnknownGoalCodeMapsToTheNearestNode) {
   GoalGraph g = chain(10);
   PlannerSettings s;
