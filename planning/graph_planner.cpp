@@ -95,6 +95,8 @@ void GraphPlanner::reset(const CodeTuple& goal_code, const double* goal, Rng* ex
   recover_left_ = 0;
   recovered_ = false;
   recover_node_ = -1;
+  last_node_ = -1;
+  goal_node_reached_ = false;
   explore_ = explore;
   // the graph may have been rebuilt since the last episode: edge verdicts start over
   blocked_.assign(graph_.num_edges(), 0);
@@ -189,6 +191,13 @@ int GraphPlanner::first_rejected_edge(const std::vector<int>& path) {
 }
 
 PlannerDecision GraphPlanner::step(const CodeTuple& current, const double* achieved) {
+  PlannerDecision d = decide(current, achieved);
+  // the waypoint the agent is chasing, for a recovery's subgoal (random steps keep it)
+  if (!d.random) last_node_ = d.use_goal ? -1 : d.node;
+  return d;
+}
+
+PlannerDecision GraphPlanner::decide(const CodeTuple& current, const double* achieved) {
   PlannerDecision d;
   if (goal_node_ < 0) return d;  // graph too small: chase the goal
   int cur = graph_.find(current);
@@ -200,6 +209,8 @@ PlannerDecision GraphPlanner::step(const CodeTuple& current, const double* achie
        within(graph_.node(goal_node_).mean_goal, achieved, settings_.frontier_radius))) {
     random_done_ = true;
     random_left_ = settings_.explore_random_steps;
+    recover_left_ = 0;  // the phase replaces a recovery under way; the path is planned afresh
+    recovered_ = false;
     ++stats_.random_phases;
   }
   if (random_left_ > 0) {
@@ -240,7 +251,10 @@ PlannerDecision GraphPlanner::step(const CodeTuple& current, const double* achie
       planned_this_episode_ = false;  // plan to it now (a new target, not a replan)
     }
   }
-  if (cur == goal_node_) return d;
+  if (cur == goal_node_) {
+    goal_node_reached_ = true;
+    return d;
+  }
 
   // Where is the agent on the current path? Only forward positions count as progress.
   int pos = -1;
@@ -251,8 +265,9 @@ PlannerDecision GraphPlanner::step(const CodeTuple& current, const double* achie
     }
   // ... or near a later path node's prototype (reach_radius): a code the agent passes beside
   // counts as passed
-  if (settings_.reach_radius > 0)
-    for (int i = static_cast<int>(path_.size()) - 1; i > std::max(pos, progress_); --i)
+  // (the first such node ahead: a later one within reach may lie across a thin wall)
+  if (settings_.reach_radius > 0 && pos <= progress_)
+    for (int i = progress_ + 1; i < static_cast<int>(path_.size()); ++i)
       if (within(graph_.node(path_[i]).mean_goal, achieved, settings_.reach_radius)) {
         pos = i;
         break;
@@ -269,7 +284,9 @@ PlannerDecision GraphPlanner::step(const CodeTuple& current, const double* achie
   // After a failed search the agent chases the goal for stuck_steps before the next try.
   const bool due = !planned_this_episode_ || since_progress_ > settings_.stuck_steps;
   if (path_.empty() && !due) return d;
-  const bool stalled = planned_this_episode_ && since_progress_ > settings_.stuck_steps;
+  // a stall along a path (without one the agent chases the goal and retries the search)
+  const bool stalled =
+      planned_this_episode_ && !path_.empty() && since_progress_ > settings_.stuck_steps;
   if (stalled && settings_.recover_steps > 0 && !recovered_) {
     // random steps first; if they carry the agent onto a later path node it goes on, otherwise
     // the next step is due again and replans
@@ -277,8 +294,7 @@ PlannerDecision GraphPlanner::step(const CodeTuple& current, const double* achie
     recover_left_ = settings_.recover_steps - 1;
     ++stats_.recoveries;
     ++stats_.recover_steps;
-    recover_node_ =
-        path_.empty() ? -1 : path_[std::min(progress_ + 1, static_cast<int>(path_.size()) - 1)];
+    recover_node_ = last_node_;
     d.random = true;
     d.use_goal = recover_node_ < 0;
     d.node = recover_node_;
@@ -325,9 +341,10 @@ PlannerDecision GraphPlanner::step(const CodeTuple& current, const double* achie
     // (a frontier_stay episode, whose goal lies elsewhere; an episode at the edge of the graph
     // still owed its random phase, which starts on arrival at the node, not near the goal).
     const bool edge_target = (exploring_ || goal_beyond_) && random_pending();
-    const bool short_of_edge =
-        settings_.reach_goal_node && goal_beyond_ &&
-        !within(graph_.node(goal_node_).mean_goal, achieved, settings_.frontier_radius);
+    if (settings_.reach_goal_node && goal_beyond_ &&
+        within(graph_.node(goal_node_).mean_goal, achieved, settings_.frontier_radius))
+      goal_node_reached_ = true;  // from here on the goal, even if the agent drifts back out
+    const bool short_of_edge = settings_.reach_goal_node && goal_beyond_ && !goal_node_reached_;
     if (!(exploring_ && settings_.frontier_stay) && !edge_target && !short_of_edge) return d;
     k = static_cast<int>(path_.size()) - 1;
   }

@@ -82,8 +82,8 @@ struct PlannerSettings {
   // Training only: probability that an episode explores the frontier (see above). 0: off.
   double explore_frontier = 0;
   // World units: the neighbourhood whose visits make a node's density (explore_frontier); with
-  // explore_random_steps also how far a goal may lie from its node before it counts as beyond
-  // the graph, and how near the edge node counts as arriving.
+  // explore_random_steps and reach_goal_node also how far a goal may lie from its node before it
+  // counts as beyond the graph, and how near that node counts as arriving.
   double frontier_radius = 2;
   // A frontier episode that reaches its node draws the next one among the nodes within
   // frontier_reach of it (same weights) and goes on, for the rest of the episode, instead of
@@ -98,25 +98,29 @@ struct PlannerSettings {
   // cell past the edge. 0: off.
   int explore_random_steps = 0;
   // A goal beyond the graph (more than frontier_radius from the prototype of the node it maps
-  // to) is chased only from within frontier_radius of that node; until then the node itself is
-  // the last waypoint. false: the goal is handed out as soon as its node is within the horizon.
+  // to) is chased only once the agent has been at that node (its code, or within
+  // frontier_radius of its prototype); until then the node itself is the last waypoint.
+  // false: the goal is handed out as soon as its node is within the horizon.
   // Why: a goal beyond the graph has a code the low level never reached, and conditioned on it
   // the ant stops short of the graph's own edge (AntMaze graph_s1 at 1M: most episodes end at
   // x = 8-9 of the top arm, its last node at x = 5.5). Evaluation and training alike.
   bool reach_goal_node = false;
   // Recovery (a navigation stack's recovery behaviour, e.g. ROS move_base's): on a stall
-  // (stuck_steps without progress along the path) the agent first acts at random for this many
-  // steps, once per stall, and the replan follows only if it is still stuck then. Training and
+  // (stuck_steps without progress along a path; not while chasing the goal after a failed
+  // search) the agent first acts at random for this many steps, once per stall, with the
+  // waypoint it was chasing as the steps' subgoal, and the replan follows only if it is still
+  // stuck then. Training and
   // evaluation (the caller draws the actions from its own seeded stream). Why: at AntMaze's inner
   // corner the ant pins itself on the wall's edge and stays there for the rest of the episode
   // under every waypoint the planner hands out (graph_s0 at 1M: 17/50 final episodes); a replan
   // from the same spot gives the same waypoints. 0: off.
   int recover_steps = 0;
   // World units: the agent also counts as having reached a path node when its achieved goal is
-  // within this distance of the node's prototype (and the goal node likewise), not only when its
-  // code is the node's. Why: path nodes are small code cells; at AntMaze's inner corner the ant
-  // stands ~0.7 from its waypoint's prototype in a neighbouring cell and never enters it, so the
-  // planner never hands out the next waypoint. 0: the code alone.
+  // within this distance of the node's prototype (the first such node ahead), not only when its
+  // code is the node's (arriving at the goal node itself still takes its code). Why: path nodes are
+  // small code cells; at AntMaze's inner corner the ant stands ~0.7 from its waypoint's prototype
+  // in a neighbouring cell and never enters it, so the planner never hands out the next waypoint.
+  // 0: the code alone.
   double reach_radius = 0;
 };
 
@@ -179,14 +183,16 @@ class GraphPlanner {
   PlannerSettings settings_;
   int goal_node_ = -1;
   bool exploring_ = false;
-  bool goal_beyond_ = false;       // the goal lies beyond its node (farther than frontier_radius)
-  int random_left_ = 0;            // random steps left in this episode's phase
-  bool random_done_ = false;       // the episode has had its random phase
-  bool hop_after_random_ = false;  // the phase just ended: a frontier_stay episode hops on
-  int recover_left_ = 0;           // random steps left in the current recovery (recover_steps)
-  bool recovered_ = false;         // this stall has had its recovery: the next due step replans
-  int recover_node_ = -1;          // the waypoint the agent stalled on (the steps' subgoal)
-  Rng* explore_ = nullptr;         // the exploration stream of this episode (null: evaluation)
+  bool goal_beyond_ = false;        // the goal lies beyond its node (farther than frontier_radius)
+  int random_left_ = 0;             // random steps left in this episode's phase
+  bool random_done_ = false;        // the episode has had its random phase
+  bool hop_after_random_ = false;   // the phase just ended: a frontier_stay episode hops on
+  int recover_left_ = 0;            // random steps left in the current recovery (recover_steps)
+  bool recovered_ = false;          // this stall has had its recovery: the next due step replans
+  int recover_node_ = -1;           // the waypoint the agent stalled on (the steps' subgoal)
+  int last_node_ = -1;              // the node of the last non-random decision (-1: the goal)
+  bool goal_node_reached_ = false;  // reach_goal_node: the agent has been at the goal's node
+  Rng* explore_ = nullptr;          // the exploration stream of this episode (null: evaluation)
   std::vector<int> path_;
   std::vector<double> prefix_cost_;  // cumulative path cost up to each path index
   int progress_ = 0;                 // furthest path index the agent has reached
@@ -205,6 +211,9 @@ class GraphPlanner {
   // index in path_ of the first edge the geometry rejects, or -1
   int first_rejected_edge(const std::vector<int>& path);
   PlannerStats stats_;
+
+  // step() without its bookkeeping of the last handed-out node
+  PlannerDecision decide(const CodeTuple& current, const double* achieved);
 
   void plan(int from);
 };

@@ -10,6 +10,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 runs=$(find runs/antmaze -mindepth 1 -maxdepth 1 -type d \( -name 'graph_s[0-9]*' -o -name 'graph_near_s*' -o -name 'graph_sub_s*' \) | sort)
+if [[ -z $runs ]]; then echo "no runs under runs/antmaze (hierarchy_runs.sh antmaze | near | sub)" >&2; exit 2; fi
 out=bench/results/antmaze_low_level.md
 # shellcheck disable=SC2086
 {
@@ -19,7 +20,8 @@ out=bench/results/antmaze_low_level.md
   echo "$(date -u +%Y-%m-%d), on $(lscpu | sed -n 's/^Model name: *//p') ($(nproc --all) cores)."
   echo "Configs: configs/antmaze_graph.yaml (graph_s*), configs/antmaze_graph_near.yaml (graph_near_s*:"
   echo "replay.her_future_steps: 50), configs/antmaze_graph_sub.yaml (graph_sub_s*: replay.goal_source:"
-  echo "subgoal). Same seed, same first 10k random steps; the runs differ from their first update."
+  echo "subgoal). Runs of the same seed share their first 10k (random) steps and differ from the first"
+  echo "update on."
   echo "Latest step of each run: $(for r in $runs; do echo -n "$(basename "$r") $(tail -n 1 "$r/metrics.csv" | cut -d, -f1); "; done)"
   echo
   echo "Evaluation (10 episodes per row, HRAC protocol: start (0, 0), goal (0, 16), success within 5)"

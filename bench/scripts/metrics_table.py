@@ -44,7 +44,8 @@ def main():
         cells = []
         for c in columns:
             for run in a.runs:
-                v = [vals[c] for s, vals in data[run] if end - a.every < s <= end and c in vals]
+                v = [vals[c] for s, vals in data[run]
+                     if end - a.every < s <= min(end, last) and c in vals]
                 cells.append(f"{sum(v) / len(v):.2f}" if v else "-")
         print(f"| {end - a.every + 1}-{end} | " + " | ".join(cells) + " |")
         end += a.every

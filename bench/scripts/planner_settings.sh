@@ -3,7 +3,7 @@
 # the same low level and goal graph, only the high level's search and waypoint rules change.
 # Writes bench/results/<name>.md with success, final distance, replans, and where the episodes
 # ended (antmaze: how many at the inner wall's corner (12.4, 12.1), within 0.6).
-#   bench/scripts/planner_settings.sh RUN_DIR NAME [EPISODES, default 50]
+#   [REUSE=1] bench/scripts/planner_settings.sh RUN_DIR NAME [EPISODES, default 50]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
@@ -33,9 +33,11 @@ for s in "${settings[@]}"; do
   changes=""
   for kv in $s; do changes+="${changes:+,}${kv#planner.}"; done
   file=$run/eval_graph${changes:+~$changes}.json
-  # an evaluation of the same checkpoint with the same settings and episodes is deterministic
-  if [[ $file -nt $run/checkpoints/latest ]] &&
-    python3 -c "import json,sys; sys.exit(json.load(open('$file'))['episodes'] != $episodes)"; then
+  # REUSE=1 keeps an evaluation of the same checkpoint, settings and episodes (deterministic for
+  # one build; the header names the rows kept, which may come from an earlier build)
+  if [[ ${REUSE:-0} == 1 && $file -nt $run/checkpoints/latest ]] &&
+    python3 -c 'import json, sys; sys.exit(json.load(open(sys.argv[1]))["episodes"] != int(sys.argv[2]))' \
+      "$file" "$episodes"; then
     echo "reusing $file"
     reused+=("${changes:-(as trained)}")
   else
@@ -53,8 +55,8 @@ done
   echo "the run's own config otherwise ($(grep -E '^  (horizon|stuck_steps|geometry):' "$run/config.yaml" | sed 's/ *#.*//' | xargs))."
   echo "map is privileged (the task's walls); octomap is learned from the checkpoint's replay."
   if ((${#reused[@]})); then
-    echo "Rows kept from an earlier evaluation of the same checkpoint, settings and episodes (the"
-    echo "evaluation is deterministic; the file is newer than the checkpoint): $(IFS=';'; echo "${reused[*]}" | sed 's/;/; /g')."
+    echo "Rows kept (REUSE=1) from an earlier evaluation of the same checkpoint, settings and episodes,"
+    echo "possibly by an earlier build: $(IFS=';'; echo "${reused[*]}" | sed 's/;/; /g')."
   fi
   echo
 } >"$out.tmp"

@@ -7,7 +7,7 @@
 # Finished runs are skipped and interrupted ones resumed, so the sweep can span sessions.
 # DGRL+HRAC costs ~4.8 h per 1M steps here (bench/results/agents_cost.md): 15 runs are ~72 h.
 config: configs/antmaze_dgrl_hrac.yaml
-out: runs/sweep_antmaze_groups
+out: runs/sweep_antmaze_groups_dgrl_hrac
 seeds: [0, 1, 2]
 grid:
   low.vq.groups: [2, 4, 8, 16, 32]

@@ -22,8 +22,9 @@ class HighLevelController {
   virtual void reset(const GoalObs& obs) = 0;
   // subgoal for the current observation
   virtual Subgoal subgoal(const GoalObs& obs) = 0;
-  // Training: whether the step of the latest subgoal() is to be a random action instead of the
-  // low level's (the graph planner's explore_random_steps at the edge of the graph).
+  // Whether the step of the latest subgoal() is to be a random action instead of the low
+  // level's: the graph planner's explore phase at the edge of the graph (explore_random_steps,
+  // training only) or its recovery from a stall (recover_steps, training and evaluation).
   virtual bool act_at_random() const { return false; }
   // planner statistics, when the controller plans
   virtual const PlannerStats* stats() const { return nullptr; }

@@ -898,6 +898,7 @@ RunSummary Trainer::run(long long stop_after_steps) {
           t_plan_ += since(tp);
           if (hl->act_at_random()) {
             // the planner's explore phase at the edge of the graph (planner.explore_random_steps)
+            // or its recovery from a stall (planner.recover_steps); train/random_share counts both
             for (auto& a : action) a = explore_rng_.uniform(-1.0, 1.0);
             ++roll_random_steps_;
           } else {

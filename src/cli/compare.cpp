@@ -54,7 +54,7 @@ std::string agent_label(const RunConfig& c) {
   std::string name = (c.low.bottleneck ? "DGRL+" : "") + algo;
   if (c.high_level == "learned") name = (c.low.bottleneck ? "DGRL+HRAC" : "HRAC");
   // a low level trained on nearer HER goals is another learner, never pooled with HER's own
-  if (c.replay.her_future_steps > 0)
+  if (c.replay.her_future_steps > 0 && c.replay.her_strategy == "future")
     name += " (HER future <= " + std::to_string(c.replay.her_future_steps) + ")";
   // HRAC's controller always learns from its subgoals; for the graph planner it is a variant
   if (c.replay.goal_source == "subgoal" && c.high_level != "learned") name += " (subgoal replay)";
@@ -64,6 +64,10 @@ std::string agent_label(const RunConfig& c) {
   if (c.high_level == "graph" && c.planner.explore_frontier > 0 && c.planner.frontier_stay)
     trained += "-stay";
   if (c.high_level == "graph" && c.planner.explore_random_steps > 0) trained += "+random";
+  // planner rules that also shape what the low level sees in training
+  if (c.high_level == "graph" && c.planner.recover_steps > 0) trained += "+recover";
+  if (c.high_level == "graph" && c.planner.reach_goal_node) trained += "+reach-goal-node";
+  if (c.high_level == "graph" && c.planner.reach_radius > 0) trained += "+reach-radius";
   return name + " [trained: " + trained + "]";
 }
 

@@ -90,13 +90,19 @@ TEST(ReplayBuffer, FutureGoalsStayWithinHerFutureSteps) {
   Batch b;
   rb.sample(4000, rng, &b);
   std::vector<int> seen(4, 0);
+  int t18_to19 = 0, t18_to20 = 0;  // near the end: uniform over the steps left, not clamped
   for (int i = 0; i < b.n; ++i) {
     const double x = b.obs[i], gx = b.goal[2 * i];
     EXPECT_GT(gx, x);
     EXPECT_LE(gx, std::min(x + 3, 20.0));
-    ++seen[static_cast<int>(gx - x)];
+    if (gx > x && gx <= x + 3) ++seen.at(static_cast<int>(gx - x));
+    if (x == 18) (gx == 19 ? t18_to19 : t18_to20) += 1;
   }
   for (int k = 1; k <= 3; ++k) EXPECT_GT(seen[k], 0) << "offset " << k;
+  // t = 18 has 2 steps left: each about half the time (clamping offsets 1-3 to the end would
+  // give step 20 two thirds)
+  ASSERT_GT(t18_to19 + t18_to20, 100);
+  EXPECT_NEAR(static_cast<double>(t18_to20) / (t18_to19 + t18_to20), 0.5, 0.12);
 }
 
 // goal_source=subgoal: a transition that is not relabelled keeps the subgoal of its own step (the

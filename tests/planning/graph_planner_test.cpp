@@ -82,7 +82,7 @@ TEST(GraphPlanner, AStallIsMetWithRandomStepsBeforeTheReplan) {
     replanned.push_back(d.replanned);
     if (d.random) {
       EXPECT_FALSE(d.use_goal);
-      EXPECT_EQ(d.node, 2);  // the waypoint it stalled on
+      EXPECT_EQ(d.node, 3);  // the waypoint it stalled on (horizon 2 ahead of node 1)
     }
   }
   EXPECT_EQ(random, (std::vector<int>{0, 0, 0, 1, 1, 0, 0, 0}));
@@ -115,7 +115,7 @@ TEST(GraphPlanner, NearALaterPathNodeCountsAsReachingIt) {
   s.horizon = 3;
   s.min_nodes = 2;
   const double beside[2] = {2.1, 0.3};   // in code 100's cell, 0.32 from node 2
-  const double between[2] = {3.5, 0.0};  // 0.5 from nodes 3 and 4: the later one counts
+  const double between[2] = {4.5, 0.0};  // 0.5 from nodes 4 and 5: the first one ahead counts
   GraphPlanner codes_only(g, s);
   codes_only.reset({19}, at(19).data());
   EXPECT_EQ(codes_only.step({0}, at(0).data()).node, 3);
@@ -316,6 +316,7 @@ TEST(GraphPlanner, AGoalBeyondTheGraphIsChasedOnlyFromItsNode) {
   EXPECT_FALSE(d.use_goal);
   EXPECT_EQ(d.node, 9);
   EXPECT_TRUE(p.step({7}, at(7).data()).use_goal);  // within frontier_radius (2) of node 9
+  EXPECT_TRUE(p.step({6}, at(6).data()).use_goal);  // it has been there: the goal from now on
   p.reset({4}, at(4).data());
   EXPECT_TRUE(p.step({2}, at(2).data()).use_goal);
 }
