@@ -47,7 +47,7 @@ def main():
                 v = [vals[c] for s, vals in data[run]
                      if end - a.every < s <= min(end, last) and c in vals]
                 cells.append(f"{sum(v) / len(v):.2f}" if v else "-")
-        print(f"| {end - a.every + 1}-{end} | " + " | ".join(cells) + " |")
+        print(f"| {end - a.every + 1}-{min(end, last)} | " + " | ".join(cells) + " |")
         end += a.every
 
 
