@@ -153,8 +153,8 @@ ConfigSchema make_schema(RunConfig* c) {
         "the edge of the graph (a frontier node, or the node of a goal beyond the graph; 0: off)",
         0, 1 << 20);
   s.add("planner.recover_steps", &p.recover_steps,
-        "on a stall (planner.stuck_steps without progress), act at random for this many steps "
-        "before replanning, once per stall (training and evaluation; 0: off)",
+        "on a stall along a path (planner.stuck_steps without progress), act at random for "
+        "this many steps before replanning, once per stall (training and evaluation; 0: off)",
         0, 1 << 20);
   s.add("planner.reach_radius", &p.reach_radius,
         "world units: a path node also counts as reached within this distance of its prototype "
@@ -162,7 +162,8 @@ ConfigSchema make_schema(RunConfig* c) {
         0, 1e9);
   s.add("planner.reach_goal_node", &p.reach_goal_node,
         "a goal beyond the graph (farther than planner.frontier_radius from its node's "
-        "prototype) is chased only from within planner.frontier_radius of that node");
+        "prototype) is chased only once the agent has been at that node (its code, or within "
+        "planner.frontier_radius of its prototype)");
   s.add("planner.frontier_radius", &p.frontier_radius,
         "world units: nodes within it count towards a node's visit density (explore_frontier)",
         1e-6, 1e9);
