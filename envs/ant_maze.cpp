@@ -416,6 +416,7 @@ AntMazeEnv::AntMazeEnv(MazeSpec maze, AntMazeExtras extras, AntMazeProtocol prot
   spec_.name = p.name;
   spec_.obs_dim = kObsDim;
   spec_.goal_dim = p.goal_dim;
+  spec_.achieved_in_obs = 0;  // qpos[0:goal_dim]: torso x, y (and z for AntFall)
   spec_.act_dim = kActDim;
   const Rect b = maze_.bounds();
   const double cx = 0.5 * (b.x_min + b.x_max), cy = 0.5 * (b.y_min + b.y_max);

@@ -119,6 +119,7 @@ PointMazeEnv::PointMazeEnv(MazeSpec maze, PointMazeProtocol protocol)
   spec_.name = name;
   spec_.obs_dim = 4;
   spec_.goal_dim = 2;
+  spec_.achieved_in_obs = 0;  // (x, y, vx, vy)
   spec_.act_dim = 2;
   const Rect b = maze_.bounds();
   const double cx = 0.5 * (b.x_min + b.x_max), cy = 0.5 * (b.y_min + b.y_max);

@@ -20,6 +20,12 @@ struct LowLevelSettings {
   std::string algo = "td3";     // td3 | sac | ris (see make_low_level)
   bool bottleneck = true;       // condition the policy on z_q (DGRL) rather than the raw goal
   bool train_quantizer = true;  // train encoder + VQ in update(); must be true when bottleneck
+  // HRAC's controller input (its no_xy): the goal relative to the achieved goal, in world units,
+  // and the observation without its achieved-goal components, so that a skill learned in one
+  // place applies everywhere. With the bottleneck the relative goal is the decoded prototype
+  // of the goal's code minus the achieved goal, so the goal still reaches the policy only
+  // through its code. TD3 only; the env must declare EnvSpec::achieved_in_obs.
+  bool relative_goal = false;
   TD3Settings td3;
   VQSettings vq;
   RISSettings ris;

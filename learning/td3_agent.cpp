@@ -16,6 +16,7 @@ struct TD3Agent::Impl {
   int od, gd, ad, feat;
   torch::Tensor goal_center, goal_half;  // 1 x gd: goal normalization from the spec's bounds
   torch::Tensor obs_offset, obs_scale;   // 1 x od
+  torch::Tensor obs_mask;  // 1 x od: 0 on the achieved-goal components (relative_goal), else 1
   torch::nn::Sequential encoder{nullptr}, decoder{nullptr};
   FactorizedVQ vq{nullptr};
   torch::nn::Sequential actor{nullptr}, actor_t{nullptr};
@@ -29,11 +30,18 @@ struct TD3Agent::Impl {
     gd = spec.goal_dim;
     ad = spec.act_dim;
     const int zdim = s.vq.groups * s.vq.group_dim;
-    feat = s.bottleneck ? zdim : gd;
+    feat = s.bottleneck && !s.relative_goal ? zdim : gd;
     // Networks are initialised from their own stream; nothing after construction draws from
     // torch's generator (noise comes from dgrl::Rng), so a checkpoint need not save it.
     torch::manual_seed(derive_seed(seed, "networks"));
     spec_normalizers(spec, &goal_center, &goal_half, &obs_offset, &obs_scale);
+    obs_mask = torch::ones({1, od});
+    if (s.relative_goal) {
+      if (spec.achieved_in_obs < 0 || spec.achieved_in_obs + gd > od)
+        throw Error("low.relative_goal: " + spec.name +
+                    "'s observation does not hold its achieved goal; set low.relative_goal: false");
+      obs_mask.narrow(1, spec.achieved_in_obs, gd).zero_();
+    }
     encoder = make_mlp(gd, s.vq.hidden, zdim);
     decoder = make_mlp(zdim, s.vq.hidden, gd);
     vq = FactorizedVQ(s.vq);
@@ -58,13 +66,29 @@ struct TD3Agent::Impl {
   }
 
   torch::Tensor norm_goal(const torch::Tensor& g) const { return (g - goal_center) / goal_half; }
-  torch::Tensor norm_obs(const torch::Tensor& o) const { return (o - obs_offset) / obs_scale; }
+  // The policy's view of raw observations: normalized, and with relative_goal without the
+  // achieved goal (which then enters only through the relative goal).
+  torch::Tensor norm_obs(const torch::Tensor& o) const {
+    return (o - obs_offset) / obs_scale * obs_mask;
+  }
 
-  // features of raw goals for the policy (no EMA update)
-  torch::Tensor goal_features(const torch::Tensor& g_raw) {
+  // The policy's goal input from a goal's normalized form gn and its quantized embedding zq
+  // (defined with the bottleneck), for raw observations o_raw: zq or gn, or with relative_goal
+  // the goal (the code's decoded prototype with the bottleneck) minus the achieved goal in
+  // world units, as HRAC's controller sees its subgoal.
+  torch::Tensor goal_input(const torch::Tensor& gn, const torch::Tensor& zq,
+                           const torch::Tensor& o_raw) {
+    if (!s.relative_goal) return s.bottleneck ? zq : gn;
+    torch::Tensor target = s.bottleneck ? decoder->forward(zq) : gn;
+    return target * goal_half + goal_center - o_raw.narrow(1, spec.achieved_in_obs, gd);
+  }
+
+  // goal inputs of raw goals for raw observations (no EMA update)
+  torch::Tensor goal_features(const torch::Tensor& g_raw, const torch::Tensor& o_raw) {
     auto gn = norm_goal(g_raw);
-    if (!s.bottleneck) return gn;
-    return vq->forward(encoder->forward(gn), false).z_q;
+    torch::Tensor zq;
+    if (s.bottleneck) zq = vq->forward(encoder->forward(gn), false).z_q;
+    return goal_input(gn, zq, o_raw);
   }
 
   torch::Tensor critic_in(const torch::Tensor& o, const torch::Tensor& f, const torch::Tensor& a) {
@@ -91,14 +115,15 @@ long long TD3Agent::updates() const { return impl_->updates; }
 void TD3Agent::act(const double* obs, const Subgoal& subgoal, double* action) const {
   torch::NoGradGuard no_grad;
   Impl& m = *impl_;
-  auto o = m.norm_obs(to_tensor(obs, 1, m.od));
+  auto o_raw = to_tensor(obs, 1, m.od);
+  auto o = m.norm_obs(o_raw);
   torch::Tensor f;
   if (subgoal.is_code && m.s.bottleneck) {
     auto idx =
         torch::tensor(std::vector<int64_t>(subgoal.code.begin(), subgoal.code.end())).view({1, -1});
-    f = m.vq->embed(idx);
+    f = m.goal_input(torch::Tensor(), m.vq->embed(idx), o_raw);
   } else {
-    f = m.goal_features(to_tensor(subgoal.goal.data(), 1, m.gd));
+    f = m.goal_features(to_tensor(subgoal.goal.data(), 1, m.gd), o_raw);
   }
   auto a = torch::tanh(m.actor->forward(torch::cat({o, f}, 1))).contiguous();
   const float* p = a.data_ptr<float>();
@@ -108,8 +133,9 @@ void TD3Agent::act(const double* obs, const Subgoal& subgoal, double* action) co
 void TD3Agent::act_batch(const float* obs, const float* goals, int n, float* actions) const {
   torch::NoGradGuard no_grad;
   Impl& m = *impl_;
-  auto o = m.norm_obs(torch::from_blob(const_cast<float*>(obs), {n, m.od}).clone());
-  auto f = m.goal_features(torch::from_blob(const_cast<float*>(goals), {n, m.gd}).clone());
+  auto o_raw = torch::from_blob(const_cast<float*>(obs), {n, m.od}).clone();
+  auto o = m.norm_obs(o_raw);
+  auto f = m.goal_features(torch::from_blob(const_cast<float*>(goals), {n, m.gd}).clone(), o_raw);
   auto a = torch::tanh(m.actor->forward(torch::cat({o, f}, 1))).contiguous();
   std::copy(a.data_ptr<float>(), a.data_ptr<float>() + static_cast<size_t>(n) * m.ad, actions);
 }
@@ -117,8 +143,9 @@ void TD3Agent::act_batch(const float* obs, const float* goals, int n, float* act
 void TD3Agent::distance_batch(const float* obs, const float* goals, int n, float* out) const {
   torch::NoGradGuard no_grad;
   Impl& m = *impl_;
-  auto o = m.norm_obs(torch::from_blob(const_cast<float*>(obs), {n, m.od}).clone());
-  auto f = m.goal_features(torch::from_blob(const_cast<float*>(goals), {n, m.gd}).clone());
+  auto o_raw = torch::from_blob(const_cast<float*>(obs), {n, m.od}).clone();
+  auto o = m.norm_obs(o_raw);
+  auto f = m.goal_features(torch::from_blob(const_cast<float*>(goals), {n, m.gd}).clone(), o_raw);
   auto a = torch::tanh(m.actor->forward(torch::cat({o, f}, 1)));
   auto in = m.critic_in(o, f, a);
   auto v = torch::min(m.q1->forward(in), m.q2->forward(in)).view({n}).contiguous();
@@ -143,8 +170,9 @@ UpdateStats TD3Agent::update(const Batch& batch, Rng& rng) {
   const TD3Settings& t = m.s.td3;
   const int n = batch.n;
   UpdateStats st;
-  auto obs = m.norm_obs(to_tensor(batch.obs, n, m.od));
-  auto next_obs = m.norm_obs(to_tensor(batch.next_obs, n, m.od));
+  auto obs_raw = to_tensor(batch.obs, n, m.od), next_obs_raw = to_tensor(batch.next_obs, n, m.od);
+  auto obs = m.norm_obs(obs_raw);
+  auto next_obs = m.norm_obs(next_obs_raw);
   auto act = to_tensor(batch.action, n, m.ad);
   auto rew = to_tensor(batch.reward, n, 1);
   auto gn = m.norm_goal(to_tensor(batch.goal, n, m.gd));
@@ -170,11 +198,25 @@ UpdateStats TD3Agent::update(const Batch& batch, Rng& rng) {
     recon = torch::mse_loss(m.decoder->forward(q.z_q), gn);
     ae_loss = recon + q.loss;
   }
-  torch::Tensor feat;
-  if (m.s.bottleneck)
-    feat = m.s.vq.critic_grad ? q.z_q : q.z_q.detach();
-  else
-    feat = gn;
+  // The goal input at obs, and at next_obs for the TD target: they differ with relative_goal,
+  // where the goal is seen from each state (HIRO's goal transition g' = s + g - s').
+  torch::Tensor feat, feat_next_d;
+  if (m.s.relative_goal) {
+    torch::Tensor zq;
+    if (m.s.bottleneck) zq = q.z_q.detach();
+    {
+      // the decoder learns from the reconstruction loss only
+      torch::NoGradGuard no_grad;
+      feat = m.goal_input(gn, zq, obs_raw);
+      feat_next_d = m.goal_input(gn, zq, next_obs_raw);
+    }
+  } else {
+    if (m.s.bottleneck)
+      feat = m.s.vq.critic_grad ? q.z_q : q.z_q.detach();
+    else
+      feat = gn;
+    feat_next_d = feat.detach();
+  }
   auto feat_d = feat.detach();
 
   // TD target with clipped target policy smoothing; the noise comes from rng for reproducibility.
@@ -186,10 +228,10 @@ UpdateStats TD3Agent::update(const Batch& batch, Rng& rng) {
       double e = rng.normal() * t.target_noise;
       v = static_cast<float>(std::clamp(e, -t.target_noise_clip, t.target_noise_clip));
     }
-    auto na = (torch::tanh(m.actor_t->forward(torch::cat({next_obs, feat_d}, 1))) +
+    auto na = (torch::tanh(m.actor_t->forward(torch::cat({next_obs, feat_next_d}, 1))) +
                to_tensor(noise, n, m.ad))
                   .clamp(-1.0, 1.0);
-    auto in = m.critic_in(next_obs, feat_d, na);
+    auto in = m.critic_in(next_obs, feat_next_d, na);
     auto qt = torch::min(m.q1_t->forward(in), m.q2_t->forward(in));
     y = rew + t.gamma * qt;
     if (t.clip_target && m.spec.sparse_reward) y = y.clamp(-1.0 / (1.0 - t.gamma), 0.0);

@@ -24,6 +24,9 @@ struct EnvSpec {
   double success_threshold = 0;  // success iff ||achieved - desired||_2 <= threshold
   bool sparse_reward = true;  // sparse: 0 on success, -1 otherwise; dense: -||achieved - desired||
   std::string protocol;       // one line describing start/goal distributions and the above
+  // observation[k .. k + goal_dim) is the achieved goal (e.g. the ant's torso x, y at k = 0), or
+  // -1 when the observation does not hold it; low.relative_goal needs it.
+  int achieved_in_obs = -1;
 };
 
 struct GoalObs {

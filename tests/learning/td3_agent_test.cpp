@@ -159,5 +159,64 @@ TEST(TD3Agent, CodesAreStableAndPrototypesDecode) {
   EXPECT_LE(std::abs(act[1]), 1.0);
 }
 
+// relative_goal (HRAC's no_xy): the policy sees goal - achieved goal and not its own position, so
+// moving the agent and its goal together leaves every action and value as it was.
+TEST(TD3Agent, ARelativeGoalPolicyIsTheSameEverywhere) {
+  pin_compute_threads();
+  EnvSpec sp = spec2d();
+  sp.achieved_in_obs = 0;
+  LowLevelSettings st = tiny(false);
+  st.relative_goal = true;
+  TD3Agent a(sp, st, 5);
+  Rng r(1), data(2);
+  for (int i = 0; i < 20; ++i) a.update(random_batch(data, 16), r);
+  const float obs[8] = {1.0f, -2.0f, 0.3f, -0.1f, 3.0f, 1.5f, 0.3f, -0.1f};  // same velocity
+  const float goals[4] = {2.0f, -1.0f, 4.0f, 2.5f};  // the same offset (1, 1) from each
+  float act[4], dist[2];
+  a.act_batch(obs, goals, 2, act);
+  a.distance_batch(obs, goals, 2, dist);
+  EXPECT_FLOAT_EQ(act[0], act[2]);
+  EXPECT_FLOAT_EQ(act[1], act[3]);
+  EXPECT_FLOAT_EQ(dist[0], dist[1]);
+  // ... while a different offset from the same place is another input
+  const float other[4] = {2.0f, -1.0f, 1.0f, -3.0f};
+  float act2[4];
+  a.act_batch(obs, other, 2, act2);
+  EXPECT_NE(act2[0], act2[2]);
+
+  // with the bottleneck a goal still reaches the policy only through its code: a raw goal and
+  // its code tuple as the subgoal give the same action
+  LowLevelSettings sb = tiny(true);
+  sb.relative_goal = true;
+  TD3Agent b(sp, sb, 5);
+  for (int i = 0; i < 20; ++i) b.update(random_batch(data, 16), r);
+  const double o[4] = {1.0, -2.0, 0.3, -0.1}, g[2] = {2.0, -1.0};
+  Subgoal raw, code;
+  raw.goal = {g[0], g[1]};
+  code.is_code = true;
+  code.code = b.encode(g);
+  code.goal = b.decode(code.code);
+  double x[2], y[2];
+  b.act(o, raw, x);
+  b.act(o, code, y);
+  EXPECT_NEAR(x[0], y[0], 1e-6);  // the straight-through z_q may differ from the codeword by an ulp
+  EXPECT_NEAR(x[1], y[1], 1e-6);
+}
+
+TEST(TD3Agent, ARelativeGoalNeedsTheAchievedGoalInTheObservation) {
+  LowLevelSettings st = tiny(true);
+  st.relative_goal = true;
+  try {
+    make_low_level(spec2d(), st, 1);  // spec2d() does not declare achieved_in_obs
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("low.relative_goal"), std::string::npos) << e.what();
+  }
+  EnvSpec sp = spec2d();
+  sp.achieved_in_obs = 0;
+  st.algo = "sac";
+  EXPECT_THROW(make_low_level(sp, st, 1), Error);
+}
+
 }  // namespace
 }  // namespace dgrl
