@@ -1,6 +1,6 @@
 # HRAC (no DGRL bottleneck: the controller sees the raw subgoal) on HRAC's AntFall (3-D goal (0, 27, 4.5) across a chasm bridged by pushing
 # the block; success within 5 in x, y, z, protocol hrac; subgoal z bound +-0.5).
-# The controller is TD3 on the 30-d ant observation and the raw subgoal,
+# The controller is TD3 on the ant observation without its x, y and the subgoal relative to them (HRAC's no_xy),
 # trained to reach the manager's subgoals (no HER), with HRAC's network sizes (300-300),
 # batch 128 and discount.
 env: antfall
@@ -21,6 +21,7 @@ train:
   graph_interval: 10000
 low:
   bottleneck: false
+  relative_goal: true       # HRAC's controller: the subgoal relative to x, y, which it does not see (no_xy)
   td3:
     hidden: [300, 300]
     batch_size: 128

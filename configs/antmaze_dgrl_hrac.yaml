@@ -1,6 +1,6 @@
 # DGRL + HRAC (learned high level with the DGRL bottleneck) on HRAC's AntMaze (U-maze, S = 8, evaluation goal (0, 16),
 # success within 5 under protocol 'hrac'; pass env_protocol=dhrl for the strict 0.5 one).
-# The controller is TD3 on the 30-d ant observation and the quantized code of the subgoal,
+# The controller is TD3 on the ant observation without its x, y and the quantized code of the subgoal, seen as its decoded prototype relative to x, y,
 # trained to reach the manager's subgoals (no HER), with HRAC's network sizes (300-300),
 # batch 128 and discount.
 env: antmaze
@@ -21,6 +21,7 @@ train:
   graph_interval: 10000
 low:
   bottleneck: true
+  relative_goal: true       # HRAC's controller: the subgoal relative to x, y, which it does not see (no_xy)
   td3:
     hidden: [300, 300]
     batch_size: 128

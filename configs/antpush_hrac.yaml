@@ -1,6 +1,6 @@
 # HRAC (no DGRL bottleneck: the controller sees the raw subgoal) on HRAC's AntPush (goal (0, 19): the block must be pushed aside;
 # success within 5, protocol hrac).
-# The controller is TD3 on the 30-d ant observation and the raw subgoal,
+# The controller is TD3 on the ant observation without its x, y and the subgoal relative to them (HRAC's no_xy),
 # trained to reach the manager's subgoals (no HER), with HRAC's network sizes (300-300),
 # batch 128 and discount.
 env: antpush
@@ -21,6 +21,7 @@ train:
   graph_interval: 10000
 low:
   bottleneck: false
+  relative_goal: true       # HRAC's controller: the subgoal relative to x, y, which it does not see (no_xy)
   td3:
     hidden: [300, 300]
     batch_size: 128

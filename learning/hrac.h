@@ -10,12 +10,13 @@
 //   - the adjacency network psi (goal space -> 32-d) trained with the contrastive loss on k-step
 //     adjacency of grid cells visited in training, and the adjacency constraint on the manager's
 //     actor: coeff * mean(max(0, ||psi(ag) - psi(ag + subgoal)|| - (m+ + m-) / 2)).
-// Deviation from HRAC, stated so results are read right: the low level here is goal-conditioned
-// on the *absolute* subgoal ag_t + g (kept fixed for the k steps, which is what HIRO's goal
-// transition g' = s + g - s' amounts to) and sees the full observation; HRAC's controller masks
-// x, y and sees the relative goal. With the DGRL bottleneck the low level sees z_q of that
-// absolute subgoal. Like HRAC's controller it learns to reach the manager's subgoals when the
-// config sets replay.goal_source=subgoal (the HRAC configs do, without HER).
+// The low level is handed the *absolute* subgoal ag_t + g, kept fixed for the k steps (which is
+// what HIRO's goal transition g' = s + g - s' amounts to). With low.relative_goal (the HRAC configs
+// set it) it sees that subgoal minus its x, y and not x, y themselves, as HRAC's controller (its
+// no_xy); without it, the absolute subgoal and the full observation. With the DGRL bottleneck the
+// subgoal passes through its code (z_q, or its decoded prototype with relative_goal). Like HRAC's
+// controller it learns to reach the manager's subgoals when the config sets
+// replay.goal_source=subgoal (the HRAC configs do, without HER).
 // Torch-free facade: the networks live in hrac.cpp.
 #include <memory>
 #include <string>
