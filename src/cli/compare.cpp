@@ -58,6 +58,8 @@ std::string agent_label(const RunConfig& c) {
     name += " (HER future <= " + std::to_string(c.replay.her_future_steps) + ")";
   // HRAC's controller always learns from its subgoals; for the graph planner it is a variant
   if (c.replay.goal_source == "subgoal" && c.high_level != "learned") name += " (subgoal replay)";
+  // HRAC's controller input (goal relative to x, y, no x, y) is another low level, as above
+  if (c.low.relative_goal) name += " (relative goal)";
   // training-time variants of the graph planner are different agents, never pooled as seeds
   std::string trained = c.high_level;
   if (c.high_level == "graph" && c.planner.explore_frontier > 0) trained += "+frontier";

@@ -209,12 +209,18 @@ TEST(Cli, CompareTablesEveryHighLevelOfTheSameLowLevel) {
   Result n = run("train " + config() + " " + tiny_overrides() +
                  " replay.her_future_steps=5 --out " + near);
   ASSERT_EQ(n.code, 0) << n.out;
-  Result both = run("compare " + dirs[0] + " " + near + " --json");
+  // ... and so is one that sees its goal relative to its own position (HRAC's controller input)
+  const std::string rel = base + "/rel_s0";
+  Result rl =
+      run("train " + config() + " " + tiny_overrides() + " low.relative_goal=true --out " + rel);
+  ASSERT_EQ(rl.code, 0) << rl.out;
+  Result both = run("compare " + dirs[0] + " " + near + " " + rel + " --json");
   ASSERT_EQ(both.code, 0) << both.out;
   std::set<std::string> agents;
   for (const auto& row : nlohmann::json::parse(both.out)) agents.insert(row["agent"]);
   EXPECT_TRUE(agents.count("DGRL+TD3 [trained: graph]")) << both.out;
   EXPECT_TRUE(agents.count("DGRL+TD3 (HER future <= 5) [trained: graph]")) << both.out;
+  EXPECT_TRUE(agents.count("DGRL+TD3 (relative goal) [trained: graph]")) << both.out;
   Result bad = run("compare " + base + "/nothing");
   EXPECT_EQ(bad.code, 2);
   EXPECT_EQ(std::count(bad.out.begin(), bad.out.end(), '\n'), 1) << bad.out;
