@@ -2,9 +2,10 @@
 # -> goal (2.25, 7.5) on the two sides of the central wall; success within 0.5; sparse -1 reward;
 # 600 steps; training starts and goals uniform over free space). The low level is the TD3 + HER
 # learner of antmaze_graph.yaml (HRAC's 300-300 networks, batch 128) with gamma 0.98 for the
-# sparse reward (as pointmaze_u.yaml), conditioned on the quantized code of the goal. The same
-# low level is evaluated with the planner (high_level: graph) and flat (`dgrl eval --high-level
-# none`), next to DGRL+RIS and RIS (ant-u_dgrl_ris.yaml, ant-u_ris.yaml), which are evaluated flat.
+# sparse reward (as pointmaze_u.yaml), conditioned on the quantized code of the goal, seen as
+# its decoded prototype relative to x, y (low.relative_goal). The same low level is evaluated
+# with the planner (high_level: graph) and flat (`dgrl eval --high-level none`), next to DGRL+RIS
+# and RIS (ant-u_dgrl_ris.yaml, ant-u_ris.yaml), which are evaluated flat.
 env: ant-u
 env_protocol: ris
 seed: 0
@@ -23,6 +24,7 @@ train:
   graph_interval: 10000
 low:
   bottleneck: true
+  relative_goal: true       # the code's decoded prototype minus x, y, and no x, y (HRAC's controller input)
   td3:
     hidden: [300, 300]
     batch_size: 128

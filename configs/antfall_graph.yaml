@@ -1,7 +1,8 @@
 # DGRL + goal-graph planner on HRAC's AntFall (3-D goal (0, 27, 4.5) across a chasm bridged by pushing
 # the block; success within 5 in x, y, z, protocol hrac; subgoal z bound +-0.5).
-# The low level is TD3 + HER on the 30-d ant observation and the quantized code of the
-# goal, with HRAC's network sizes (300-300), batch 128 and discount for the controller.
+# The low level is TD3 + HER on the ant observation without x, y and the quantized code of the
+# goal, seen as its decoded prototype relative to x, y (low.relative_goal), with HRAC's
+# network sizes (300-300), batch 128 and discount for the controller.
 env: antfall
 env_protocol: hrac
 seed: 0
@@ -20,6 +21,7 @@ train:
   graph_interval: 10000
 low:
   bottleneck: true
+  relative_goal: true       # the code's decoded prototype minus x, y, and no x, y (HRAC's controller input)
   td3:
     hidden: [300, 300]
     batch_size: 128

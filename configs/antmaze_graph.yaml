@@ -1,7 +1,8 @@
 # DGRL + goal-graph planner on HRAC's AntMaze (U-maze, S = 8, evaluation goal (0, 16),
 # success within 5 under protocol 'hrac'; pass env_protocol=dhrl for the strict 0.5 one).
-# The low level is TD3 + HER on the 30-d ant observation and the quantized code of the
-# goal, with HRAC's network sizes (300-300), batch 128 and discount for the controller.
+# The low level is TD3 + HER on the ant observation without x, y and the quantized code of the
+# goal, seen as its decoded prototype relative to x, y (low.relative_goal), with HRAC's
+# network sizes (300-300), batch 128 and discount for the controller.
 env: antmaze
 env_protocol: hrac
 seed: 0
@@ -20,6 +21,7 @@ train:
   graph_interval: 10000
 low:
   bottleneck: true
+  relative_goal: true       # the code's decoded prototype minus x, y, and no x, y (HRAC's controller input)
   td3:
     hidden: [300, 300]
     batch_size: 128

@@ -21,7 +21,8 @@ struct LowLevelSettings {
   bool bottleneck = true;       // condition the policy on z_q (DGRL) rather than the raw goal
   bool train_quantizer = true;  // train encoder + VQ in update(); must be true when bottleneck
   // HRAC's controller input (its no_xy): the goal relative to the achieved goal, in world units,
-  // and the observation without its achieved-goal components, so that a skill learned in one
+  // and the observation without the achieved goal's x, y (a further component, AntFall's torso
+  // z, stays: it is also the body's state), so that a skill learned in one
   // place applies everywhere. With the bottleneck the relative goal is the decoded prototype
   // of the goal's code minus the achieved goal, so the goal still reaches the policy only
   // through its code. TD3 only; the env must declare EnvSpec::achieved_in_obs.

@@ -16,7 +16,7 @@ struct TD3Agent::Impl {
   int od, gd, ad, feat;
   torch::Tensor goal_center, goal_half;  // 1 x gd: goal normalization from the spec's bounds
   torch::Tensor obs_offset, obs_scale;   // 1 x od
-  torch::Tensor obs_mask;  // 1 x od: 0 on the achieved-goal components (relative_goal), else 1
+  torch::Tensor obs_mask;  // 1 x od: 0 on the achieved goal's x, y (relative_goal), else 1
   torch::nn::Sequential encoder{nullptr}, decoder{nullptr};
   FactorizedVQ vq{nullptr};
   torch::nn::Sequential actor{nullptr}, actor_t{nullptr};
@@ -40,7 +40,9 @@ struct TD3Agent::Impl {
       if (spec.achieved_in_obs < 0 || spec.achieved_in_obs + gd > od)
         throw Error("low.relative_goal: " + spec.name +
                     "'s observation does not hold its achieved goal; set low.relative_goal: false");
-      obs_mask.narrow(1, spec.achieved_in_obs, gd).zero_();
+      // x, y only, as HRAC's no_xy: a further goal component (AntFall's torso z) is also part of
+      // the body's state, which the policy keeps seeing
+      obs_mask.narrow(1, spec.achieved_in_obs, std::min(gd, 2)).zero_();
     }
     encoder = make_mlp(gd, s.vq.hidden, zdim);
     decoder = make_mlp(zdim, s.vq.hidden, gd);

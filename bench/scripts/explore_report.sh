@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # Writes bench/results/antmaze_explore.md: the graph planner with and without frontier
-# exploration on antmaze (runs/antmaze/graph_s* from `hierarchy_runs.sh antmaze`,
+# exploration on antmaze (runs/antmaze_absolute/graph_s*: the graph runs with the same absolute
+# goal input, trained before the graph configs set low.relative_goal;
 # runs/antmaze_explore/graph_explore_s* from `hierarchy_runs.sh explore`, and the stay and
 # goexplore variants): how far along the U
 # each run's achieved positions reached by each 20k steps (bench/scripts/antmaze_coverage.py
 # --history, from the replay of the latest checkpoint), and the `dgrl compare` table.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-base=$(find runs/antmaze -mindepth 1 -maxdepth 1 -type d -name 'graph_s[0-9]*' | sort)
+base=$(find runs/antmaze_absolute -mindepth 1 -maxdepth 1 -type d -name 'graph_s[0-9]*' | sort)
 expl=$(find runs/antmaze_explore -mindepth 1 -maxdepth 1 -type d -name 'graph_explore_s*' | sort)
 stay=$(find runs/antmaze_explore -mindepth 1 -maxdepth 1 -type d -name 'graph_stay_s*' | sort)
 goex=$(find runs/antmaze_explore -mindepth 1 -maxdepth 1 -type d -name 'graph_goexplore_s*' | sort)

@@ -36,9 +36,9 @@ for seed in $seeds; do
     goexplore)
       jobs+=("configs/antmaze_graph_goexplore.yaml|antmaze_explore/graph_goexplore_s$seed|seed=$seed") ;;
     near)
-      jobs+=("configs/antmaze_graph_near.yaml|antmaze/graph_near_s$seed|seed=$seed") ;;
+      jobs+=("configs/antmaze_graph_near.yaml|antmaze_absolute/graph_near_s$seed|seed=$seed") ;;
     sub)
-      jobs+=("configs/antmaze_graph_sub.yaml|antmaze/graph_sub_s$seed|seed=$seed") ;;
+      jobs+=("configs/antmaze_graph_sub.yaml|antmaze_absolute/graph_sub_s$seed|seed=$seed") ;;
     groups)
       # The seed's ablation over G (its Fig. 13: DGRL+HRAC on the Ant tasks). Not with the graph
       # planner: its nodes are the code tuples seen in replay, and with many groups nearly every

@@ -37,6 +37,8 @@ def main():
     if a.until:
         last = min(last, a.until)
     names = [os.path.basename(os.path.normpath(r)) for r in a.runs]
+    if len(set(names)) < len(names):  # same run name under two tasks' folders: keep the folder
+        names = ["/".join(os.path.normpath(r).split(os.sep)[-2:]) for r in a.runs]
     print("| steps | " + " | ".join(f"{n} {c}" for c in columns for n in names) + " |")
     print("|---" * (1 + len(columns) * len(names)) + "|")
     end = a.every
