@@ -13,7 +13,7 @@
 #   bench/scripts/relative_goal_report.sh
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-existing() { for r in "$@"; do [[ -f $r/metrics.csv ]] && echo "$r"; done; }
+existing() { for r in "$@"; do if [[ -f $r/metrics.csv ]]; then echo "$r"; fi; done; }
 antu=$(existing runs/ant-u_absolute/graph_s0 runs/ant-u/graph_s0 runs/ant-u_absolute/graph_l2_s0 runs/ant-u_absolute/graph_upd1_s0)
 maze=$(existing runs/antmaze_absolute/graph_s0 runs/antmaze/graph_s0)
 if [[ -z $antu && -z $maze ]]; then echo "no runs (see this script's header)" >&2; exit 2; fi
@@ -57,6 +57,23 @@ out=bench/results/relative_goal.md
     python3 bench/scripts/antmaze_coverage.py --history $maze | column -s, -t
     echo '```'
   fi
+  echo
+  echo "## Final evaluations (50 episodes at the run's last step; strict: \`dgrl eval RUN --protocol dhrl --episodes 50\`)"
+  echo
+  echo "| run | file | step | success | final distance | replans/ep |"
+  echo "|---|---|---|---|---|---|"
+  for r in $antu $maze; do
+    for f in "$r/final_eval.json" "$r/eval_graph@dhrl.json"; do
+      [[ -f $f ]] || continue
+      python3 - "$r" "$f" <<'PY'
+import json, os, sys
+run, path = sys.argv[1], sys.argv[2]
+d = json.load(open(path))
+step = open(os.path.join(run, "metrics.csv")).read().strip().splitlines()[-1].split(",")[0]
+print(f"| {run} | {os.path.basename(path)} | {step} | {d['success_rate']:.2f} | {d['mean_final_distance']:.2f} | {d['replans_per_episode']:.2f} |")
+PY
+    done
+  done
   if [[ -f bench/results/relative_goal_notes.md ]]; then
     echo
     cat bench/results/relative_goal_notes.md
