@@ -27,9 +27,6 @@ std::unique_ptr<LowLevelAgent> make_low_level(const EnvSpec& spec, const LowLeve
   if (settings.relative_goal && settings.algo != "td3")
     throw Error("low.relative_goal: only the td3 learner has it (low.algo is '" + settings.algo +
                 "'); set low.relative_goal: false or low.algo: td3");
-  if (settings.relative_goal && spec.achieved_in_obs < 0)
-    throw Error("low.relative_goal: " + spec.name +
-                "'s observation does not hold its achieved goal; set low.relative_goal: false");
   if (settings.relative_goal && settings.vq.critic_grad)
     throw Error(
         "low.vq.critic_grad: the relative goal input does not train the encoder; set "

@@ -71,7 +71,8 @@ struct TD3Agent::Impl {
   // The policy's view of raw observations: normalized, and with relative_goal without the
   // achieved goal (which then enters only through the relative goal).
   torch::Tensor norm_obs(const torch::Tensor& o) const {
-    return (o - obs_offset) / obs_scale * obs_mask;
+    auto n = (o - obs_offset) / obs_scale;
+    return s.relative_goal ? n * obs_mask : n;
   }
 
   // The policy's goal input from a goal's normalized form gn and its quantized embedding zq
@@ -81,8 +82,14 @@ struct TD3Agent::Impl {
   torch::Tensor goal_input(const torch::Tensor& gn, const torch::Tensor& zq,
                            const torch::Tensor& o_raw) {
     if (!s.relative_goal) return s.bottleneck ? zq : gn;
-    torch::Tensor target = s.bottleneck ? decoder->forward(zq) : gn;
-    return target * goal_half + goal_center - o_raw.narrow(1, spec.achieved_in_obs, gd);
+    return goal_world(gn, zq) - achieved(o_raw);
+  }
+  // relative_goal's target in world units: the code's decoded prototype, or the goal itself
+  torch::Tensor goal_world(const torch::Tensor& gn, const torch::Tensor& zq) {
+    return (s.bottleneck ? decoder->forward(zq) : gn) * goal_half + goal_center;
+  }
+  torch::Tensor achieved(const torch::Tensor& o_raw) const {
+    return o_raw.narrow(1, spec.achieved_in_obs, gd);
   }
 
   // goal inputs of raw goals for raw observations (no EMA update)
@@ -209,8 +216,9 @@ UpdateStats TD3Agent::update(const Batch& batch, Rng& rng) {
     {
       // the decoder learns from the reconstruction loss only
       torch::NoGradGuard no_grad;
-      feat = m.goal_input(gn, zq, obs_raw);
-      feat_next_d = m.goal_input(gn, zq, next_obs_raw);
+      auto target = m.goal_world(gn, zq);  // decoded once, seen from both states
+      feat = target - m.achieved(obs_raw);
+      feat_next_d = target - m.achieved(next_obs_raw);
     }
   } else {
     if (m.s.bottleneck)
