@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include "core/blas.h"
+#include "core/heap.h"
 
 int main(int argc, char** argv) {
   dgrl::ensure_fast_blas_kernels(argv);
+  dgrl::keep_freed_memory_in_heap();  // as the dgrl executable does
   testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
 }

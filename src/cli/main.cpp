@@ -18,6 +18,7 @@
 #include "core/blas.h"
 #include "core/error.h"
 #include "core/fs.h"
+#include "core/heap.h"
 #include "envs/registry.h"
 #include "graph/search.h"
 #include "learning/low_level.h"
@@ -272,6 +273,7 @@ std::string self_exe(const char* argv0) {
 
 int main(int argc, char** argv) {
   ensure_fast_blas_kernels(argv);  // may exec this program again; so it comes first
+  keep_freed_memory_in_heap();     // before libtorch allocates its first tensor
   pin_compute_threads();
   CLI::App app{"dgrl: goal-conditioned RL with discrete goal codes as the planner's state"};
   app.require_subcommand(1);
