@@ -6,8 +6,9 @@
 #            runs/ant-u/graph_s0 (+ the shorter runs of other single changes to the absolute
 #            config in runs/ant-u_absolute/: graph_l2_s0 = low.td3.action_l2 0.05, L3P's;
 #            graph_upd1_s0 = train.updates_per_step 1, HRAC's);
-#   antmaze: runs/antmaze_absolute/graph_s0 vs runs/antmaze/graph_s0, with how far along the U the
-#            achieved positions reached (bench/scripts/antmaze_coverage.py --history).
+#   antmaze: runs/antmaze_absolute/graph_s0 vs runs/antmaze/graph_s0 (+ seeds 1 and 2 of the
+#            relative config), with how far along the U the achieved positions reached
+#            (bench/scripts/antmaze_coverage.py --history).
 # Runs still training are read as they stand. Notes go below the tables, from
 # bench/results/relative_goal_notes.md.
 #   bench/scripts/relative_goal_report.sh
@@ -15,7 +16,7 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 existing() { for r in "$@"; do if [[ -f $r/metrics.csv ]]; then echo "$r"; fi; done; }
 antu=$(existing runs/ant-u_absolute/graph_s0 runs/ant-u/graph_s0 runs/ant-u_absolute/graph_l2_s0 runs/ant-u_absolute/graph_upd1_s0)
-maze=$(existing runs/antmaze_absolute/graph_s0 runs/antmaze/graph_s0)
+maze=$(existing runs/antmaze_absolute/graph_s0 runs/antmaze/graph_s0 runs/antmaze/graph_s1 runs/antmaze/graph_s2)
 if [[ -z $antu && -z $maze ]]; then echo "no runs (see this script's header)" >&2; exit 2; fi
 latest() { for r in "$@"; do echo -n "$(basename "$r") $(tail -n 1 "$r/metrics.csv" | cut -d, -f1); "; done; }
 out=bench/results/relative_goal.md
@@ -28,8 +29,10 @@ out=bench/results/relative_goal.md
   echo "runs/<task>_absolute/graph_s0 were trained with the task's graph config before it set"
   echo "low.relative_goal (commit e039f15 and earlier); runs/<task>/graph_s0 with"
   echo "\`dgrl train configs/<task>_graph.yaml low.relative_goal=true\` (commit ca3e157), which is"
-  echo "the config as it is now. The other runs change one setting of the absolute config (their"
-  echo "config.yaml holds it). Runs of the same seed share their first 10k (random) steps."
+  echo "the config as it is now; antmaze seeds 1 and 2 with \`dgrl train configs/antmaze_graph.yaml"
+  echo "seed=K\` (commits 665012f and dc34ade, the same learner code). The other runs change one"
+  echo "setting of the absolute config (their config.yaml holds it). Runs of the same seed share"
+  echo "their first 10k (random) steps."
   if [[ -n $antu ]]; then
     echo
     echo "## ant-u (RIS's protocol: success within 0.5, sparse reward; training starts and goals uniform)"
