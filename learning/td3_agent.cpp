@@ -142,11 +142,20 @@ void TD3Agent::act(const double* obs, const Subgoal& subgoal, double* action) co
 void TD3Agent::act_batch(const float* obs, const float* goals, int n, float* actions) const {
   torch::NoGradGuard no_grad;
   Impl& m = *impl_;
-  auto o_raw = torch::from_blob(const_cast<float*>(obs), {n, m.od}).clone();
-  auto o = m.norm_obs(o_raw);
-  auto f = m.goal_features(torch::from_blob(const_cast<float*>(goals), {n, m.gd}).clone(), o_raw);
-  auto a = torch::tanh(m.actor->forward(torch::cat({o, f}, 1))).contiguous();
-  std::copy(a.data_ptr<float>(), a.data_ptr<float>() + static_cast<size_t>(n) * m.ad, actions);
+  // In chunks whose activations stay in cache: HRAC's correction asks for ~15k rows at once.
+  constexpr int kChunk = 1024;
+  for (int lo = 0; lo < n; lo += kChunk) {
+    const int c = std::min(kChunk, n - lo);
+    auto o_raw =
+        torch::from_blob(const_cast<float*>(obs + static_cast<size_t>(lo) * m.od), {c, m.od});
+    auto o = m.norm_obs(o_raw);
+    auto g =
+        torch::from_blob(const_cast<float*>(goals + static_cast<size_t>(lo) * m.gd), {c, m.gd});
+    auto f = m.goal_features(g, o_raw);
+    auto a = torch::tanh(m.actor->forward(torch::cat({o, f}, 1))).contiguous();
+    std::copy(a.data_ptr<float>(), a.data_ptr<float>() + static_cast<size_t>(c) * m.ad,
+              actions + static_cast<size_t>(lo) * m.ad);
+  }
 }
 
 void TD3Agent::distance_batch(const float* obs, const float* goals, int n, float* out) const {

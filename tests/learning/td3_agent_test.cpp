@@ -203,6 +203,31 @@ TEST(TD3Agent, ARelativeGoalPolicyIsTheSameEverywhere) {
   EXPECT_NEAR(x[1], y[1], 1e-6);
 }
 
+// act_batch works through big batches (HRAC's correction asks for ~15k rows) in chunks; every row
+// still gets the action act() gives it, across the chunk boundaries.
+TEST(TD3Agent, BatchedActionsMatchSingleActionsAcrossChunks) {
+  pin_compute_threads();
+  EnvSpec sp = spec2d();
+  sp.achieved_in_obs = 0;
+  LowLevelSettings st = tiny(true);
+  st.relative_goal = true;
+  TD3Agent a(sp, st, 7);
+  Rng r(1), data(3);
+  for (int i = 0; i < 10; ++i) a.update(random_batch(data, 16), r);
+  const int n = 2500;  // more than two chunks, the last one partial
+  std::vector<float> obs(static_cast<size_t>(n) * 4), goals(static_cast<size_t>(n) * 2);
+  for (auto& v : obs) v = static_cast<float>(data.uniform(-2, 2));
+  for (auto& v : goals) v = static_cast<float>(data.uniform(-2, 2));
+  std::vector<float> act(static_cast<size_t>(n) * 2);
+  a.act_batch(obs.data(), goals.data(), n, act.data());
+  for (int i : {0, 1023, 1024, 2047, 2048, n - 1}) {
+    float one[2];
+    a.act_batch(&obs[static_cast<size_t>(i) * 4], &goals[static_cast<size_t>(i) * 2], 1, one);
+    EXPECT_NEAR(act[static_cast<size_t>(i) * 2], one[0], 1e-5) << "row " << i;
+    EXPECT_NEAR(act[static_cast<size_t>(i) * 2 + 1], one[1], 1e-5) << "row " << i;
+  }
+}
+
 TEST(TD3Agent, ARelativeGoalNeedsTheAchievedGoalInTheObservation) {
   LowLevelSettings st = tiny(true);
   st.relative_goal = true;
