@@ -4,6 +4,7 @@
 # exists; finished runs, with final_eval.json, are skipped). Jobs run two at a time (one per core,
 # each pinned to one torch/OpenBLAS thread); append ">> runs/<task>/<name>.log".
 #   bench/scripts/hierarchy_runs.sh antmaze|antpush|antfall|ant-u|groups|explore|stay|goexplore|near|sub [seeds, default "0 1 2"]
+#   bench/scripts/hierarchy_runs.sh queue   # the runs issue 4 still needs, in the order of bench/scripts/issue4_queue.txt
 # (explore: the graph planner with frontier exploration, configs/antmaze_graph_explore.yaml;
 #  stay: the same with planner.frontier_stay, configs/antmaze_graph_stay.yaml;
 #  goexplore: frontier exploration with random steps at the edge, configs/antmaze_graph_goexplore.yaml;
@@ -14,11 +15,20 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
-# DGRL names the binary: a copy (e.g. runs/bin/dgrl) lets build/ be rebuilt while runs go on.
+# DGRL names the binary for new runs: a copy (e.g. runs/bin/dgrl-<commit>) lets build/ be rebuilt
+# while runs go on. A run remembers its binary in runs/<task>/<name>.binary and resumes with it.
 export DGRL=${DGRL:-build/bin/dgrl}
-which=${1:?task: antmaze | antpush | antfall | ant-u | groups | explore | stay | goexplore | near | sub}
+which=${1:?task: antmaze | antpush | antfall | ant-u | groups | explore | stay | goexplore | near | sub | queue}
 seeds=${2:-0 1 2}
 jobs=()
+if [[ $which == queue ]]; then
+  # one job per line, "config|task/name|overrides"; '#' starts a comment
+  while IFS= read -r line; do
+    line=${line%%#*}
+    [[ -n ${line// /} ]] && jobs+=("$(echo "$line" | sed 's/[[:space:]]*$//')")
+  done <bench/scripts/issue4_queue.txt
+  seeds=""
+fi
 for seed in $seeds; do
   case $which in
     antmaze | antpush | antfall)
@@ -48,7 +58,7 @@ for seed in $seeds; do
       for g in 2 4 8 16 32; do
         jobs+=("configs/antmaze_dgrl_hrac.yaml|antmaze_groups/dgrl_hrac_G${g}_s$seed|seed=$seed low.vq.groups=$g")
       done ;;
-    *) echo "unknown task '$which' (antmaze | antpush | antfall | ant-u | groups | explore | stay | goexplore | near | sub)" >&2; exit 2 ;;
+    *) echo "unknown task '$which' (antmaze | antpush | antfall | ant-u | groups | explore | stay | goexplore | near | sub | queue)" >&2; exit 2 ;;
   esac
 done
 run_one() {
@@ -58,9 +68,12 @@ run_one() {
   if [[ -f $dir/final_eval.json ]]; then echo "skip $name (done)"; return; fi
   start=$(date +%s)
   if [[ -f $dir/checkpoints/latest ]]; then
-    "$DGRL" train --resume "$dir" >>"$dir.log" 2>&1 || true
+    bin=$DGRL
+    [[ -f $dir.binary ]] && bin=$(cat "$dir.binary")
+    "$bin" train --resume "$dir" >>"$dir.log" 2>&1 || true
   else
     rm -rf "$dir"
+    echo "$DGRL" >"$dir.binary"
     # shellcheck disable=SC2086
     "$DGRL" train "$cfg" $overrides --out "$dir" >>"$dir.log" 2>&1 || true
   fi
