@@ -5,6 +5,7 @@
 # each pinned to one torch/OpenBLAS thread); append ">> runs/<task>/<name>.log".
 #   bench/scripts/hierarchy_runs.sh antmaze|antpush|antfall|ant-u|groups|explore|stay|goexplore|near|sub [seeds, default "0 1 2"]
 #   bench/scripts/hierarchy_runs.sh queue   # the runs issue 4 still needs, in the order of bench/scripts/issue4_queue.txt
+#   DRY=1 bench/scripts/hierarchy_runs.sh queue   # list the jobs and their state, start nothing
 # (explore: the graph planner with frontier exploration, configs/antmaze_graph_explore.yaml;
 #  stay: the same with planner.frontier_stay, configs/antmaze_graph_stay.yaml;
 #  goexplore: frontier exploration with random steps at the edge, configs/antmaze_graph_goexplore.yaml;
@@ -66,6 +67,9 @@ run_one() {
   dir=runs/$name
   mkdir -p "$(dirname "$dir")"
   if [[ -f $dir/final_eval.json ]]; then echo "skip $name (done)"; return; fi
+  # one process per run directory, even if the script is started twice
+  exec 9>"$dir.lock"
+  if ! flock -n 9; then echo "skip $name (another process trains it)"; return; fi
   start=$(date +%s)
   if [[ -f $dir/checkpoints/latest ]]; then
     bin=$DGRL
@@ -80,4 +84,15 @@ run_one() {
   echo "$name: $(( $(date +%s) - start )) s this call; $(tail -1 "$dir.log")"
 }
 export -f run_one
+# DRY=1: list the jobs (config|run|overrides) and their state, start nothing
+if [[ ${DRY:-0} == 1 ]]; then
+  for j in "${jobs[@]}"; do
+    IFS='|' read -r _ name _ <<<"$j"
+    state=new
+    [[ -f runs/$name/checkpoints/latest ]] && state=resumable
+    [[ -f runs/$name/final_eval.json ]] && state=done
+    echo "$j  [$state]"
+  done
+  exit 0
+fi
 printf '%s\n' "${jobs[@]}" | xargs -P 2 -I{} bash -c 'run_one "$@"' _ {}
