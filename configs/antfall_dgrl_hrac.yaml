@@ -12,7 +12,7 @@ train:
   warmup_steps: 10000
   explore_noise: 0.2
   random_eps: 0.1
-  updates_per_step: 0.5
+  updates_per_step: 0.5     # HRAC trains its controller once per env step; half here, for cost (agents_cost.md)
   end_on_success: false     # HRAC ends training episodes only at the time limit
   eval_interval: 10000
   eval_episodes: 10
