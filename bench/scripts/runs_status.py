@@ -3,7 +3,8 @@
 
 One line per run directory (runs/<task>/<name> with a config.yaml): its latest metrics step
 against total_steps, the latest checkpoint's step, the last evaluation's success and final
-distance, and whether it finished (final_eval.json). Reads files only; runs nothing.
+distance, whether it finished (final_eval.json), and the builds that trained it (history.json,
+older runs have none and show "-"). Reads files only; runs nothing.
   bench/scripts/runs_status.py [RUNS_ROOT, default runs]
 """
 import csv
@@ -41,9 +42,24 @@ def latest_checkpoint(run):
     return max(steps) if steps else None
 
 
+def builds(run):
+    """The commits that trained the run, in order, e.g. 'c40fa76' or 'c40fa76>1a2b3c4'."""
+    try:
+        with open(os.path.join(run, "history.json")) as f:
+            entries = json.load(f)
+    except (FileNotFoundError, ValueError):
+        return "-"
+    seen = []
+    for e in entries:
+        c = e.get("commit", "?") + (".dirty" if e.get("dirty") else "")
+        if not seen or seen[-1] != c:
+            seen.append(c)
+    return ">".join(seen) or "-"
+
+
 def main():
     root = sys.argv[1] if len(sys.argv) > 1 else "runs"
-    print(f"{'run':44} {'step':>9} {'of':>9} {'ckpt':>9} {'eval':>5} {'dist':>6}  state")
+    print(f"{'run':44} {'step':>9} {'of':>9} {'ckpt':>9} {'eval':>5} {'dist':>6}  {'builds':16} state")
     for task in sorted(os.listdir(root)):
         tdir = os.path.join(root, task)
         if not os.path.isdir(tdir):
@@ -69,7 +85,7 @@ def main():
             succ = f"{float(succ):.2f}" if succ not in ("", None) else "-"
             dist = f"{float(dist):.1f}" if dist not in ("", None) else "-"
             print(f"{task + '/' + name:44} {step:>9} {total or '-':>9} {ckpt if ckpt is not None else '-':>9} "
-                  f"{succ:>5} {dist:>6}  {state}")
+                  f"{succ:>5} {dist:>6}  {builds(run):16} {state}")
 
 
 if __name__ == "__main__":

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <iomanip>
 #include <limits>
@@ -13,6 +14,8 @@
 #include <sstream>
 
 #include "agent/high_level.h"
+#include "core/blas.h"
+#include "core/build_info.h"
 #include "core/checkpoint.h"
 #include "core/error.h"
 #include "core/fs.h"
@@ -185,7 +188,8 @@ std::string EvalResult::to_json() const {
                       {"decision_ms_per_step", decision_ms_per_step},
                       {"path_ratio", path_ratio},
                       {"geodesic", geodesic},
-                      {"geometry", geometry}};
+                      {"geometry", geometry},
+                      {"dgrl", build_version()}};
   return j.dump(2);
 }
 
@@ -264,6 +268,35 @@ void Trainer::open_tensorboard(bool fresh) {
   } else {
     tb_ = std::make_unique<EventWriter>(tb_dir, tb_file_);
   }
+}
+
+void Trainer::record_history(const char* event) {
+  const std::string path = dir_ + "/history.json";
+  nlohmann::json h = nlohmann::json::array();
+  if (file_exists(path)) {
+    h = nlohmann::json::parse(read_file(path), nullptr, /*allow_exceptions=*/false);
+    if (!h.is_array()) {
+      // informational only: training goes on, and the damaged file is kept beside the new one
+      std::filesystem::rename(path, path + ".damaged");
+      std::fprintf(stderr, "%s: not a JSON list; kept as history.json.damaged, starting anew\n",
+                   path.c_str());
+      h = nlohmann::json::array();
+    }
+  }
+  char host[256] = {0};
+  if (gethostname(host, sizeof host - 1) != 0) std::snprintf(host, sizeof host, "unknown");
+  const std::time_t now = std::time(nullptr);
+  char utc[32];
+  std::strftime(utc, sizeof utc, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  h.push_back({{"event", event},
+               {"step", step_},
+               {"dgrl", build_version()},
+               {"commit", build_commit()},
+               {"dirty", build_dirty()},
+               {"blas", blas_kernels().describe()},
+               {"host", host},
+               {"utc", utc}});
+  write_file_atomic(path, h.dump(2) + "\n");
 }
 
 void Trainer::truncate_logs() {
@@ -867,6 +900,7 @@ RunSummary Trainer::run(long long stop_after_steps) {
   auto hl = make_high_level(cfg_.high_level, graph_, *agent_, cfg_.planner, geometry_.get(),
                             manager_.get(), &explore_rng_);
   const long long started_at = step_;
+  if (step_ < ts.total_steps) record_history(step_ == 0 ? "start" : "resume");
   EpisodeRecord ep;
   Vec action(ad);
   Batch batch;

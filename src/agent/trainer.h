@@ -132,6 +132,10 @@ class Trainer {
   // TensorBoard file from what is left, so both logs hold each step exactly once.
   void truncate_logs();
   void open_tensorboard(bool fresh);
+  // Appends one entry to history.json for a stretch of training that begins now ("start" or
+  // "resume"): step, the build (core/build_info.h), BLAS kernels, host and time, so a run trained
+  // by several binaries says which trained what.
+  void record_history(const char* event);
   // A guard saw a NaN/Inf at `step`: throws RunStopped, or rolls back to the last checkpoint.
   void recover(const std::string& what, long long step);
 

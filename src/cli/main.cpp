@@ -16,6 +16,7 @@
 #include "agent/trainer.h"
 #include "commands.h"
 #include "core/blas.h"
+#include "core/build_info.h"
 #include "core/error.h"
 #include "core/fs.h"
 #include "core/heap.h"
@@ -64,7 +65,8 @@ int cmd_train(const std::string& config, const std::vector<std::string>& overrid
                trainer->config().env.c_str(), trainer->config().high_level.c_str(),
                trainer->config().low.bottleneck ? "DGRL+" : "", trainer->config().low.algo.c_str(),
                trainer->config().planner.geometry.c_str(), trainer->env().spec().protocol.c_str());
-  std::fprintf(stderr, "%s\n", blas_kernels().describe().c_str());
+  std::fprintf(stderr, "dgrl %s | %s\n", build_version().c_str(),
+               blas_kernels().describe().c_str());
   RunSummary s = trainer->run();
   std::printf("success_rate %.3f (%d episodes, %s protocol, high level %s)\n",
               s.final_eval.success_rate, s.final_eval.episodes, s.final_eval.env.c_str(),
@@ -277,6 +279,7 @@ int main(int argc, char** argv) {
   pin_compute_threads();
   CLI::App app{"dgrl: goal-conditioned RL with discrete goal codes as the planner's state"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", build_version());
 
   auto* train = app.add_subcommand("train", "train an agent (or continue one with --resume)");
   std::string config, out, resume;

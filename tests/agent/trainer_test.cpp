@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "core/build_info.h"
 #include "core/error.h"
 #include "core/fs.h"
 #include "learning/threads.h"
@@ -152,6 +153,38 @@ TEST(Trainer, ResumeAfterInterruptionMatchesAnUninterruptedRun) {
     EXPECT_EQ(ta->agent().encode(sg.goal.data()), tb->agent().encode(sg.goal.data()));
   }
   EXPECT_EQ(ta->graph().to_json(), tb->graph().to_json());
+
+  // history.json names the build of each stretch: one start for the straight run, a start and a
+  // resume (where the first part stopped) for the interrupted one
+  auto ha = nlohmann::json::parse(read_file(a + "/history.json"));
+  auto hb = nlohmann::json::parse(read_file(b + "/history.json"));
+  ASSERT_EQ(ha.size(), 1u);
+  ASSERT_EQ(hb.size(), 2u);
+  EXPECT_EQ(hb[0]["event"], "start");
+  EXPECT_EQ(hb[0]["step"], 0);
+  EXPECT_EQ(hb[1]["event"], "resume");
+  EXPECT_GT(hb[1]["step"].get<long long>(), 0);
+  EXPECT_LT(hb[1]["step"].get<long long>(), 1200);  // where the interrupted part stopped
+  EXPECT_EQ(hb[1]["commit"], build_commit());
+  EXPECT_EQ(hb[1]["dgrl"], build_version());
+  // a finished run that is asked to go on trains nothing and records nothing
+  Trainer::resume(a)->run();
+  EXPECT_EQ(nlohmann::json::parse(read_file(a + "/history.json")).size(), 1u);
+  // and the evaluation says which build made it
+  EXPECT_EQ(nlohmann::json::parse(read_file(a + "/final_eval.json"))["dgrl"], build_version());
+}
+
+// history.json is informational: a damaged one is set aside and training goes on.
+TEST(Trainer, ADamagedHistoryIsKeptAsideAndTrainingGoesOn) {
+  pin_compute_threads();
+  std::string d = fresh_dir("history");
+  { Trainer(tiny_config(), d).run(/*stop_after_steps=*/450); }
+  write_file_atomic(d + "/history.json", "{\"cut short");
+  Trainer::resume(d)->run(/*stop_after_steps=*/10);
+  EXPECT_EQ(read_file(d + "/history.json.damaged"), "{\"cut short");
+  auto h = nlohmann::json::parse(read_file(d + "/history.json"));
+  ASSERT_EQ(h.size(), 1u);
+  EXPECT_EQ(h[0]["event"], "resume");
 }
 
 // The share of random steps column of a run's metrics.csv (planner.explore_random_steps).
@@ -179,7 +212,7 @@ TEST(Trainer, RandomStepsAtTheEdgeOfTheGraphAreLoggedAndResumeExactly) {
   c.planner.explore_frontier = 1;
   c.planner.explore_random_steps = 40;
   c.planner.frontier_radius = 4;  // an untrained policy has to arrive near its edge node
-  c.train.total_steps = 3000;  // 9 episodes after the warm-up, for an untrained policy to arrive
+  c.train.total_steps = 3000;     // 9 episodes after the warm-up, for an untrained policy to arrive
   c.train.eval_interval = 1000;
   c.train.checkpoint_interval = 1000;
   std::string a = fresh_dir("random_straight"), b = fresh_dir("random_interrupted");

@@ -12,6 +12,7 @@
 #include <set>
 #include <string>
 
+#include "core/build_info.h"
 #include "core/fs.h"
 
 namespace {
@@ -245,6 +246,15 @@ TEST(Cli, BenchAgentsReportsTheCostSplitPerConfig) {
 }  // namespace
 
 namespace {
+
+// --version names the build: the project version and the commit (core/build_info.h).
+TEST(Cli, VersionNamesTheCommit) {
+  Result r = run_shell(dgrl_exe() + " --version 2>&1");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(r.out.rfind(std::string(dgrl::build_version_number()) + "+" + dgrl::build_commit(), 0),
+            0u)
+      << r.out;
+}
 
 // Started without OPENBLAS_CORETYPE, dgrl runs OpenBLAS kernels that suit the CPU (on CPUs that
 // Debian's OpenBLAS misreads it sets the variable and execs itself again) and says which.
