@@ -204,7 +204,7 @@ TEST(TD3Agent, ARelativeGoalPolicyIsTheSameEverywhere) {
 }
 
 // act_batch works through big batches (HRAC's correction asks for ~15k rows) in chunks; every row
-// still gets the action act() gives it, across the chunk boundaries.
+// still gets the action a one-row call gives it, across the chunk boundaries.
 TEST(TD3Agent, BatchedActionsMatchSingleActionsAcrossChunks) {
   pin_compute_threads();
   EnvSpec sp = spec2d();
