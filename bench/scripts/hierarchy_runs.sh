@@ -6,6 +6,7 @@
 #   bench/scripts/hierarchy_runs.sh antmaze|antpush|antfall|ant-u|groups|explore|stay|goexplore|near|sub [seeds, default "0 1 2"]
 #   bench/scripts/hierarchy_runs.sh queue   # the runs issue 4 still needs, in the order of bench/scripts/issue4_queue.txt
 #   DRY=1 bench/scripts/hierarchy_runs.sh queue   # list the jobs and their state, start nothing
+#   JOBS=1 bench/scripts/hierarchy_runs.sh queue  # one run at a time (default 2)
 # (explore: the graph planner with frontier exploration, configs/antmaze_graph_explore.yaml;
 #  stay: the same with planner.frontier_stay, configs/antmaze_graph_stay.yaml;
 #  goexplore: frontier exploration with random steps at the edge, configs/antmaze_graph_goexplore.yaml;
@@ -95,4 +96,6 @@ if [[ ${DRY:-0} == 1 ]]; then
   done
   exit 0
 fi
-printf '%s\n' "${jobs[@]}" | xargs -P 2 -I{} bash -c 'run_one "$@"' _ {}
+# JOBS=1 trains one run at a time: beside each other two runs share caches and memory bandwidth
+# and each moves at ~0.55-0.6x, so one at a time finishes a run within one session.
+printf '%s\n' "${jobs[@]}" | xargs -P "${JOBS:-2}" -I{} bash -c 'run_one "$@"' _ {}

@@ -54,6 +54,15 @@ std::string best_core_for_cpu() {
 
 }  // namespace
 
+std::string faster_core(const std::string& core, const std::string& cpu_best) {
+  static const char* kAvx2Only[] = {"haswell", "zen", "zen2", "zen3", "excavator"};
+  if (lower(cpu_best) != "skylakex") return "";
+  std::string c = lower(core);
+  for (const char* k : kAvx2Only)
+    if (c == k) return cpu_best;
+  return "";
+}
+
 void ensure_fast_blas_kernels(char** argv) {
   if (std::getenv(kCoreVar)) return;  // the user's (or our earlier exec's) choice stands
   std::string core = openblas_core();
@@ -80,6 +89,7 @@ BlasKernels blas_kernels() {
   if (detected && lower(detected) != lower(k.core)) k.detected = detected;
   k.fallback = k.library == "OpenBLAS" && !k.core.empty() && !has_avx2_kernels(k.core) &&
                !best_core_for_cpu().empty();
+  if (k.library == "OpenBLAS") k.faster = faster_core(k.core, best_core_for_cpu());
   return k;
 }
 
@@ -88,6 +98,9 @@ std::string BlasKernels::describe() const {
   std::string s = "BLAS: OpenBLAS " + (core.empty() ? std::string("(core unknown)") : core);
   if (!detected.empty()) s += " (OpenBLAS read this CPU as " + detected + "; set by dgrl)";
   if (fallback) s += " (a fallback on this CPU; set OPENBLAS_CORETYPE=" + best_core_for_cpu() + ")";
+  if (!faster.empty())
+    s +=
+        " (this CPU also runs the faster " + faster + " kernels: OPENBLAS_CORETYPE=" + faster + ")";
   return s;
 }
 

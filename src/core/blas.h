@@ -13,6 +13,7 @@ struct BlasKernels {
   std::string core;              // the kernel set in use (OpenBLAS's name), empty if unknown
   std::string detected;          // what OpenBLAS chose by itself, when dgrl overrode it
   bool fallback = false;         // OpenBLAS runs pre-AVX2 kernels on a CPU that has AVX2
+  std::string faster;            // a faster kernel set this CPU runs (see faster_core), or empty
   std::string describe() const;  // one line for run headers and benchmark results
 };
 
@@ -23,5 +24,12 @@ struct BlasKernels {
 void ensure_fast_blas_kernels(char** argv);
 
 BlasKernels blas_kernels();
+
+// The kernel set to suggest when OpenBLAS runs AVX2-only kernels (`core`) on a CPU whose best set
+// (`cpu_best`, as OpenBLAS names it) is SkylakeX; empty otherwise. Seen on an AVX-512 AMD EPYC
+// (Zen 5) whose environment pins OPENBLAS_CORETYPE=Haswell: SkylakeX ran a 300-300 TD3 update
+// 1.34x faster, with the same sgemm results. dgrl only suggests it: a set OPENBLAS_CORETYPE is
+// the user's (or the machine's) choice, and an unset one on such a CPU is OpenBLAS's.
+std::string faster_core(const std::string& core, const std::string& cpu_best);
 
 }  // namespace dgrl
