@@ -8,9 +8,15 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 task=${1:?task: antmaze | antpush | antfall | ant-u | antmaze_groups}
-# runs with at least one evaluation row (a run stopped before its first one has nothing to show)
-dirs=$(for d in $(find "runs/$task" -mindepth 1 -maxdepth 1 -type d | sort); do
+# runs with at least one evaluation row (a run stopped before its first one has nothing to show):
+# those in runs/<task>/, and the records that bench/scripts/keep_runs.sh kept in
+# bench/results/runs/<task>/ of runs this machine no longer has
+kept=bench/results/runs/$task
+dirs=$(for d in $( (find "runs/$task" "$kept" -mindepth 1 -maxdepth 1 -type d 2>/dev/null || true) |
+  sort); do
+  if [[ $d == "$kept"/* && -d runs/$task/$(basename "$d") ]]; then continue; fi
   if [[ -f $d/metrics.csv && $(wc -l <"$d/metrics.csv") -gt 1 ]]; then echo "$d"; fi; done)
+[[ -n $dirs ]] || { echo "hierarchy_report: no runs in runs/$task or $kept" >&2; exit 2; }
 out=bench/results/$task.md
 for m in eval/success_rate rollout/success_rate eval/final_distance; do
   name=$(echo "$m" | tr '/' '_')

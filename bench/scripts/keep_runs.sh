@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Copies the small records of each run under runs/<task>/ (config.yaml, metrics.csv, history.json,
+# final_eval.json, eval_*.json: what `dgrl compare` and `dgrl plot` read, ~40 KB a run) into
+# bench/results/runs/<task>/<name>/, so the results outlive the machine: runs/ is not in git, and
+# a new machine starts without it (session 11 lost two half-trained runs that way). Checkpoints,
+# graphs and TensorBoard files stay in runs/. A kept record is a valid RUN_DIR for compare/plot;
+# hierarchy_report.sh uses it for runs that runs/ no longer has.
+#   bench/scripts/keep_runs.sh antpush antfall      # or no task: every task under runs/
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+tasks=("$@")
+if ((${#tasks[@]} == 0)); then
+  mapfile -t tasks < <(find runs -mindepth 1 -maxdepth 1 -type d ! -name bin -printf '%f\n' | sort)
+fi
+for task in "${tasks[@]}"; do
+  [[ -d runs/$task ]] || { echo "keep_runs: no runs/$task" >&2; exit 2; }
+  for d in runs/"$task"/*/; do
+    d=${d%/}
+    [[ -f $d/config.yaml && -f $d/metrics.csv ]] || continue
+    keep=bench/results/runs/$task/$(basename "$d")
+    mkdir -p "$keep.tmp"
+    for f in "$d"/config.yaml "$d"/metrics.csv "$d"/history.json "$d"/final_eval.json "$d"/eval_*.json; do
+      [[ -f $f ]] && cp "$f" "$keep.tmp/"
+    done
+    rm -rf "$keep" && mv "$keep.tmp" "$keep"  # whole records only
+    echo "kept $keep ($(du -sk "$keep" | cut -f1) KB)"
+  done
+done
