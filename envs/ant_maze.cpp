@@ -475,6 +475,19 @@ int AntMazeEnv::block_qpos(int block, int axis) const {
   return block_qpos_[static_cast<size_t>(block)][static_cast<size_t>(axis)];
 }
 
+MapFeatures AntMazeEnv::map_features() const {
+  const double s = maze_.cell_size;
+  const auto cell_rect = [&](const std::array<int, 2>& cell, double half) {
+    auto c = maze_.cell_center(cell[0], cell[1]);
+    return Rect{c[0] - half, c[1] - half, c[0] + half, c[1] + half};
+  };
+  MapFeatures f;
+  for (const auto& cell : extras_.chasm_cells) f.chasms.push_back(cell_rect(cell, 0.5 * s));
+  for (const AntBlock& b : extras_.blocks)
+    f.blocks.push_back(cell_rect(b.cell, 0.5 * s * kBlockShrink));
+  return f;
+}
+
 bool AntMazeEnv::blocked_cell(double x, double y) const {
   auto c = maze_.cell_of(x, y);
   for (const auto& k : extras_.chasm_cells)

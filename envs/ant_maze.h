@@ -160,6 +160,7 @@ class AntMazeEnv : public GoalEnv, public MujocoEnv {
   // terminated = success, truncated = steps >= max_episode_steps.
   StepResult step(const Vec& action) override;
   const MazeSpec* maze() const override { return &maze_; }
+  MapFeatures map_features() const override;
   std::string mjcf() const override { return mjcf_; }
   // "<mt19937_64 state>|<eval episode counter>"
   std::string rng_state() const override;

@@ -196,6 +196,7 @@ class ImageObsEnv : public GoalEnv, public MujocoEnv {
   void compute_reward(const double* achieved, const double* desired, int n,
                       double* out) const override;
   const MazeSpec* maze() const override { return inner_->maze(); }
+  MapFeatures map_features() const override { return inner_->map_features(); }
   std::string mjcf() const override { return inner_->mjcf(); }
   std::string rng_state() const override { return inner_->rng_state(); }
   void set_rng_state(const std::string& s) override { inner_->set_rng_state(s); }

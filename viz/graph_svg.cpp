@@ -173,6 +173,22 @@ std::string graph_to_svg(const GoalGraph& g, const MazeSpec* maze, const SvgOpti
     }
     os << "</g>\n";
   }
+  const auto rect = [&](const char* cls, const Rect& r, const std::string& title) {
+    os << "<rect class=\"" << cls << "\" x=\"" << px(X(r.x_min)) << "\" y=\"" << px(Y(r.y_max))
+       << "\" width=\"" << px((r.x_max - r.x_min) * s) << "\" height=\""
+       << px((r.y_max - r.y_min) * s) << "\"><title>" << title << "</title></rect>\n";
+  };
+  // a chasm is a hole in the floor, a block an obstacle the ant can move: both under the graph
+  if (!opt.features.chasms.empty()) {
+    os << "<g class=\"chasms\" fill=\"#9ecae1\" stroke=\"#4a7fa8\" stroke-dasharray=\"4 3\">\n";
+    for (const Rect& r : opt.features.chasms) rect("chasm", r, "chasm (no floor)");
+    os << "</g>\n";
+  }
+  if (!opt.features.blocks.empty()) {
+    os << "<g class=\"blocks\" fill=\"#c49a6c\" fill-opacity=\"0.6\" stroke=\"#7a5530\">\n";
+    for (const Rect& r : opt.features.blocks) rect("block", r, "movable block (start)");
+    os << "</g>\n";
+  }
 
   // edges under the nodes; the group opacity also fades the arrowheads
   os << "<g class=\"edges\" stroke=\"#555\" stroke-width=\"" << px(opt.edge_width)

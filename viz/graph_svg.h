@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/goal_env.h"
 #include "core/maze_spec.h"
 #include "graph/goal_graph.h"
 
@@ -27,12 +28,15 @@ struct SvgOptions {
   std::vector<std::array<double, 2>> trajectory;
   std::optional<std::array<double, 2>> start;  // world point marked with a triangle
   std::optional<std::array<double, 2>> goal;   // world point marked with a star
-  std::string title;                           // caption under the map; empty: none
+  MapFeatures features;  // chasms and movable blocks drawn over the floor (GoalEnv::map_features)
+  std::string title;     // caption under the map; empty: none
 };
 
 // A complete SVG document. The map shows maze->bounds() when a maze is given (so pictures of the
 // same maze line up) and its wall_rects() as <rect class="wall">; without a maze, the box around
-// the node prototypes and start/goal. World y points up, so it is flipped for SVG. Elements:
+// the node prototypes and start/goal. World y points up, so it is flipped for SVG. Chasms are
+// <rect class="chasm">, movable blocks <rect class="block"> at their start, both with a <title>.
+// Elements:
 // one <circle class="node"> per node and one <line class="edge"> per usable edge (pruned and
 // rarely seen ones are left out, as search ignores them), each with a <title>; the plan as one
 // <polyline class="plan">, the trajectory as <polyline class="trajectory">; a legend of the colour

@@ -59,6 +59,7 @@ std::string graph_picture(Trainer& t, int plan_episode, int color_group) {
                  std::to_string(tr.achieved.size()) + " steps (first of " +
                  std::to_string(tr.plans.size()) + " plans)";
   }
+  opt.features = t.env().map_features();
   return graph_to_svg(g, t.env().maze(), opt);
 }
 

@@ -54,6 +54,12 @@ enum class ResetMode {
   kEval,   // the evaluation protocol's start and goal (small start noise only)
 };
 
+// What a map of an env shows besides its maze's walls, as world (x, y) rectangles.
+struct MapFeatures {
+  std::vector<Rect> chasms;  // free cells with no floor (AntFall): the ant falls in
+  std::vector<Rect> blocks;  // movable blocks where every episode starts them (AntPush, AntFall)
+};
+
 class GoalEnv {
  public:
   virtual ~GoalEnv() = default;
@@ -69,6 +75,8 @@ class GoalEnv {
                               double* out) const;
   // The maze this env was built from, or nullptr.
   virtual const MazeSpec* maze() const { return nullptr; }
+  // Chasms and movable blocks, for pictures (`dgrl graph export`); none for most envs.
+  virtual MapFeatures map_features() const { return {}; }
   // The generated MJCF, if the env is MuJoCo-based.
   virtual std::string mjcf() const { return {}; }
   // The env's own random stream, for checkpoints. Checkpoints are taken between episodes, so

@@ -262,6 +262,32 @@ TEST(AntMaze, AntFallsIntoTheChasm) {
   EXPECT_EQ(env->observe().achieved_goal.size(), 3u);
 }
 
+// What `dgrl graph export` draws besides the walls: AntFall's chasm cells (3, 1) and (3, 2) and its
+// block in cell (2, 2), AntPush's block in cell (2, 2), nothing for AntMaze.
+TEST(AntMaze, MapFeaturesAreTheChasmsAndTheBlocksAtTheirStart) {
+  const MapFeatures fall = ant("antfall")->map_features();
+  ASSERT_EQ(fall.chasms.size(), 2u);
+  EXPECT_DOUBLE_EQ(fall.chasms[0].x_min, -4.0);
+  EXPECT_DOUBLE_EQ(fall.chasms[0].y_min, 12.0);
+  EXPECT_DOUBLE_EQ(fall.chasms[0].x_max, 4.0);
+  EXPECT_DOUBLE_EQ(fall.chasms[0].y_max, 20.0);
+  EXPECT_DOUBLE_EQ(fall.chasms[1].x_min, 4.0);
+  ASSERT_EQ(fall.blocks.size(), 1u);
+  EXPECT_NEAR(0.5 * (fall.blocks[0].x_min + fall.blocks[0].x_max), 8.0, 1e-12);
+  EXPECT_NEAR(0.5 * (fall.blocks[0].y_min + fall.blocks[0].y_max), 8.0, 1e-12);
+  EXPECT_NEAR(fall.blocks[0].x_max - fall.blocks[0].x_min, 8.0 * AntMazeEnv::kBlockShrink, 1e-12);
+
+  const MapFeatures push = ant("antpush")->map_features();
+  EXPECT_TRUE(push.chasms.empty());
+  ASSERT_EQ(push.blocks.size(), 1u);
+  EXPECT_NEAR(0.5 * (push.blocks[0].x_min + push.blocks[0].x_max), 0.0, 1e-12);
+  EXPECT_NEAR(0.5 * (push.blocks[0].y_min + push.blocks[0].y_max), 8.0, 1e-12);
+
+  const MapFeatures maze = ant("antmaze")->map_features();
+  EXPECT_TRUE(maze.chasms.empty());
+  EXPECT_TRUE(maze.blocks.empty());
+}
+
 TEST(AntMaze, FallBlockPushedIntoTheChasmBecomesABridge) {
   auto env = ant("antfall");
   env->reset(1, ResetMode::kEval);

@@ -77,6 +77,31 @@ TEST(GraphSvg, NodesEdgesAndWalls) {
   EXPECT_NE(svg.find("4 nodes, 3 of 4 edges usable"), std::string::npos);
 }
 
+TEST(GraphSvg, ChasmsAndBlocksAreDrawnOverTheFloor) {
+  const GoalGraph g = maze_graph();
+  const MazeSpec maze = parse_maze(kU);
+  SvgOptions opt;
+  EXPECT_EQ(graph_to_svg(g, &maze, opt).find("class=\"chasm\""), std::string::npos);
+  opt.features.chasms = {Rect{2, -2, 6, 2}};
+  opt.features.blocks = {Rect{6, -2, 10, 2}, Rect{6, 6, 10, 10}};
+  const std::string svg = graph_to_svg(g, &maze, opt);
+  EXPECT_EQ(count(svg, "<rect class=\"chasm\""), 1);
+  EXPECT_EQ(count(svg, "<rect class=\"block\""), 2);
+  // the map's scale: the chasm (x from 2, 4 wide) and the first block (x from 6) are one width
+  // apart
+  const auto attr = [&](const std::string& cls, const std::string& name) {
+    const size_t at = svg.find("<rect class=\"" + cls + "\"");
+    const size_t v = svg.find(" " + name + "=\"", at) + name.size() + 3;
+    return std::stod(svg.substr(v));
+  };
+  EXPECT_NEAR(attr("block", "x") - attr("chasm", "x"), attr("chasm", "width"), 0.02);
+  EXPECT_NEAR(attr("block", "y"), attr("chasm", "y"), 0.02);
+  EXPECT_NE(svg.find("<title>chasm (no floor)</title>"), std::string::npos) << svg;
+  EXPECT_NE(svg.find("<title>movable block (start)</title>"), std::string::npos) << svg;
+  // under the graph: every feature comes before the first node
+  EXPECT_LT(svg.rfind("class=\"block\""), svg.find("<circle"));
+}
+
 TEST(GraphSvg, WorldYPointsUp) {
   // U-maze bounds: x, y in [-6, 14]; 800 px wide, margin 24: 37.6 px per unit, top at y = 14
   const MazeSpec maze = parse_maze(kU);
