@@ -164,20 +164,21 @@ std::string graph_to_svg(const GoalGraph& g, const MazeSpec* maze, const SvgOpti
   os << "<rect class=\"frame\" x=\"" << px(ox) << "\" y=\"" << px(m) << "\" width=\"" << px(map_w)
      << "\" height=\"" << px(map_h) << "\" fill=\"#fafafa\" stroke=\"#cccccc\"/>\n";
 
-  if (maze) {
-    os << "<g class=\"walls\" fill=\"#3c3c3c\">\n";
-    for (const Rect& r : maze->wall_rects()) {
-      os << "<rect class=\"wall\" x=\"" << px(X(r.x_min)) << "\" y=\"" << px(Y(r.y_max))
-         << "\" width=\"" << px((r.x_max - r.x_min) * s) << "\" height=\""
-         << px((r.y_max - r.y_min) * s) << "\"/>\n";
-    }
-    os << "</g>\n";
-  }
-  const auto rect = [&](const char* cls, const Rect& r, const std::string& title) {
+  // a world rectangle; walls are many and carry no <title>
+  const auto rect = [&](const char* cls, const Rect& r, const char* title) {
     os << "<rect class=\"" << cls << "\" x=\"" << px(X(r.x_min)) << "\" y=\"" << px(Y(r.y_max))
        << "\" width=\"" << px((r.x_max - r.x_min) * s) << "\" height=\""
-       << px((r.y_max - r.y_min) * s) << "\"><title>" << title << "</title></rect>\n";
+       << px((r.y_max - r.y_min) * s) << "\"";
+    if (title)
+      os << "><title>" << title << "</title></rect>\n";
+    else
+      os << "/>\n";
   };
+  if (maze) {
+    os << "<g class=\"walls\" fill=\"#3c3c3c\">\n";
+    for (const Rect& r : maze->wall_rects()) rect("wall", r, nullptr);
+    os << "</g>\n";
+  }
   // a chasm is a hole in the floor, a block an obstacle the ant can move: both under the graph
   if (!opt.features.chasms.empty()) {
     os << "<g class=\"chasms\" fill=\"#9ecae1\" stroke=\"#4a7fa8\" stroke-dasharray=\"4 3\">\n";

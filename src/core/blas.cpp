@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <initializer_list>
 
 namespace dgrl {
 namespace {
@@ -32,13 +33,17 @@ std::string lower(std::string s) {
 
 // OpenBLAS's x86-64 cores that have at least AVX2 kernels. Anything else on an AVX2 CPU is a
 // fallback; which of these suits a given AVX2 CPU best is left to OpenBLAS.
-bool has_avx2_kernels(const std::string& core) {
-  static const char* kCores[] = {"haswell", "skylakex", "cooperlake", "sapphirerapids", "zen",
-                                 "zen2",    "zen3",     "zen4",       "excavator"};
+bool in(const std::string& core, std::initializer_list<const char*> names) {
   std::string c = lower(core);
-  for (const char* k : kCores)
+  for (const char* k : names)
     if (c == k) return true;
   return false;
+}
+bool has_avx512_kernels(const std::string& core) {
+  return in(core, {"skylakex", "cooperlake", "sapphirerapids", "zen4"});
+}
+bool has_avx2_kernels(const std::string& core) {
+  return has_avx512_kernels(core) || in(core, {"haswell", "zen", "zen2", "zen3", "excavator"});
 }
 
 // The kernel set this CPU can run: SkylakeX needs AVX-512 F/CD/BW/DQ/VL, Haswell AVX2 + FMA.
@@ -55,12 +60,8 @@ std::string best_core_for_cpu() {
 }  // namespace
 
 std::string faster_core(const std::string& core, const std::string& cpu_best) {
-  static const char* kAvx2Only[] = {"haswell", "zen", "zen2", "zen3", "excavator"};
-  if (lower(cpu_best) != "skylakex") return "";
-  std::string c = lower(core);
-  for (const char* k : kAvx2Only)
-    if (c == k) return cpu_best;
-  return "";
+  const bool avx2_only = has_avx2_kernels(core) && !has_avx512_kernels(core);
+  return avx2_only && lower(cpu_best) == "skylakex" ? cpu_best : "";
 }
 
 void ensure_fast_blas_kernels(char** argv) {
@@ -87,9 +88,10 @@ BlasKernels blas_kernels() {
   k.library = dlsym(RTLD_DEFAULT, "openblas_get_config") ? "OpenBLAS" : "other";
   const char* detected = std::getenv(kDetectedVar);
   if (detected && lower(detected) != lower(k.core)) k.detected = detected;
-  k.fallback = k.library == "OpenBLAS" && !k.core.empty() && !has_avx2_kernels(k.core) &&
-               !best_core_for_cpu().empty();
-  if (k.library == "OpenBLAS") k.faster = faster_core(k.core, best_core_for_cpu());
+  const std::string best = best_core_for_cpu();
+  k.fallback =
+      k.library == "OpenBLAS" && !k.core.empty() && !has_avx2_kernels(k.core) && !best.empty();
+  if (k.library == "OpenBLAS") k.faster = faster_core(k.core, best);
   return k;
 }
 
