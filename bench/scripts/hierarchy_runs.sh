@@ -7,6 +7,9 @@
 #   bench/scripts/hierarchy_runs.sh queue   # the runs issue 4 still needs, in the order of bench/scripts/issue4_queue.txt
 #   DRY=1 bench/scripts/hierarchy_runs.sh queue   # list the jobs and their state, start nothing
 #   JOBS=1 bench/scripts/hierarchy_runs.sh queue  # one run at a time (default 2)
+#   ONLY='antmaze/graph_s[01]' bench/scripts/hierarchy_runs.sh queue  # only the jobs whose run name matches (grep -E)
+# A job also counts as done when its kept record (bench/scripts/keep_runs.sh) has final_eval.json:
+# a new machine has no runs/, and a finished run is not trained again.
 # (explore: the graph planner with frontier exploration, configs/antmaze_graph_explore.yaml;
 #  stay: the same with planner.frontier_stay, configs/antmaze_graph_stay.yaml;
 #  goexplore: frontier exploration with random steps at the edge, configs/antmaze_graph_goexplore.yaml;
@@ -31,6 +34,7 @@ if [[ $which == queue ]]; then
   done <bench/scripts/issue4_queue.txt
   seeds=""
 fi
+done_record() { [[ -f runs/$1/final_eval.json || -f bench/results/runs/$1/final_eval.json ]]; }
 for seed in $seeds; do
   case $which in
     antmaze | antpush | antfall)
@@ -67,7 +71,7 @@ run_one() {
   IFS='|' read -r cfg name overrides <<<"$1"
   dir=runs/$name
   mkdir -p "$(dirname "$dir")"
-  if [[ -f $dir/final_eval.json ]]; then echo "skip $name (done)"; return; fi
+  if done_record "$name"; then echo "skip $name (done)"; return; fi
   # one process per run directory, even if the script is started twice
   exec 9>"$dir.lock"
   if ! flock -n 9; then echo "skip $name (another process trains it)"; return; fi
@@ -84,14 +88,23 @@ run_one() {
   fi
   echo "$name: $(( $(date +%s) - start )) s this call; $(tail -1 "$dir.log")"
 }
-export -f run_one
+export -f run_one done_record
+if [[ -n ${ONLY:-} ]]; then
+  kept=()
+  for j in "${jobs[@]}"; do
+    IFS='|' read -r _ name _ <<<"$j"
+    if echo "$name" | grep -Eq -- "$ONLY"; then kept+=("$j"); fi
+  done
+  (( ${#kept[@]} )) || { echo "ONLY='$ONLY' matches no job" >&2; exit 2; }
+  jobs=("${kept[@]}")
+fi
 # DRY=1: list the jobs (config|run|overrides) and their state, start nothing
 if [[ ${DRY:-0} == 1 ]]; then
   for j in "${jobs[@]}"; do
     IFS='|' read -r _ name _ <<<"$j"
     state=new
     [[ -f runs/$name/checkpoints/latest ]] && state=resumable
-    [[ -f runs/$name/final_eval.json ]] && state=done
+    done_record "$name" && state=done
     echo "$j  [$state]"
   done
   exit 0
