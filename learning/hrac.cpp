@@ -439,51 +439,58 @@ namespace {
 torch::Tensor i64(long long v) { return torch::tensor(static_cast<int64_t>(v)); }
 }  // namespace
 
-std::string HRACManager::save() const {
+std::string HRACManager::save() const { return archive(false); }
+std::string HRACManager::save_policy() const { return archive(true); }
+
+std::string HRACManager::archive(bool policy_only) const {
   Impl& m = *impl_;
   torch::serialize::OutputArchive ar;
+  if (policy_only) ar.write("policy_only", i64(1));
   save_module(ar, "actor", *m.actor);
-  save_module(ar, "actor_t", *m.actor_t);
   save_module(ar, "q1", *m.q1);
   save_module(ar, "q2", *m.q2);
-  save_module(ar, "q1_t", *m.q1_t);
-  save_module(ar, "q2_t", *m.q2_t);
   save_module(ar, "psi", *m.psi);
-  save_opt(ar, "actor_opt", *m.actor_opt);
-  save_opt(ar, "critic_opt", *m.critic_opt);
-  save_opt(ar, "psi_opt", *m.psi_opt);
   ar.write("updates", i64(m.updates));
-  ar.write("added", i64(m.added));
   ar.write("adjacency_trainings", i64(m.adjacency_trainings));
-  ar.write("pending_states", i64(m.pending_states));
   ar.write("losses", torch::tensor(std::vector<double>{m.last_actor_loss, m.last_adj_loss,
                                                        m.last_adjacency_loss},
                                    torch::kFloat64));
-  // only the filled part of the ring is written
-  const size_t n = static_cast<size_t>(m.size());
-  auto prefix = [&](const std::vector<float>& v, size_t per) {
-    return std::vector<float>(v.begin(), v.begin() + n * per);
-  };
-  put_vec(ar, "r_obs0", prefix(m.r_obs0, m.od));
-  put_vec(ar, "r_goal", prefix(m.r_goal, m.gd));
-  put_vec(ar, "r_sg", prefix(m.r_sg, m.gd));
-  put_vec(ar, "r_ag0", prefix(m.r_ag0, m.gd));
-  put_vec(ar, "r_agend", prefix(m.r_agend, m.gd));
-  put_vec(ar, "r_obsend", prefix(m.r_obsend, m.od));
-  put_vec(ar, "r_obs", prefix(m.r_obs, static_cast<size_t>(m.k) * m.od));
-  put_vec(ar, "r_act", prefix(m.r_act, static_cast<size_t>(m.k) * m.ad));
-  put_vec(ar, "r_rew", prefix(m.r_rew, 1));
-  put_vec(ar, "r_term", prefix(m.r_term, 1));
-  put_vec(ar, "r_steps", prefix(m.r_steps, 1));
-  put_vec(ar, "cell_center", m.cell_center);
-  put_vec(ar, "pending", m.pending);
-  put_vec(ar, "pending_len", m.pending_len);
-  const int cells = static_cast<int>(m.cell_index.size());
-  std::vector<float> adj_rows;
-  for (int i = 0; i < cells; ++i)
-    for (int j = 0; j < cells; ++j)
-      adj_rows.push_back(m.adj[static_cast<size_t>(i) * m.s.adj_max_cells + j]);
-  put_vec(ar, "adj", adj_rows);
+  if (!policy_only) {
+    save_module(ar, "actor_t", *m.actor_t);
+    save_module(ar, "q1_t", *m.q1_t);
+    save_module(ar, "q2_t", *m.q2_t);
+    save_opt(ar, "actor_opt", *m.actor_opt);
+    save_opt(ar, "critic_opt", *m.critic_opt);
+    save_opt(ar, "psi_opt", *m.psi_opt);
+    // the replay, the pending adjacency states and the adjacency cells: what training goes on from
+    ar.write("added", i64(m.added));
+    ar.write("pending_states", i64(m.pending_states));
+    // only the filled part of the ring is written
+    const size_t n = static_cast<size_t>(m.size());
+    auto prefix = [&](const std::vector<float>& v, size_t per) {
+      return std::vector<float>(v.begin(), v.begin() + n * per);
+    };
+    put_vec(ar, "r_obs0", prefix(m.r_obs0, m.od));
+    put_vec(ar, "r_goal", prefix(m.r_goal, m.gd));
+    put_vec(ar, "r_sg", prefix(m.r_sg, m.gd));
+    put_vec(ar, "r_ag0", prefix(m.r_ag0, m.gd));
+    put_vec(ar, "r_agend", prefix(m.r_agend, m.gd));
+    put_vec(ar, "r_obsend", prefix(m.r_obsend, m.od));
+    put_vec(ar, "r_obs", prefix(m.r_obs, static_cast<size_t>(m.k) * m.od));
+    put_vec(ar, "r_act", prefix(m.r_act, static_cast<size_t>(m.k) * m.ad));
+    put_vec(ar, "r_rew", prefix(m.r_rew, 1));
+    put_vec(ar, "r_term", prefix(m.r_term, 1));
+    put_vec(ar, "r_steps", prefix(m.r_steps, 1));
+    put_vec(ar, "cell_center", m.cell_center);
+    put_vec(ar, "pending", m.pending);
+    put_vec(ar, "pending_len", m.pending_len);
+    const int cells = static_cast<int>(m.cell_index.size());
+    std::vector<float> adj_rows;
+    for (int i = 0; i < cells; ++i)
+      for (int j = 0; j < cells; ++j)
+        adj_rows.push_back(m.adj[static_cast<size_t>(i) * m.s.adj_max_cells + j]);
+    put_vec(ar, "adj", adj_rows);
+  }
   std::ostringstream os;
   ar.save_to(os);
   return os.str();
@@ -495,25 +502,19 @@ void HRACManager::load(const std::string& bytes, const std::string& source) {
     torch::serialize::InputArchive ar;
     std::istringstream is(bytes);
     ar.load_from(is);
+    torch::Tensor po;
+    const bool policy_only = ar.try_read("policy_only", po);
     load_module(ar, "actor", *m.actor);
-    load_module(ar, "actor_t", *m.actor_t);
     load_module(ar, "q1", *m.q1);
     load_module(ar, "q2", *m.q2);
-    load_module(ar, "q1_t", *m.q1_t);
-    load_module(ar, "q2_t", *m.q2_t);
     load_module(ar, "psi", *m.psi);
-    load_opt(ar, "actor_opt", *m.actor_opt);
-    load_opt(ar, "critic_opt", *m.critic_opt);
-    load_opt(ar, "psi_opt", *m.psi_opt);
     auto read_int = [&](const std::string& key) {
       torch::Tensor v;  // a fresh tensor each time: reading into a defined one keeps its dtype
       ar.read(key, v);
       return static_cast<long long>(v.item<int64_t>());
     };
     m.updates = read_int("updates");
-    m.added = read_int("added");
     m.adjacency_trainings = read_int("adjacency_trainings");
-    m.pending_states = read_int("pending_states");
     torch::Tensor losses;
     ar.read("losses", losses);
     losses = losses.to(torch::kFloat64).contiguous();
@@ -522,6 +523,22 @@ void HRACManager::load(const std::string& bytes, const std::string& source) {
     m.last_actor_loss = losses.data_ptr<double>()[0];
     m.last_adj_loss = losses.data_ptr<double>()[1];
     m.last_adjacency_loss = losses.data_ptr<double>()[2];
+    if (policy_only) {
+      // targets equal the networks, optimizers start fresh, the replay stays empty: a manager
+      // that proposes subgoals for evaluation
+      hard_update(*m.actor_t, *m.actor);
+      hard_update(*m.q1_t, *m.q1);
+      hard_update(*m.q2_t, *m.q2);
+      return;
+    }
+    load_module(ar, "actor_t", *m.actor_t);
+    load_module(ar, "q1_t", *m.q1_t);
+    load_module(ar, "q2_t", *m.q2_t);
+    load_opt(ar, "actor_opt", *m.actor_opt);
+    load_opt(ar, "critic_opt", *m.critic_opt);
+    load_opt(ar, "psi_opt", *m.psi_opt);
+    m.added = read_int("added");
+    m.pending_states = read_int("pending_states");
     const size_t n = static_cast<size_t>(m.size());
     auto fill = [&](const std::string& key, std::vector<float>* v, size_t per) {
       std::vector<float> tmp(n * per);

@@ -115,9 +115,14 @@ class HRACManager {
   long long updates() const;
 
   std::string save() const;
+  // The networks alone (actor, critics, adjacency network), without targets, optimizer moments,
+  // replay or adjacency cells, for `dgrl export`; load() takes either, and a manager loaded
+  // from it proposes subgoals but has nothing to train on.
+  std::string save_policy() const;
   void load(const std::string& bytes, const std::string& source);
 
  private:
+  std::string archive(bool policy_only) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -98,6 +98,12 @@ class LowLevelAgent {
   // Optimizer options (learning rates) come from the settings, which the run directory keeps,
   // since libtorch does not restore them from an archive.
   virtual std::string save() const = 0;
+  // The policy alone, for `dgrl export`: the networks that act and that the planner asks for
+  // distances (goal encoder, decoder, codebooks, actor, critics; RIS's high level; SAC's
+  // temperature), without target networks or optimizer moments (~1/4 of save()'s bytes).
+  // load() takes either; after a policy-only load the targets equal the networks and the
+  // optimizers start fresh, so such a learner is for acting and evaluation, not for training on.
+  virtual std::string save_policy() const = 0;
   virtual void load(const std::string& bytes, const std::string& source) = 0;
 };
 

@@ -506,29 +506,35 @@ VQStats RISAgent::vq_stats() const {
   return s;
 }
 
-std::string RISAgent::save() const {
-  Impl& m = *impl_;
+// policy_only: what acting and the planner's distances need (see LowLevelAgent::save_policy)
+std::string RISAgent::archive(bool policy_only) const {
+  const Impl& m = *impl_;
   torch::serialize::OutputArchive ar;
   // which of the two algorithms wrote the archive, checked first on load
   ar.write("ris_algo", torch::tensor(static_cast<int64_t>(m.ris ? 1 : 0)));
+  if (policy_only) ar.write("policy_only", torch::tensor(int64_t{1}));
   save_module(ar, "encoder", *m.encoder);
   save_module(ar, "decoder", *m.decoder);
   save_module(ar, "vq", *m.vq);
   save_module(ar, "actor", *m.actor);
   save_module(ar, "q1", *m.q1);
   save_module(ar, "q2", *m.q2);
-  save_module(ar, "q1_t", *m.q1_t);
-  save_module(ar, "q2_t", *m.q2_t);
-  save_opt(ar, "actor_opt", *m.actor_opt);
-  save_opt(ar, "critic_opt", *m.critic_opt);
-  save_opt(ar, "ae_opt", *m.ae_opt);
+  if (!policy_only) {
+    save_module(ar, "q1_t", *m.q1_t);
+    save_module(ar, "q2_t", *m.q2_t);
+    save_opt(ar, "actor_opt", *m.actor_opt);
+    save_opt(ar, "critic_opt", *m.critic_opt);
+    save_opt(ar, "ae_opt", *m.ae_opt);
+  }
   if (m.ris) {
-    save_module(ar, "actor_t", *m.actor_t);
     save_module(ar, "high", *m.high);
-    save_opt(ar, "high_opt", *m.high_opt);
+    if (!policy_only) {
+      save_module(ar, "actor_t", *m.actor_t);
+      save_opt(ar, "high_opt", *m.high_opt);
+    }
   } else {
     ar.write("log_alpha", m.log_alpha.detach());
-    save_opt(ar, "alpha_opt", *m.alpha_opt);
+    if (!policy_only) save_opt(ar, "alpha_opt", *m.alpha_opt);
   }
   ar.write("updates", torch::tensor(static_cast<int64_t>(m.updates)));
   ar.write("last_actor_loss", torch::tensor(m.last_actor_loss, torch::kFloat64));
@@ -536,6 +542,9 @@ std::string RISAgent::save() const {
   ar.save_to(os);
   return os.str();
 }
+
+std::string RISAgent::save() const { return archive(false); }
+std::string RISAgent::save_policy() const { return archive(true); }
 
 void RISAgent::load(const std::string& bytes, const std::string& source) {
   Impl& m = *impl_;
@@ -549,27 +558,39 @@ void RISAgent::load(const std::string& bytes, const std::string& source) {
     if (was_ris != m.ris)
       throw Error(source + ": learner state is for low.algo=" + (was_ris ? "ris" : "sac") +
                   ", not " + m.s.algo);
+    torch::Tensor po;
+    const bool policy_only = ar.try_read("policy_only", po);
     load_module(ar, "encoder", *m.encoder);
     load_module(ar, "decoder", *m.decoder);
     load_module(ar, "vq", *m.vq);
     load_module(ar, "actor", *m.actor);
     load_module(ar, "q1", *m.q1);
     load_module(ar, "q2", *m.q2);
-    load_module(ar, "q1_t", *m.q1_t);
-    load_module(ar, "q2_t", *m.q2_t);
-    load_opt(ar, "actor_opt", *m.actor_opt);
-    load_opt(ar, "critic_opt", *m.critic_opt);
-    load_opt(ar, "ae_opt", *m.ae_opt);
+    if (policy_only) {
+      // targets equal the networks and the optimizers start fresh: fit for evaluation
+      hard_update(*m.q1_t, *m.q1);
+      hard_update(*m.q2_t, *m.q2);
+    } else {
+      load_module(ar, "q1_t", *m.q1_t);
+      load_module(ar, "q2_t", *m.q2_t);
+      load_opt(ar, "actor_opt", *m.actor_opt);
+      load_opt(ar, "critic_opt", *m.critic_opt);
+      load_opt(ar, "ae_opt", *m.ae_opt);
+    }
     if (m.ris) {
-      load_module(ar, "actor_t", *m.actor_t);
       load_module(ar, "high", *m.high);
-      load_opt(ar, "high_opt", *m.high_opt);
+      if (policy_only) {
+        hard_update(*m.actor_t, *m.actor);
+      } else {
+        load_module(ar, "actor_t", *m.actor_t);
+        load_opt(ar, "high_opt", *m.high_opt);
+      }
     } else {
       torch::Tensor la;
       ar.read("log_alpha", la);
       torch::NoGradGuard no_grad;
       m.log_alpha.copy_(la.view_as(m.log_alpha));
-      load_opt(ar, "alpha_opt", *m.alpha_opt);
+      if (!policy_only) load_opt(ar, "alpha_opt", *m.alpha_opt);
     }
     torch::Tensor u, l;
     ar.read("updates", u);

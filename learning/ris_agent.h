@@ -53,6 +53,7 @@ class RISAgent final : public LowLevelAgent {
   VQStats vq_stats() const override;
   long long updates() const override;
   std::string save() const override;
+  std::string save_policy() const override;
   void load(const std::string& bytes, const std::string& source) override;
 
   // ris: the mean of pi_H(. | obs, goal) in world units (goal_dim); obs raw, goal in world units.
@@ -61,6 +62,7 @@ class RISAgent final : public LowLevelAgent {
   const RISStats& last_stats() const;
 
  private:
+  std::string archive(bool policy_only) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

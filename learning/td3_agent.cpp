@@ -322,21 +322,25 @@ VQStats TD3Agent::vq_stats() const {
   return s;
 }
 
-std::string TD3Agent::save() const {
-  Impl& m = *impl_;
+// policy_only: what acting and the planner's distances need (see LowLevelAgent::save_policy)
+std::string TD3Agent::archive(bool policy_only) const {
+  const Impl& m = *impl_;
   torch::serialize::OutputArchive ar;
+  if (policy_only) ar.write("policy_only", torch::tensor(int64_t{1}));
   save_module(ar, "encoder", *m.encoder);
   save_module(ar, "decoder", *m.decoder);
   save_module(ar, "vq", *m.vq);
   save_module(ar, "actor", *m.actor);
-  save_module(ar, "actor_t", *m.actor_t);
   save_module(ar, "q1", *m.q1);
   save_module(ar, "q2", *m.q2);
-  save_module(ar, "q1_t", *m.q1_t);
-  save_module(ar, "q2_t", *m.q2_t);
-  save_opt(ar, "actor_opt", *m.actor_opt);
-  save_opt(ar, "critic_opt", *m.critic_opt);
-  save_opt(ar, "ae_opt", *m.ae_opt);
+  if (!policy_only) {
+    save_module(ar, "actor_t", *m.actor_t);
+    save_module(ar, "q1_t", *m.q1_t);
+    save_module(ar, "q2_t", *m.q2_t);
+    save_opt(ar, "actor_opt", *m.actor_opt);
+    save_opt(ar, "critic_opt", *m.critic_opt);
+    save_opt(ar, "ae_opt", *m.ae_opt);
+  }
   ar.write("updates", torch::tensor(static_cast<int64_t>(m.updates)));
   ar.write("last_actor_loss", torch::tensor(m.last_actor_loss, torch::kFloat64));
   std::ostringstream os;
@@ -344,24 +348,36 @@ std::string TD3Agent::save() const {
   return os.str();
 }
 
+std::string TD3Agent::save() const { return archive(false); }
+std::string TD3Agent::save_policy() const { return archive(true); }
+
 void TD3Agent::load(const std::string& bytes, const std::string& source) {
   Impl& m = *impl_;
   try {
     torch::serialize::InputArchive ar;
     std::istringstream is(bytes);
     ar.load_from(is);
+    torch::Tensor tag;
+    const bool policy_only = ar.try_read("policy_only", tag);
     load_module(ar, "encoder", *m.encoder);
     load_module(ar, "decoder", *m.decoder);
     load_module(ar, "vq", *m.vq);
     load_module(ar, "actor", *m.actor);
-    load_module(ar, "actor_t", *m.actor_t);
     load_module(ar, "q1", *m.q1);
     load_module(ar, "q2", *m.q2);
-    load_module(ar, "q1_t", *m.q1_t);
-    load_module(ar, "q2_t", *m.q2_t);
-    load_opt(ar, "actor_opt", *m.actor_opt);
-    load_opt(ar, "critic_opt", *m.critic_opt);
-    load_opt(ar, "ae_opt", *m.ae_opt);
+    if (policy_only) {
+      // targets equal the networks and the optimizers start fresh: fit for evaluation
+      hard_update(*m.actor_t, *m.actor);
+      hard_update(*m.q1_t, *m.q1);
+      hard_update(*m.q2_t, *m.q2);
+    } else {
+      load_module(ar, "actor_t", *m.actor_t);
+      load_module(ar, "q1_t", *m.q1_t);
+      load_module(ar, "q2_t", *m.q2_t);
+      load_opt(ar, "actor_opt", *m.actor_opt);
+      load_opt(ar, "critic_opt", *m.critic_opt);
+      load_opt(ar, "ae_opt", *m.ae_opt);
+    }
     torch::Tensor u, l;
     ar.read("updates", u);
     ar.read("last_actor_loss", l);

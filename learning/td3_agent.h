@@ -27,9 +27,11 @@ class TD3Agent final : public LowLevelAgent {
   VQStats vq_stats() const override;
   long long updates() const override;
   std::string save() const override;
+  std::string save_policy() const override;
   void load(const std::string& bytes, const std::string& source) override;
 
  private:
+  std::string archive(bool policy_only) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

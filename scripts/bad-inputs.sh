@@ -23,6 +23,7 @@ tiny="total_steps=600 train.warmup_steps=200 train.eval_interval=300 train.eval_
 # shellcheck disable=SC2086
 $dgrl train $cfg $tiny train.keep_checkpoints=1 --out "$tmp/run" >/dev/null 2>&1
 for d in trunc flipped edited version header; do cp -r "$tmp/run" "$tmp/$d"; done
+$dgrl export "$tmp/run" --out "$tmp/model" >/dev/null 2>&1
 ck() { echo "$1/checkpoints/$(cat "$1/checkpoints/latest")"; }
 truncate -s 5000 "$(ck "$tmp/trunc")"
 printf '\x00' | dd of="$(ck "$tmp/flipped")" bs=1 seek=3000 conv=notrunc status=none
@@ -90,6 +91,11 @@ cases=(
   "eval $tmp/run planner.horizon=ten --episodes 1"
   "eval $tmp/run planner.explore_frontier=0.5 planner.frontier_radius=0 --episodes 1"
   "train $cfg planner.explore_random_steps=-5 --out $tmp/r"
+  "export /nonexistent_run --out $tmp/m"
+  "export $tmp/run --out $tmp/model"
+  "export $tmp/run --checkpoint 123 --out $tmp/m"
+  "train --resume $tmp/model"
+  "eval $tmp/model planner.geometry=octomap --episodes 1"
 )
 echo "| command | exit | message |"
 echo "|---|---|---|"

@@ -4,8 +4,11 @@
 # bench/results/runs/<task>/<name>/, so the results outlive the machine: runs/ is not in git, and
 # a new machine starts without it (session 11 lost two half-trained runs that way). Checkpoints,
 # graphs and TensorBoard files stay in runs/. A kept record is a valid RUN_DIR for compare/plot;
-# hierarchy_report.sh uses it for runs that runs/ no longer has.
+# hierarchy_report.sh uses it for runs that runs/ no longer has. A record's model/ (the run's
+# `dgrl export`, a few MB: kept only for the runs chosen, with MODEL=) is left in place.
 #   bench/scripts/keep_runs.sh antpush antfall      # or no task: every task under runs/
+#   MODEL='antmaze/graph_s0' bench/scripts/keep_runs.sh antmaze   # also export that finished
+#                                                   # run's model into its record's model/
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 tasks=("$@")
@@ -22,6 +25,11 @@ for task in "${tasks[@]}"; do
     for f in "$d"/config.yaml "$d"/metrics.csv "$d"/history.json "$d"/final_eval.json "$d"/eval_*.json; do
       [[ -f $f ]] && cp "$f" "$keep.tmp/"
     done
+    [[ -d $keep/model ]] && mv "$keep/model" "$keep.tmp/model"
+    if [[ -n ${MODEL:-} && ! -d $keep.tmp/model && -f $d/final_eval.json ]] &&
+      echo "$task/$(basename "$d")" | grep -Eq -- "$MODEL"; then
+      ${DGRL:-build/bin/dgrl} export "$d" --out "$keep.tmp/model" >/dev/null
+    fi
     rm -rf "$keep" && mv "$keep.tmp" "$keep"  # whole records only
     echo "kept $keep ($(du -sk "$keep" | cut -f1) KB)"
   done

@@ -250,6 +250,10 @@ std::unique_ptr<Trainer> Trainer::open(const std::string& run_dir, const std::st
 
 std::unique_ptr<Trainer> Trainer::resume(const std::string& run_dir, long long total_steps) {
   auto t = open(run_dir);
+  if (t->exported_)
+    throw Error(run_dir +
+                ": an exported model (dgrl export) holds no replay buffer or optimizer "
+                "state; it can be evaluated, not resumed (resume the run it came from)");
   if (total_steps > 0 && total_steps != t->cfg_.train.total_steps) {
     t->cfg_.train.total_steps = total_steps;
     write_file_atomic(run_dir + "/config.yaml", config_to_yaml(t->cfg_));
@@ -410,23 +414,27 @@ void Trainer::load_latest(const std::string& chosen) {
     throw Error(path + ": checkpoint was written with another config than " + dir_ +
                 "/config.yaml (was config.yaml edited after the run started? restore it, or start "
                 "a new run with the edited config)");
+  // an exported model (dgrl export) has no replay: it is opened for evaluation only
+  exported_ = ck.sections.count("model") > 0;
   for (const char* s : {"learner", "replay", "graph", "state"})
-    if (!ck.sections.count(s))
+    if (!ck.sections.count(s) && !(exported_ && std::string(s) == "replay"))
       throw Error(path + ": checkpoint has no '" + std::string(s) + "' section");
+  checkpoint_file_ = path.substr(path.rfind('/') + 1);
+  loaded_hash_ = ck.config_hash;
   agent_->load(ck.sections["learner"], path);
   if (manager_) {
     if (!ck.sections.count("manager"))
       throw Error(path + ": checkpoint has no 'manager' section (high_level=learned)");
     manager_->load(ck.sections["manager"], path);
   }
-  replay_->deserialize(ck.sections["replay"], path);
+  if (!exported_) replay_->deserialize(ck.sections["replay"], path);
   graph_ = GoalGraph::from_json(ck.sections["graph"], path);
   // the occupancy map as of the last graph rebuild; checkpoints written before it was kept get
   // one learned from their replay
   occupancy_ = OccupancyGrid{};
   if (ck.sections.count("occupancy"))
     occupancy_ = OccupancyGrid::from_json(ck.sections["occupancy"], path);
-  else if (uses_octomap(cfg_.planner.geometry))
+  else if (uses_octomap(cfg_.planner.geometry) && !exported_)
     occupancy_from_replay();
   refresh_geometry();
   nlohmann::json st;
@@ -474,7 +482,7 @@ void Trainer::load_latest(const std::string& chosen) {
   }
 }
 
-void Trainer::checkpoint() {
+std::string Trainer::state_section() const {
   nlohmann::json st = {
       {"step", step_},
       {"episodes", episodes_},
@@ -499,6 +507,12 @@ void Trainer::checkpoint() {
        {last_manager_.critic_loss, last_manager_.actor_loss, last_manager_.adj_loss,
         last_manager_.correction_kept, last_manager_.adjacency_loss}},
       {"time", {t_env_, t_update_, t_plan_, t_graph_, t_eval_, t_total_}}};
+  return st.dump();
+}
+
+void Trainer::checkpoint() {
+  if (exported_)
+    throw Error(dir_ + ": an exported model is not trained on (resume the run it came from)");
   Checkpoint ck;
   ck.step = step_;
   ck.config_hash = config_hash(cfg_, hash_keys_);
@@ -507,7 +521,7 @@ void Trainer::checkpoint() {
   ck.sections["replay"] = replay_->serialize();
   ck.sections["graph"] = graph_.to_json();
   if (occupancy_.nx > 0) ck.sections["occupancy"] = occupancy_.to_json();
-  ck.sections["state"] = st.dump();
+  ck.sections["state"] = state_section();
   char name[64];
   std::snprintf(name, sizeof(name), "ckpt_%012lld.bin", step_);
   std::string cdir = dir_ + "/checkpoints";
@@ -522,7 +536,50 @@ void Trainer::checkpoint() {
     std::filesystem::remove(cdir + "/" + all[i]);
 }
 
+void Trainer::export_model(const std::string& out_dir) const {
+  if (out_dir.empty()) throw Error("command line: dgrl export needs --out MODEL_DIR");
+  if (std::filesystem::exists(out_dir))
+    throw Error(out_dir + ": already exists (choose a new --out; an export never overwrites)");
+  Checkpoint ck;
+  ck.step = step_;
+  // the hash the loaded checkpoint was checked against: the export copies config.yaml as it is
+  ck.config_hash = loaded_hash_.empty() ? config_hash(cfg_, hash_keys_) : loaded_hash_;
+  ck.sections["learner"] = agent_->save_policy();
+  if (manager_) ck.sections["manager"] = manager_->save_policy();
+  ck.sections["graph"] = graph_.to_json();
+  if (occupancy_.nx > 0) ck.sections["occupancy"] = occupancy_.to_json();
+  ck.sections["state"] = state_section();
+  const nlohmann::json model = {{"source", dir_},
+                                {"source_checkpoint", checkpoint_file_},
+                                {"step", step_},
+                                {"dgrl", build_version()},
+                                {"commit", build_commit()}};
+  ck.sections["model"] = model.dump();
+  char name[64];
+  std::snprintf(name, sizeof(name), "ckpt_%012lld.bin", step_);
+  // built beside its destination and renamed into place, so a failure leaves no half a model
+  const std::string tmp = out_dir + ".tmp-export";
+  std::error_code ec;
+  std::filesystem::remove_all(tmp, ec);
+  try {
+    make_dirs(tmp + "/checkpoints");
+    write_file_atomic(tmp + "/config.yaml", read_file(dir_ + "/config.yaml"));
+    write_checkpoint(tmp + "/checkpoints/" + name, ck);
+    write_file_atomic(tmp + "/checkpoints/latest", std::string(name) + "\n");
+    for (const char* f : {"final_eval.json", "metrics.csv"})
+      if (file_exists(dir_ + "/" + f)) write_file_atomic(tmp + "/" + f, read_file(dir_ + "/" + f));
+    write_file_atomic(tmp + "/model.json", model.dump(2) + "\n");
+    std::filesystem::rename(tmp, out_dir, ec);
+    if (ec) throw Error(out_dir + ": cannot be created (" + ec.message() + ")");
+  } catch (...) {
+    std::filesystem::remove_all(tmp, ec);  // no half a model is left behind
+    throw;
+  }
+}
+
 void Trainer::rebuild_graph() {
+  if (exported_)
+    throw Error(dir_ + ": an exported model has no replay buffer to rebuild its graph from");
   graph_.clear();
   std::vector<CodeTuple> codes;
   std::vector<double> visited;
@@ -628,9 +685,15 @@ void Trainer::override_planner(const std::vector<std::string>& overrides) {
     schema.set(o.substr(0, eq), o.substr(eq + 1), "command line");
   }
   GraphPlanner{graph_, c.planner};  // validates the new settings
+  const bool learn_map = uses_octomap(c.planner.geometry) && occupancy_.nx == 0;
+  if (learn_map && exported_)
+    throw Error(dir_ +
+                ": planner.geometry=octomap needs an occupancy map, and this exported "
+                "model has none (nor a replay to learn one from); evaluate the run it came "
+                "from, or export a run trained with geometry=octomap");
   cfg_.planner = c.planner;
   // an occupancy map asked for only now is learned from this checkpoint's replay
-  if (uses_octomap(cfg_.planner.geometry) && occupancy_.nx == 0) occupancy_from_replay();
+  if (learn_map) occupancy_from_replay();
   refresh_geometry();
   if (geometry_ && cfg_.planner.bridge_distance > 0)
     bridge_components(graph_, *geometry_, cfg_.planner.bridge_distance, cfg_.graph.window);

@@ -112,6 +112,16 @@ class Trainer {
   std::string plans_jsonl(const std::vector<EpisodeTrace>& traces) const;
   // Rebuilds the goal graph from every achieved goal in replay with the current encoder.
   void rebuild_graph();
+  // Writes the trained model alone into out_dir (new; built aside and renamed into place):
+  // config.yaml, model.json (source run, checkpoint, step, build), the run's
+  // final_eval.json and metrics.csv, and checkpoints/ with one checkpoint holding the policies
+  // (LowLevelAgent::save_policy, HRACManager::save_policy), the goal graph, the occupancy map
+  // and the counters, but no replay buffer: a few MB where the run's checkpoint has hundreds.
+  // `dgrl eval`, `graph export` and `render` open it as they open a run; `train --resume`
+  // refuses it.
+  void export_model(const std::string& out_dir) const;
+  // true when this was opened from an exported model
+  bool exported() const { return exported_; }
   const Geometry* geometry() const { return geometry_.get(); }
   // Changes planner.KEY=VALUE settings of an opened run for evaluation (horizon, geometry, ...):
   // they shape no learned state. Anything else is a one-line dgrl::Error. A geometry=octomap
@@ -123,6 +133,7 @@ class Trainer {
  private:
   Trainer(const RunConfig& cfg, const std::string& run_dir, bool fresh);
   void checkpoint();
+  std::string state_section() const;  // the checkpoint's "state": counters, RNGs, timings
   // name: a checkpoint file in checkpoints/; empty: the one `latest` names, falling back to
   // older ones if it is damaged
   void load_latest(const std::string& name = "");
@@ -159,6 +170,9 @@ class Trainer {
   Rng explore_rng_, sample_rng_;
 
   long long step_ = 0, episodes_ = 0;
+  bool exported_ = false;            // opened from `dgrl export`'s output (no replay)
+  std::string checkpoint_file_;      // the checkpoint file this state was loaded from
+  std::string loaded_hash_;          // and the config hash it was written with
   int rollbacks_ = 0;                // NaN/Inf rollbacks so far in this run (kept in checkpoints)
   bool fault_fired_ = false;         // train.fault_nan_step fires once per process
   std::unique_ptr<EventWriter> tb_;  // open while training (not for eval/inspection)

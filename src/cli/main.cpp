@@ -110,6 +110,14 @@ int cmd_eval(const std::string& dir, const std::vector<std::string>& planner_ove
   return 0;
 }
 
+int cmd_export(const std::string& dir, const std::string& out, const std::string& checkpoint) {
+  auto t = Trainer::open(dir, cli::checkpoint_name(checkpoint));
+  t->export_model(out);
+  std::printf("model %s (step %lld, from %s; evaluate with `dgrl eval %s`)\n", out.c_str(),
+              t->steps(), dir.c_str(), out.c_str());
+  return 0;
+}
+
 int cmd_graph_stats(const std::string& dir, bool json) {
   auto t = Trainer::open(dir);
   const GoalGraph& g = t->graph();
@@ -309,6 +317,14 @@ int main(int argc, char** argv) {
                    "evaluate under another named protocol of the task (see `dgrl envs`)");
   eval->add_flag("--json", eval_json, "print JSON");
 
+  auto* exportc = app.add_subcommand(
+      "export", "the trained model alone (policies, graph; no replay), to evaluate and share");
+  std::string export_dir, export_out, export_ckpt;
+  exportc->add_option("run_dir", export_dir, "run directory")->required();
+  exportc->add_option("--out", export_out, "model directory to create")->required();
+  exportc->add_option("--checkpoint", export_ckpt,
+                      "checkpoint file name or step (default: latest)");
+
   auto* graph = app.add_subcommand("graph", "inspect a run's goal graph");
   graph->require_subcommand(1);
   auto* gstats = graph->add_subcommand("stats", "nodes, edges, components, codebook usage");
@@ -433,6 +449,7 @@ int main(int argc, char** argv) {
     if (*eval)
       return cmd_eval(eval_dir, eval_overrides, episodes, eval_hl, eval_protocol, eval_json);
     if (*gstats) return cmd_graph_stats(graph_dir, graph_json);
+    if (*exportc) return cmd_export(export_dir, export_out, export_ckpt);
     if (*gexport) return cli::graph_export(gx);
     if (*plotc) return cli::plot(pc);
     if (*renderc) return cli::render(render_cmd);

@@ -590,6 +590,72 @@ TEST(Trainer, EvaluatesUnderAnotherNamedProtocolOfTheTask) {
   EXPECT_THROW(t.evaluate("none", 1, nullptr, {}, "nope"), Error);
 }
 
+// The total size of a directory's checkpoint files.
+uintmax_t checkpoint_bytes(const std::string& dir) {
+  uintmax_t n = 0;
+  for (const auto& e : fs::directory_iterator(dir + "/checkpoints"))
+    if (e.path().extension() == ".bin") n += fs::file_size(e.path());
+  return n;
+}
+
+// dgrl export: the model alone evaluates exactly as its run, under each high level, and is
+// never trained on.
+TEST(Trainer, AnExportedModelEvaluatesAsItsRunAndCannotBeResumed) {
+  pin_compute_threads();
+  const std::string run = fresh_dir("export_run"), model = fresh_dir("export_model");
+  RunConfig c = tiny_learned_config();
+  c.train.keep_checkpoints = 1;
+  { Trainer(c, run).run(); }
+  auto t = Trainer::open(run);
+  t->export_model(model);
+  EXPECT_FALSE(fs::exists(model + ".tmp-export"));
+  for (const char* f :
+       {"config.yaml", "model.json", "final_eval.json", "metrics.csv", "checkpoints/latest"})
+    EXPECT_TRUE(fs::exists(model + "/" + f)) << f;
+  EXPECT_LT(checkpoint_bytes(model), checkpoint_bytes(run) / 2);
+  auto meta = nlohmann::json::parse(read_file(model + "/model.json"));
+  EXPECT_EQ(meta["source"], run);
+  EXPECT_EQ(meta["step"], 1200);
+  auto m = Trainer::open(model);
+  EXPECT_TRUE(m->exported());
+  EXPECT_FALSE(t->exported());
+  EXPECT_EQ(m->steps(), t->steps());
+  EXPECT_EQ(m->graph().num_nodes(), t->graph().num_nodes());
+  EXPECT_EQ(m->graph().num_edges(), t->graph().num_edges());
+  for (const char* hl : {"learned", "graph", "none"}) {
+    SCOPED_TRACE(hl);
+    std::vector<EpisodeTrace> ta, tm;
+    EvalResult a = t->evaluate(hl, 3, &ta), b = m->evaluate(hl, 3, &tm);
+    EXPECT_EQ(a.success_rate, b.success_rate);
+    EXPECT_EQ(a.mean_steps, b.mean_steps);
+    EXPECT_EQ(a.mean_final_distance, b.mean_final_distance);
+    EXPECT_EQ(t->plans_jsonl(ta), m->plans_jsonl(tm));
+  }
+  EXPECT_THROW(Trainer::resume(model), Error);
+  EXPECT_THROW(m->override_planner({"planner.geometry=octomap"}), Error);
+  EXPECT_THROW(t->export_model(model), Error);  // never over an existing directory
+  // a model exported from a model is the same model
+  const std::string again = fresh_dir("export_again");
+  m->export_model(again);
+  EXPECT_EQ(Trainer::open(again)->evaluate("learned", 2).mean_final_distance,
+            t->evaluate("learned", 2).mean_final_distance);
+}
+
+TEST(Trainer, AnExportedRisModelActsAsItsRun) {
+  pin_compute_threads();
+  RunConfig c = tiny_config();
+  c.high_level = "none";
+  c.low.algo = "ris";
+  c.train.total_steps = 800;
+  const std::string run = fresh_dir("export_ris"), model = fresh_dir("export_ris_model");
+  { Trainer(c, run).run(); }
+  auto t = Trainer::open(run);
+  t->export_model(model);
+  EvalResult a = t->evaluate("none", 2), b = Trainer::open(model)->evaluate("none", 2);
+  EXPECT_EQ(a.mean_final_distance, b.mean_final_distance);
+  EXPECT_EQ(a.mean_steps, b.mean_steps);
+}
+
 TEST(Trainer, OpenRejectsWhatIsNotARun) {
   std::string dir = fresh_dir("notarun");
   fs::create_directories(dir);

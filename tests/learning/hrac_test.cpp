@@ -191,5 +191,25 @@ TEST(HRACManager, SaveLoadContinuesBitForBit) {
   EXPECT_THROW(c.load(a.save(), "ckpt"), Error);
 }
 
+TEST(HRACManager, APolicyOnlyImageProposesAsTheManagerWithoutItsReplay) {
+  pin_compute_threads();
+  TD3Agent low(spec2d(), tiny_low(), 3);
+  HRACSettings h = tiny();
+  HRACManager a(spec2d(), h, 8);
+  Rng data(9);
+  for (int i = 0; i < 30; ++i)
+    a.add_segment(segment(low, data, h.k, {1, 2}, {data.uniform(-4, 4), data.uniform(-4, 4)}));
+  Rng ra(10);
+  for (int i = 0; i < 3; ++i) a.update(low, ra);
+  const std::string policy = a.save_policy();
+  EXPECT_LT(policy.size(), a.save().size());
+  HRACManager b(spec2d(), h, 999);
+  b.load(policy, "model");
+  double obs[4] = {1, 2, 0, 0}, goal[2] = {3, -3};
+  EXPECT_EQ(a.propose(obs, goal, nullptr), b.propose(obs, goal, nullptr));
+  EXPECT_EQ(b.updates(), a.updates());
+  EXPECT_EQ(b.transitions(), 0);  // nothing to train on
+}
+
 }  // namespace
 }  // namespace dgrl

@@ -156,6 +156,25 @@ TEST(RISAgent, SaveLoadContinuesBitForBit) {
   }
 }
 
+TEST(RISAgent, APolicyOnlyImageActsAsTheLearner) {
+  pin_compute_threads();
+  for (const char* algo : {"sac", "ris"}) {
+    SCOPED_TRACE(algo);
+    RISAgent a(spec2d(), tiny(algo, true), 5);
+    Rng ra(1), data(2);
+    for (int i = 0; i < 5; ++i) a.update(random_batch(data, 16), ra);
+    const std::string policy = a.save_policy();
+    EXPECT_LT(policy.size(), a.save().size() / 2);
+    RISAgent b(spec2d(), tiny(algo, true), 999);
+    b.load(policy, "model");
+    EXPECT_EQ(b.updates(), a.updates());
+    EXPECT_EQ(action_of(a), action_of(b));
+    EXPECT_EQ(a.predict_subgoal(kObs, kGoal), b.predict_subgoal(kObs, kGoal));
+    Rng rb(3);
+    EXPECT_TRUE(b.update(random_batch(data, 16), rb).nonfinite.empty());
+  }
+}
+
 TEST(RISAgent, NonFiniteUpdatesAreReportedAndNotApplied) {
   pin_compute_threads();
   for (const char* algo : {"sac", "ris"}) {

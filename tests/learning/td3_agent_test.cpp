@@ -92,6 +92,35 @@ TEST(TD3Agent, SaveLoadContinuesBitForBit) {
   EXPECT_EQ(act_a[1], act_b[1]);
 }
 
+TEST(TD3Agent, APolicyOnlyImageActsAndMeasuresAsTheLearner) {
+  pin_compute_threads();
+  TD3Agent a(spec2d(), tiny(true), 5);
+  Rng ra(1), data(2);
+  for (int i = 0; i < 7; ++i) a.update(random_batch(data, 16), ra);
+  const std::string full = a.save(), policy = a.save_policy();
+  EXPECT_LT(policy.size(), full.size() / 2);  // no targets, no Adam moments
+  TD3Agent b(spec2d(), tiny(true), 999);
+  b.load(policy, "model");
+  EXPECT_EQ(b.updates(), a.updates());
+  double obs[4] = {1, 2, 0, 0}, act_a[2], act_b[2];
+  Subgoal sg;
+  sg.goal = {3, -1};
+  a.act(obs, sg, act_a);
+  b.act(obs, sg, act_b);
+  EXPECT_EQ(act_a[0], act_b[0]);
+  EXPECT_EQ(act_a[1], act_b[1]);
+  const float fo[4] = {1, 2, 0, 0}, fg[2] = {3, -1};
+  float da = 0, db = 0;
+  a.distance_batch(fo, fg, 1, &da);
+  b.distance_batch(fo, fg, 1, &db);
+  EXPECT_EQ(da, db);
+  const double g[2] = {3, -1};
+  EXPECT_EQ(a.encode(g), b.encode(g));
+  // and it goes on learning from there (fresh optimizers), as a loaded learner must
+  Rng rb(3);
+  EXPECT_TRUE(b.update(random_batch(data, 16), rb).nonfinite.empty());
+}
+
 TEST(TD3Agent, NonFiniteUpdatesAreReportedAndNotApplied) {
   pin_compute_threads();
   TD3Agent a(spec2d(), tiny(true), 5);
