@@ -511,8 +511,6 @@ std::string Trainer::state_section() const {
 }
 
 void Trainer::checkpoint() {
-  if (exported_)
-    throw Error(dir_ + ": an exported model is not trained on (resume the run it came from)");
   Checkpoint ck;
   ck.step = step_;
   ck.config_hash = config_hash(cfg_, hash_keys_);
@@ -957,6 +955,9 @@ void Trainer::write_final(const EvalResult& r) {
 }
 
 RunSummary Trainer::run(long long stop_after_steps) {
+  // before any step: it has no replay or optimizer state to go on from
+  if (exported_)
+    throw Error(dir_ + ": an exported model is not trained on (resume the run it came from)");
   const TrainSettings& ts = cfg_.train;
   const EnvSpec& spec = env_->spec();
   const int ad = spec.act_dim;
