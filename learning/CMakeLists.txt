@@ -4,3 +4,6 @@
 dgrl_library(learning)
 target_link_libraries(dgrl_learning PUBLIC dgrl::core PRIVATE dgrl_torch)
 target_precompile_headers(dgrl_learning PRIVATE <torch/torch.h>)
+# std::sqrt without errno, so that the fused optimizer's loops (adam.cpp) vectorise; nothing here
+# reads errno.
+target_compile_options(dgrl_learning PRIVATE -fno-math-errno)

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "learning/adam.h"
 #include "learning/nets.h"
 
 namespace dgrl {
@@ -47,7 +48,7 @@ struct HRACManager::Impl {
   torch::nn::Sequential actor{nullptr}, actor_t{nullptr};
   torch::nn::Sequential q1{nullptr}, q2{nullptr}, q1_t{nullptr}, q2_t{nullptr};
   torch::nn::Sequential psi{nullptr};
-  std::unique_ptr<torch::optim::Adam> actor_opt, critic_opt, psi_opt;
+  std::unique_ptr<FusedAdam> actor_opt, critic_opt, psi_opt;
   long long updates = 0;
   double last_actor_loss = 0, last_adj_loss = 0, last_adjacency_loss = 0;
   long long adjacency_trainings = 0;
@@ -85,14 +86,11 @@ struct HRACManager::Impl {
     hard_update(*q1_t, *q1);
     hard_update(*q2_t, *q2);
     psi = make_mlp(gd, {s.adj_hidden, s.adj_hidden, s.adj_hidden}, s.adj_embedding);
-    actor_opt = std::make_unique<torch::optim::Adam>(actor->parameters(),
-                                                     torch::optim::AdamOptions(s.actor_lr));
+    actor_opt = std::make_unique<FusedAdam>(actor->parameters(), adam_settings(s.actor_lr));
     std::vector<torch::Tensor> cp = q1->parameters();
     for (auto& p : q2->parameters()) cp.push_back(p);
-    critic_opt = std::make_unique<torch::optim::Adam>(
-        cp, torch::optim::AdamOptions(s.critic_lr).weight_decay(s.critic_weight_decay));
-    psi_opt = std::make_unique<torch::optim::Adam>(psi->parameters(),
-                                                   torch::optim::AdamOptions(s.adj_lr));
+    critic_opt = std::make_unique<FusedAdam>(cp, adam_settings(s.critic_lr, s.critic_weight_decay));
+    psi_opt = std::make_unique<FusedAdam>(psi->parameters(), adam_settings(s.adj_lr));
     cap = std::max<long long>(1, s.buffer);
     adj.assign(static_cast<size_t>(s.adj_max_cells) * s.adj_max_cells, 0);
   }
@@ -305,7 +303,7 @@ ManagerStats HRACManager::update(const LowLevelAgent& low, Rng& rng) {
   }
   m.critic_opt->zero_grad();
   critic_loss.backward();
-  if (!grads_finite(*m.critic_opt)) {
+  if (!m.critic_opt->grads_finite()) {
     m.critic_opt->zero_grad();
     st.nonfinite = "manager critic gradient";
     return st;
@@ -314,20 +312,23 @@ ManagerStats HRACManager::update(const LowLevelAgent& low, Rng& rng) {
   ++m.updates;
 
   if (m.updates % s.policy_delay == 0) {
-    auto a = m.pi(m.actor, on, gn);
-    auto actor_loss = -m.q1->forward(m.critic_in(on, gn, a)).mean();
-    torch::Tensor adj_loss;
-    if (s.adjacency && m.adjacency_trainings > 0) {
-      // the subgoal must stay within k steps of the achieved goal in the learned embedding
-      auto d = (m.embed(ag0) - m.embed(ag0 + a)).pow(2).sum(1).add(1e-12).sqrt();
-      adj_loss = torch::relu(d - 0.5 * (s.adj_margin_pos + s.adj_margin_neg)).mean();
-      actor_loss = actor_loss + s.adj_coeff * adj_loss;
+    torch::Tensor actor_loss, adj_loss;
+    {
+      // The actor's loss passes through q1 and psi; their weight gradients would be thrown away
+      // (psi is trained by its own contrastive loss only).
+      FrozenParams critic_fixed(*m.q1), psi_fixed(*m.psi);
+      auto a = m.pi(m.actor, on, gn);
+      actor_loss = -m.q1->forward(m.critic_in(on, gn, a)).mean();
+      if (s.adjacency && m.adjacency_trainings > 0) {
+        // the subgoal must stay within k steps of the achieved goal in the learned embedding
+        auto d = (m.embed(ag0) - m.embed(ag0 + a)).pow(2).sum(1).add(1e-12).sqrt();
+        adj_loss = torch::relu(d - 0.5 * (s.adj_margin_pos + s.adj_margin_neg)).mean();
+        actor_loss = actor_loss + s.adj_coeff * adj_loss;
+      }
+      m.actor_opt->zero_grad();
+      actor_loss.backward();
     }
-    m.actor_opt->zero_grad();
-    m.psi_opt->zero_grad();
-    actor_loss.backward();
-    m.psi_opt->zero_grad();  // psi is trained by its own contrastive loss only
-    if (!all_finite(actor_loss) || !grads_finite(*m.actor_opt)) {
+    if (!all_finite(actor_loss) || !m.actor_opt->grads_finite()) {
       m.actor_opt->zero_grad();
       st.nonfinite = all_finite(actor_loss) ? "manager actor gradient" : "manager actor loss";
       return st;
@@ -408,7 +409,7 @@ ManagerStats HRACManager::train_adjacency(Rng& rng) {
       }
       m.psi_opt->zero_grad();
       loss.backward();
-      if (!grads_finite(*m.psi_opt)) {
+      if (!m.psi_opt->grads_finite()) {
         m.psi_opt->zero_grad();
         st.nonfinite = "adjacency gradient";
         return st;

@@ -21,7 +21,27 @@ void soft_update(torch::nn::Module& target, const torch::nn::Module& source, dou
   torch::NoGradGuard no_grad;
   auto t = target.parameters();
   auto s = source.parameters();
-  for (size_t i = 0; i < t.size(); ++i) t[i].mul_(1.0 - tau).add_(s[i], tau);
+  const float keep = static_cast<float>(1.0 - tau), take = static_cast<float>(tau);
+  for (size_t i = 0; i < t.size(); ++i) {
+    TORCH_CHECK(t[i].sizes() == s[i].sizes() && t[i].is_contiguous() && s[i].is_contiguous(),
+                "soft_update: target and source parameters differ");
+    float* __restrict dst = t[i].data_ptr<float>();
+    const float* __restrict src = s[i].data_ptr<float>();
+    for (int64_t j = 0, n = t[i].numel(); j < n; ++j) dst[j] = keep * dst[j] + take * src[j];
+    t[i].unsafeGetTensorImpl()->bump_version();
+  }
+}
+
+FrozenParams::FrozenParams(torch::nn::Module& m) {
+  for (auto& p : m.parameters())
+    if (p.requires_grad()) {
+      p.requires_grad_(false);
+      params_.push_back(p);
+    }
+}
+
+FrozenParams::~FrozenParams() {
+  for (auto& p : params_) p.requires_grad_(true);
 }
 
 void hard_update(torch::nn::Module& target, const torch::nn::Module& source) {
@@ -55,15 +75,6 @@ void spec_normalizers(const EnvSpec& spec, torch::Tensor* goal_center, torch::Te
 }
 
 bool all_finite(const torch::Tensor& t) { return torch::isfinite(t).all().item<bool>(); }
-
-bool grads_finite(const torch::optim::Optimizer& opt) {
-  torch::NoGradGuard no_grad;
-  double total = 0;
-  for (const auto& group : opt.param_groups())
-    for (const auto& p : group.params())
-      if (p.grad().defined()) total += p.grad().sum().item<double>();
-  return std::isfinite(total);
-}
 
 void save_module(torch::serialize::OutputArchive& ar, const std::string& key,
                  const torch::nn::Module& m) {

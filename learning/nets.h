@@ -13,10 +13,25 @@ namespace dgrl {
 // Linear-ReLU stack; no activation after the last layer.
 torch::nn::Sequential make_mlp(int in, const std::vector<int>& hidden, int out);
 
-// Polyak update target <- (1 - tau) * target + tau * source, parameter by parameter.
+// Polyak update target <- (1 - tau) * target + tau * source, parameter by parameter, as plain
+// loops over the float buffers (a torch op pair per parameter cost more than the arithmetic).
 void soft_update(torch::nn::Module& target, const torch::nn::Module& source, double tau);
 // target <- source exactly
 void hard_update(torch::nn::Module& target, const torch::nn::Module& source);
+
+// Keeps a module's parameters out of autograd while it lives: a loss that only passes through
+// the module (the actor's through the critic) then skips the module's weight gradients, which
+// would be thrown away, without changing the gradients that flow through it.
+class FrozenParams {
+ public:
+  explicit FrozenParams(torch::nn::Module& m);
+  ~FrozenParams();
+  FrozenParams(const FrozenParams&) = delete;
+  FrozenParams& operator=(const FrozenParams&) = delete;
+
+ private:
+  std::vector<torch::Tensor> params_;
+};
 
 // rows x cols float tensor viewing (a copy of) host data
 torch::Tensor to_tensor(const std::vector<float>& v, int rows, int cols);
@@ -29,10 +44,6 @@ void spec_normalizers(const EnvSpec& spec, torch::Tensor* goal_center, torch::Te
 
 // true when every element of t is finite
 bool all_finite(const torch::Tensor& t);
-// One reduction over every gradient of an optimizer: a NaN or Inf anywhere (or a float overflow
-// in the sum, which is as unusable) makes the total non-finite. Cheaper than one isfinite per
-// tensor, and it runs once per update.
-bool grads_finite(const torch::optim::Optimizer& opt);
 
 // A module or an optimizer as a sub-archive under `key` of a learner's archive.
 void save_module(torch::serialize::OutputArchive& ar, const std::string& key,

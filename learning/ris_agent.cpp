@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "learning/adam.h"
 #include "learning/nets.h"
 #include "learning/vq.h"
 
@@ -69,7 +70,7 @@ struct RISAgent::Impl {
   // ris: pi_H, normalized obs + normalized goal -> mean and log-scale in normalized goal space
   torch::nn::Sequential high{nullptr};
   torch::Tensor log_alpha;  // sac: log of the entropy temperature, 1 element
-  std::unique_ptr<torch::optim::Adam> actor_opt, critic_opt, ae_opt, alpha_opt, high_opt;
+  std::unique_ptr<FusedAdam> actor_opt, critic_opt, ae_opt, alpha_opt, high_opt;
   long long updates = 0;
   double last_actor_loss = 0;
   RISStats last;
@@ -104,28 +105,25 @@ struct RISAgent::Impl {
     // the gradient with respect to the action only) does not fill gradients nobody reads.
     freeze(*q1_t);
     freeze(*q2_t);
-    actor_opt = std::make_unique<torch::optim::Adam>(actor->parameters(),
-                                                     torch::optim::AdamOptions(s.td3.actor_lr));
+    actor_opt = std::make_unique<FusedAdam>(actor->parameters(), adam_settings(s.td3.actor_lr));
     std::vector<torch::Tensor> cp = q1->parameters();
     for (auto& p : q2->parameters()) cp.push_back(p);
-    critic_opt =
-        std::make_unique<torch::optim::Adam>(cp, torch::optim::AdamOptions(s.td3.critic_lr));
+    critic_opt = std::make_unique<FusedAdam>(cp, adam_settings(s.td3.critic_lr));
     std::vector<torch::Tensor> ap = encoder->parameters();
     for (auto& p : decoder->parameters()) ap.push_back(p);
-    ae_opt = std::make_unique<torch::optim::Adam>(ap, torch::optim::AdamOptions(s.vq.lr));
+    ae_opt = std::make_unique<FusedAdam>(ap, adam_settings(s.vq.lr));
     if (ris) {
       actor_t = make_mlp(od + feat, s.td3.hidden, 2 * ad);
       hard_update(*actor_t, *actor);
       freeze(*actor_t);
       high = make_mlp(od + gd, s.ris.high_hidden, 2 * gd);
-      high_opt = std::make_unique<torch::optim::Adam>(high->parameters(),
-                                                      torch::optim::AdamOptions(s.ris.high_lr));
+      high_opt = std::make_unique<FusedAdam>(high->parameters(), adam_settings(s.ris.high_lr));
     } else {
       log_alpha = torch::full({1}, std::log(s.ris.sac_init_alpha), torch::kFloat32);
       log_alpha.set_requires_grad(true);
       // SAC's reference code learns the temperature at the actor's learning rate
-      alpha_opt = std::make_unique<torch::optim::Adam>(std::vector<torch::Tensor>{log_alpha},
-                                                       torch::optim::AdamOptions(s.td3.actor_lr));
+      alpha_opt = std::make_unique<FusedAdam>(std::vector<torch::Tensor>{log_alpha},
+                                              adam_settings(s.td3.actor_lr));
     }
   }
 
@@ -377,8 +375,8 @@ UpdateStats RISAgent::update(const Batch& batch, Rng& rng) {
     (critic_loss + ae_loss).backward();
   else
     critic_loss.backward();
-  if (!grads_finite(*m.critic_opt)) st.nonfinite = "critic gradient";
-  if (train_vq && st.nonfinite.empty() && !grads_finite(*m.ae_opt))
+  if (!m.critic_opt->grads_finite()) st.nonfinite = "critic gradient";
+  if (train_vq && st.nonfinite.empty() && !m.ae_opt->grads_finite())
     st.nonfinite = "quantizer gradient";
   if (!st.nonfinite.empty()) {
     m.critic_opt->zero_grad();
@@ -395,6 +393,8 @@ UpdateStats RISAgent::update(const Batch& batch, Rng& rng) {
   // Actor, every update (SAC and RIS have no policy delay), on a reparameterized a ~ pi(s, g).
   torch::Tensor logp;
   {
+    // the actor's loss passes through the critics; their weight gradients would be thrown away
+    FrozenParams q1_fixed(*m.q1), q2_fixed(*m.q2);
     Gaussian p = m.policy(m.actor, obs, feat_d);
     auto u = p.mean + torch::exp(p.log_std) *
                           to_tensor(normals(rng, static_cast<size_t>(n) * m.ad), n, m.ad);
@@ -421,7 +421,7 @@ UpdateStats RISAgent::update(const Batch& batch, Rng& rng) {
     }
     m.actor_opt->zero_grad();
     actor_loss.backward();
-    if (!all_finite(actor_loss) || !grads_finite(*m.actor_opt)) {
+    if (!all_finite(actor_loss) || !m.actor_opt->grads_finite()) {
       m.actor_opt->zero_grad();
       st.nonfinite = all_finite(actor_loss) ? "actor gradient" : "actor loss";
       return st;
@@ -438,7 +438,7 @@ UpdateStats RISAgent::update(const Batch& batch, Rng& rng) {
         -(m.log_alpha * (logp.detach() - static_cast<double>(m.ad))).mean();  // H* = -act_dim
     m.alpha_opt->zero_grad();
     alpha_loss.backward();
-    if (!all_finite(alpha_loss) || !grads_finite(*m.alpha_opt)) {
+    if (!all_finite(alpha_loss) || !m.alpha_opt->grads_finite()) {
       m.alpha_opt->zero_grad();
       st.nonfinite = "entropy temperature loss";
       return st;
@@ -476,7 +476,7 @@ UpdateStats RISAgent::update(const Batch& batch, Rng& rng) {
     auto high_loss = -(w * laplace_log_prob(cand_gn, hd.first, hd.second)).mean();
     m.high_opt->zero_grad();
     high_loss.backward();
-    if (!all_finite(high_loss) || !grads_finite(*m.high_opt)) {
+    if (!all_finite(high_loss) || !m.high_opt->grads_finite()) {
       m.high_opt->zero_grad();
       st.nonfinite = all_finite(high_loss) ? "high-level gradient" : "high-level loss";
       return st;

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "learning/adam.h"
 #include "learning/nets.h"
 #include "learning/vq.h"
 
@@ -21,7 +22,7 @@ struct TD3Agent::Impl {
   FactorizedVQ vq{nullptr};
   torch::nn::Sequential actor{nullptr}, actor_t{nullptr};
   torch::nn::Sequential q1{nullptr}, q2{nullptr}, q1_t{nullptr}, q2_t{nullptr};
-  std::unique_ptr<torch::optim::Adam> actor_opt, critic_opt, ae_opt;
+  std::unique_ptr<FusedAdam> actor_opt, critic_opt, ae_opt;
   long long updates = 0;
   double last_actor_loss = 0;
 
@@ -56,15 +57,13 @@ struct TD3Agent::Impl {
     hard_update(*actor_t, *actor);
     hard_update(*q1_t, *q1);
     hard_update(*q2_t, *q2);
-    actor_opt = std::make_unique<torch::optim::Adam>(actor->parameters(),
-                                                     torch::optim::AdamOptions(s.td3.actor_lr));
+    actor_opt = std::make_unique<FusedAdam>(actor->parameters(), adam_settings(s.td3.actor_lr));
     std::vector<torch::Tensor> cp = q1->parameters();
     for (auto& p : q2->parameters()) cp.push_back(p);
-    critic_opt =
-        std::make_unique<torch::optim::Adam>(cp, torch::optim::AdamOptions(s.td3.critic_lr));
+    critic_opt = std::make_unique<FusedAdam>(cp, adam_settings(s.td3.critic_lr));
     std::vector<torch::Tensor> ap = encoder->parameters();
     for (auto& p : decoder->parameters()) ap.push_back(p);
-    ae_opt = std::make_unique<torch::optim::Adam>(ap, torch::optim::AdamOptions(s.vq.lr));
+    ae_opt = std::make_unique<FusedAdam>(ap, adam_settings(s.vq.lr));
   }
 
   torch::Tensor norm_goal(const torch::Tensor& g) const { return (g - goal_center) / goal_half; }
@@ -107,7 +106,7 @@ struct TD3Agent::Impl {
 
 namespace {
 
-void zero_all(torch::optim::Optimizer& a, torch::optim::Optimizer& b) {
+void zero_all(FusedAdam& a, FusedAdam& b) {
   a.zero_grad();
   b.zero_grad();
 }
@@ -271,8 +270,8 @@ UpdateStats TD3Agent::update(const Batch& batch, Rng& rng) {
     (critic_loss + ae_loss).backward();
   else
     critic_loss.backward();
-  if (!grads_finite(*m.critic_opt)) st.nonfinite = "critic gradient";
-  if (train_vq && st.nonfinite.empty() && !grads_finite(*m.ae_opt))
+  if (!m.critic_opt->grads_finite()) st.nonfinite = "critic gradient";
+  if (train_vq && st.nonfinite.empty() && !m.ae_opt->grads_finite())
     st.nonfinite = "quantizer gradient";
   if (!st.nonfinite.empty()) {
     zero_all(*m.critic_opt, *m.ae_opt);
@@ -286,12 +285,16 @@ UpdateStats TD3Agent::update(const Batch& batch, Rng& rng) {
   ++m.updates;
 
   if (m.updates % t.policy_delay == 0) {
-    auto a = torch::tanh(m.actor->forward(torch::cat({obs, feat_d}, 1)));
-    auto actor_loss =
-        -m.q1->forward(m.critic_in(obs, feat_d, a)).mean() + t.action_l2 * a.pow(2).mean();
-    m.actor_opt->zero_grad();
-    actor_loss.backward();
-    if (!all_finite(actor_loss) || !grads_finite(*m.actor_opt)) {
+    torch::Tensor actor_loss;
+    {
+      FrozenParams critic_fixed(*m.q1);  // the actor's loss reaches q1's weights for nothing
+      auto a = torch::tanh(m.actor->forward(torch::cat({obs, feat_d}, 1)));
+      actor_loss =
+          -m.q1->forward(m.critic_in(obs, feat_d, a)).mean() + t.action_l2 * a.pow(2).mean();
+      m.actor_opt->zero_grad();
+      actor_loss.backward();
+    }
+    if (!all_finite(actor_loss) || !m.actor_opt->grads_finite()) {
       m.actor_opt->zero_grad();
       st.nonfinite = all_finite(actor_loss) ? "actor gradient" : "actor loss";
       return st;
