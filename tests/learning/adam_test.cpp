@@ -34,6 +34,19 @@ double max_diff(torch::nn::Module& a, torch::nn::Module& b) {
   return d;
 }
 
+// An optimizer's archive written out and read back, as a checkpoint carries it.
+template <typename Opt>
+void roundtrip(const Opt& from, FusedAdam& to) {
+  torch::serialize::OutputArchive out;
+  from.save(out);
+  std::ostringstream os;
+  out.save_to(os);
+  torch::serialize::InputArchive in;
+  std::istringstream is(os.str());
+  in.load_from(is);
+  to.load(in);
+}
+
 void check_matches_torch(double weight_decay) {
   torch::manual_seed(0);
   auto ref = make_mlp(5, {12, 12}, 3);
@@ -81,17 +94,9 @@ TEST(FusedAdam, ResumesExactlyFromItsArchive) {
     loss_of(net, step).backward();
     opt.step();
   }
-  torch::serialize::OutputArchive out;
-  opt.save(out);
-  std::ostringstream os;
-  out.save_to(os);
-
   auto copy = twin_of(net);
   FusedAdam resumed(copy->parameters(), adam_settings(1e-2));
-  torch::serialize::InputArchive in;
-  std::istringstream is(os.str());
-  in.load_from(is);
-  resumed.load(in);
+  roundtrip(opt, resumed);
   for (int step = 5; step < 10; ++step) {
     opt.zero_grad();
     loss_of(net, step).backward();
@@ -113,17 +118,9 @@ TEST(FusedAdam, TakesOverTheMomentsOfATorchAdamArchive) {
     loss_of(ref, step).backward();
     torch_adam.step();
   }
-  torch::serialize::OutputArchive out;
-  torch_adam.save(out);
-  std::ostringstream os;
-  out.save_to(os);
-
   auto ours = twin_of(ref);
   FusedAdam fused(ours->parameters(), adam_settings(1e-2));
-  torch::serialize::InputArchive in;
-  std::istringstream is(os.str());
-  in.load_from(is);
-  fused.load(in);
+  roundtrip(torch_adam, fused);
   // A fresh optimizer would take a first step of ~lr on every weight; with the moments and
   // the step count carried over it follows torch's.
   for (int step = 5; step < 8; ++step) {
@@ -140,16 +137,9 @@ TEST(FusedAdam, TakesOverTheMomentsOfATorchAdamArchive) {
 TEST(FusedAdam, RefusesAnArchiveOfOtherShapes) {
   auto small = make_mlp(5, {12}, 3);
   FusedAdam a(small->parameters(), adam_settings(1e-3));
-  torch::serialize::OutputArchive out;
-  a.save(out);
-  std::ostringstream os;
-  out.save_to(os);
   auto big = make_mlp(5, {16}, 3);
   FusedAdam b(big->parameters(), adam_settings(1e-3));
-  torch::serialize::InputArchive in;
-  std::istringstream is(os.str());
-  in.load_from(is);
-  EXPECT_THROW(b.load(in), c10::Error);
+  EXPECT_THROW(roundtrip(a, b), c10::Error);
 }
 
 TEST(FusedAdam, FindsANonFiniteGradient) {
