@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <sstream>
 
 #include "core/error.h"
@@ -93,10 +94,19 @@ struct TD3Agent::Impl {
 
   // goal inputs of raw goals for raw observations (no EMA update)
   torch::Tensor goal_features(const torch::Tensor& g_raw, const torch::Tensor& o_raw) {
+    return seen_from(goal_part(g_raw), o_raw);
+  }
+  // goal_features in two steps: what depends on the goal alone (zq, gn, or relative_goal's
+  // target in world units), then the observation's share (relative_goal: minus the achieved goal)
+  torch::Tensor goal_part(const torch::Tensor& g_raw) {
     auto gn = norm_goal(g_raw);
     torch::Tensor zq;
     if (s.bottleneck) zq = vq->forward(encoder->forward(gn), false).z_q;
-    return goal_input(gn, zq, o_raw);
+    if (!s.relative_goal) return s.bottleneck ? zq : gn;
+    return goal_world(gn, zq);
+  }
+  torch::Tensor seen_from(const torch::Tensor& part, const torch::Tensor& o_raw) const {
+    return s.relative_goal ? part - achieved(o_raw) : part;
   }
 
   torch::Tensor critic_in(const torch::Tensor& o, const torch::Tensor& f, const torch::Tensor& a) {
@@ -141,6 +151,18 @@ void TD3Agent::act(const double* obs, const Subgoal& subgoal, double* action) co
 void TD3Agent::act_batch(const float* obs, const float* goals, int n, float* actions) const {
   torch::NoGradGuard no_grad;
   Impl& m = *impl_;
+  const size_t gd = static_cast<size_t>(m.gd);
+  // A row that repeats the previous row's goal shares its goal part. HRAC's correction asks for
+  // each candidate subgoal over k steps, and the encoder, quantizer and decoder on every row took
+  // a quarter of the correction's time (agents_cost.md, session 14).
+  std::vector<int64_t> run_of(static_cast<size_t>(n));  // which run of equal goals a row is in
+  std::vector<float> run_goal;                          // each run's goal
+  for (int i = 0; i < n; ++i) {
+    const float* g = goals + static_cast<size_t>(i) * gd;
+    if (i == 0 || std::memcmp(g, g - gd, gd * sizeof(float)) != 0)
+      run_goal.insert(run_goal.end(), g, g + gd);
+    run_of[static_cast<size_t>(i)] = static_cast<int64_t>(run_goal.size() / gd) - 1;
+  }
   // In chunks whose activations stay in cache: HRAC's correction asks for ~15k rows at once.
   constexpr int kChunk = 1024;
   for (int lo = 0; lo < n; lo += kChunk) {
@@ -148,9 +170,12 @@ void TD3Agent::act_batch(const float* obs, const float* goals, int n, float* act
     auto o_raw =
         torch::from_blob(const_cast<float*>(obs + static_cast<size_t>(lo) * m.od), {c, m.od});
     auto o = m.norm_obs(o_raw);
-    auto g =
-        torch::from_blob(const_cast<float*>(goals + static_cast<size_t>(lo) * m.gd), {c, m.gd});
-    auto f = m.goal_features(g, o_raw);
+    const int64_t r0 = run_of[static_cast<size_t>(lo)];
+    const int64_t runs = run_of[static_cast<size_t>(lo + c - 1)] - r0 + 1;
+    auto part = m.goal_part(torch::from_blob(&run_goal[static_cast<size_t>(r0) * gd],
+                                             {runs, static_cast<int64_t>(gd)}));
+    auto rows = torch::from_blob(&run_of[static_cast<size_t>(lo)], {c}, torch::kLong) - r0;
+    auto f = m.seen_from(part.index_select(0, rows), o_raw);
     auto a = torch::tanh(m.actor->forward(torch::cat({o, f}, 1))).contiguous();
     std::copy(a.data_ptr<float>(), a.data_ptr<float>() + static_cast<size_t>(c) * m.ad,
               actions + static_cast<size_t>(lo) * m.ad);

@@ -257,6 +257,42 @@ TEST(TD3Agent, BatchedActionsMatchSingleActionsAcrossChunks) {
   }
 }
 
+// Rows that repeat a goal (HRAC's correction: each candidate subgoal over k steps) share its
+// encoding; each row still gets the action it gets alone, for every goal input the policy has.
+TEST(TD3Agent, RowsRepeatingAGoalKeepTheActionsTheyGetAlone) {
+  pin_compute_threads();
+  EnvSpec sp = spec2d();
+  sp.achieved_in_obs = 0;
+  for (bool bottleneck : {true, false})
+    for (bool relative : {true, false}) {
+      LowLevelSettings st = tiny(bottleneck);
+      st.relative_goal = relative;
+      TD3Agent a(sp, st, 11);
+      Rng r(1), data(4);
+      for (int i = 0; i < 10; ++i) a.update(random_batch(data, 16), r);
+      const int k = 7, runs = 400, n = k * runs;  // runs cross the chunk boundaries
+      std::vector<float> obs(static_cast<size_t>(n) * 4), goals(static_cast<size_t>(n) * 2);
+      for (auto& v : obs) v = static_cast<float>(data.uniform(-2, 2));
+      for (int run = 0; run < runs; ++run) {
+        const float g0 = static_cast<float>(data.uniform(-2, 2));
+        const float g1 = static_cast<float>(data.uniform(-2, 2));
+        for (int t = 0; t < k; ++t) {
+          goals[static_cast<size_t>(run * k + t) * 2] = g0;
+          goals[static_cast<size_t>(run * k + t) * 2 + 1] = run % 5 == 4 && t == 3 ? -g1 : g1;
+        }
+      }
+      std::vector<float> act(static_cast<size_t>(n) * 2);
+      a.act_batch(obs.data(), goals.data(), n, act.data());
+      for (int i = 0; i < n; i += 13) {
+        float one[2];
+        a.act_batch(&obs[static_cast<size_t>(i) * 4], &goals[static_cast<size_t>(i) * 2], 1, one);
+        EXPECT_NEAR(act[static_cast<size_t>(i) * 2], one[0], 1e-5)
+            << "row " << i << " bottleneck " << bottleneck << " relative " << relative;
+        EXPECT_NEAR(act[static_cast<size_t>(i) * 2 + 1], one[1], 1e-5) << "row " << i;
+      }
+    }
+}
+
 TEST(TD3Agent, ARelativeGoalNeedsTheAchievedGoalInTheObservation) {
   LowLevelSettings st = tiny(true);
   st.relative_goal = true;
