@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Starts issue 4's run queue (bench/scripts/issue4_queue.txt) in the background, two runs at a
+# time, detached from the shell, unless it is running already. A session's end stops its processes
+# but leaves runs/ (checkpoints every 20k steps), so start it again first thing in a session: every
+# interrupted run resumes from its latest checkpoint with the binary it began with.
+#   bench/scripts/lanes.sh            # new runs with a copy of build/bin/dgrl, runs/bin/dgrl-<commit>
+#   DGRL=runs/bin/dgrl-abc1234 bench/scripts/lanes.sh
+#   JOBS=1 bench/scripts/lanes.sh     # one run at a time
+# Log: runs/queue.log; each run's own output: runs/<task>/<name>.log.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+if pgrep -f "hierarchy_runs.sh queue" >/dev/null; then
+  echo "the queue is running already:"; pgrep -fa "hierarchy_runs.sh queue|dgrl-.* train"; exit 0
+fi
+if [[ -z ${DGRL:-} ]]; then
+  [[ -x build/bin/dgrl ]] || { echo "build/bin/dgrl is missing: build it (README) or set DGRL" >&2; exit 2; }
+  commit=$(build/bin/dgrl --version | sed -n 's/.*+\([0-9a-f]*\).*/\1/p' | head -1)
+  [[ -n $commit ]] || { echo "build/bin/dgrl --version names no commit; set DGRL" >&2; exit 2; }
+  mkdir -p runs/bin
+  DGRL=runs/bin/dgrl-$commit
+  [[ -x $DGRL ]] || cp build/bin/dgrl "$DGRL"
+fi
+[[ -x $DGRL ]] || { echo "DGRL=$DGRL is not an executable" >&2; exit 2; }
+# OpenBLAS's AVX-512 kernels where the CPU has them (the SkylakeX set ran dgrl's TD3 update 1.34x
+# faster than the Haswell one a machine's environment pinned; bench/results/agents_cost.md)
+if [[ -z ${OPENBLAS_CORETYPE:-} || $OPENBLAS_CORETYPE == Haswell ]] && grep -qw avx512f /proc/cpuinfo; then
+  export OPENBLAS_CORETYPE=SkylakeX
+fi
+mkdir -p runs
+echo "$(date -u +%FT%TZ) lanes: JOBS=${JOBS:-2} DGRL=$DGRL OPENBLAS_CORETYPE=${OPENBLAS_CORETYPE:-}" >>runs/queue.log
+JOBS=${JOBS:-2} DGRL=$DGRL setsid nohup bench/scripts/hierarchy_runs.sh queue >>runs/queue.log 2>&1 </dev/null &
+echo "queue started (pid $!), DGRL=$DGRL; follow it with: tail -f runs/queue.log"
