@@ -795,7 +795,10 @@ EvalResult Trainer::evaluate(const std::string& high_level, int episodes,
       if (on_step) on_step(*env, sg, ep, t);
       if (res.terminated || res.truncated) break;
     }
-    if (trace) trace->success = success;
+    if (trace) {
+      trace->success = success;
+      trace->end_observation = obs.observation;
+    }
     successes += success;
     total_steps += t;
     total_dist += dist;
@@ -944,6 +947,7 @@ std::string Trainer::plans_jsonl(const std::vector<EpisodeTrace>& traces) const 
                            {"steps", tr.achieved.size()},
                            {"end", end},
                            {"closest_distance", closest},
+                           {"end_observation", tr.end_observation},
                            {"plans", plans}};
     out += line.dump() + "\n";
   }

@@ -59,6 +59,7 @@ class EventWriter;
 struct EpisodeTrace {
   Vec start, goal;                      // achieved goal at reset, desired goal
   std::vector<Vec> achieved;            // achieved goal after each step (start not repeated)
+  Vec end_observation;                  // the full observation where the episode ended
   std::vector<std::vector<int>> plans;  // graph-node paths of each successful search, in order
   bool success = false;
 };
@@ -107,8 +108,9 @@ class Trainer {
   long long steps() const { return step_; }
   TimeSplit time_split() const { return {t_env_, t_update_, t_plan_, t_graph_, t_eval_, t_total_}; }
   // One JSON line per traced episode: start, goal, success, steps, end (the last achieved
-  // goal), closest_distance (the least distance to the goal over the episode), and each plan as
-  // [{node, code, goal}, ...] (what RUN_DIR/plans.jsonl holds).
+  // goal), closest_distance (the least distance to the goal over the episode), end_observation
+  // (the whole last observation: an ant's torso height and orientation tell a flip from a
+  // stall), and each plan as [{node, code, goal}, ...] (what RUN_DIR/plans.jsonl holds).
   std::string plans_jsonl(const std::vector<EpisodeTrace>& traces) const;
   // Rebuilds the goal graph from every achieved goal in replay with the current encoder.
   void rebuild_graph();

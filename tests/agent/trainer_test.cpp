@@ -543,7 +543,12 @@ TEST(Trainer, CriticEdgeCostsReplaceTheObservedSteps) {
   std::istringstream plans(read_file(dir + "/plans.jsonl"));
   std::string line;
   int lines = 0;
-  while (std::getline(plans, line)) EXPECT_EQ(nlohmann::json::parse(line)["episode"], lines++);
+  while (std::getline(plans, line)) {
+    auto ep = nlohmann::json::parse(line);
+    EXPECT_EQ(ep["episode"], lines++);
+    // the whole observation where it ended (the point maze's: x, y and their velocities)
+    EXPECT_EQ(ep["end_observation"].size(), 4u);
+  }
   EXPECT_EQ(lines, c.train.final_eval_episodes);
   // a plan is written as code tuples with their goal-space prototypes
   ASSERT_GE(g.num_nodes(), 2);
@@ -552,7 +557,9 @@ TEST(Trainer, CriticEdgeCostsReplaceTheObservedSteps) {
   traces[0].start = {0, 0};
   traces[0].goal = {3, 4};
   traces[0].achieved = {{1, 0}, {3, 1}, {2, 2}};
+  traces[0].end_observation = {2, 2, 0.5, -0.5};
   auto j = nlohmann::json::parse(t.plans_jsonl(traces));
+  EXPECT_EQ(j["end_observation"].get<std::vector<double>>(), traces[0].end_observation);
   // where it ended and how close it came (sqrt 5 from the goal at the end, (2, 2))
   EXPECT_EQ(j["end"].get<std::vector<double>>(), (std::vector<double>{2, 2}));
   EXPECT_DOUBLE_EQ(j["closest_distance"].get<double>(), std::sqrt(5.0));
