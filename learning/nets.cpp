@@ -17,6 +17,51 @@ torch::nn::Sequential make_mlp(int in, const std::vector<int>& hidden, int out) 
   return seq;
 }
 
+namespace {
+
+// y = W x + b, W row-major out x in. Eight independent partial sums per dot product, so the
+// compiler vectorizes the loop without reassociating any one sum.
+void affine_row(const float* __restrict w, const float* __restrict b, const float* __restrict x,
+                int in, int out, float* __restrict y) {
+  for (int o = 0; o < out; ++o, w += in) {
+    float acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    int i = 0;
+    for (; i + 8 <= in; i += 8)
+      for (int l = 0; l < 8; ++l) acc[l] += w[i + l] * x[i + l];
+    float sum = ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7]));
+    for (; i < in; ++i) sum += w[i] * x[i];
+    y[o] = sum + b[o];
+  }
+}
+
+}  // namespace
+
+void mlp_row(torch::nn::Sequential& net, const float* in, std::vector<float>* out) {
+  std::vector<float> act, next;  // the current activation, and the next layer's output
+  const float* cur = in;
+  int width = -1;
+  for (const auto& child : net->children()) {
+    if (auto* lin = child->as<torch::nn::Linear>()) {
+      const torch::Tensor& w = lin->weight;
+      TORCH_CHECK(w.is_contiguous() && w.scalar_type() == torch::kFloat && lin->bias.defined(),
+                  "mlp_row: a Linear layer with contiguous float weights and a bias");
+      const int n_in = static_cast<int>(w.size(1)), n_out = static_cast<int>(w.size(0));
+      TORCH_CHECK(width < 0 || width == n_in, "mlp_row: layer sizes do not chain");
+      next.resize(static_cast<size_t>(n_out));
+      affine_row(w.data_ptr<float>(), lin->bias.data_ptr<float>(), cur, n_in, n_out, next.data());
+      act.swap(next);
+      cur = act.data();
+      width = n_out;
+    } else if (child->as<torch::nn::ReLU>() && width >= 0) {
+      for (float& v : act) v = v > 0.f ? v : 0.f;
+    } else {
+      TORCH_CHECK(false, "mlp_row: only Linear and ReLU layers, Linear first (make_mlp's)");
+    }
+  }
+  TORCH_CHECK(width >= 0, "mlp_row: a network without layers");
+  out->swap(act);
+}
+
 void soft_update(torch::nn::Module& target, const torch::nn::Module& source, double tau) {
   torch::NoGradGuard no_grad;
   auto t = target.parameters();

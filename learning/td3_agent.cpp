@@ -131,21 +131,63 @@ const LowLevelSettings& TD3Agent::settings() const { return impl_->s; }
 long long TD3Agent::updates() const { return impl_->updates; }
 
 void TD3Agent::act(const double* obs, const Subgoal& subgoal, double* action) const {
+  // One row, every env step: plain loops over the networks' weights (mlp_row, nearest_row), the
+  // same steps as act_batch's tensor ops, without their per-op dispatch.
   torch::NoGradGuard no_grad;
   Impl& m = *impl_;
-  auto o_raw = to_tensor(obs, 1, m.od);
-  auto o = m.norm_obs(o_raw);
-  torch::Tensor f;
-  if (subgoal.is_code && m.s.bottleneck) {
-    auto idx =
-        torch::tensor(std::vector<int64_t>(subgoal.code.begin(), subgoal.code.end())).view({1, -1});
-    f = m.goal_input(torch::Tensor(), m.vq->embed(idx), o_raw);
-  } else {
-    f = m.goal_features(to_tensor(subgoal.goal.data(), 1, m.gd), o_raw);
+  const int od = m.od, gd = m.gd, zdim = m.s.vq.groups * m.s.vq.group_dim;
+  const float* off = m.obs_offset.data_ptr<float>();
+  const float* sc = m.obs_scale.data_ptr<float>();
+  const float* mask = m.obs_mask.data_ptr<float>();
+  const float* gc = m.goal_center.data_ptr<float>();
+  const float* gh = m.goal_half.data_ptr<float>();
+  std::vector<float> in(static_cast<size_t>(od + m.feat));
+  for (int i = 0; i < od; ++i) {
+    float v = (static_cast<float>(obs[i]) - off[i]) / sc[i];
+    in[i] = m.s.relative_goal ? v * mask[i] : v;
   }
-  auto a = torch::tanh(m.actor->forward(torch::cat({o, f}, 1))).contiguous();
-  const float* p = a.data_ptr<float>();
-  for (int k = 0; k < m.ad; ++k) action[k] = p[k];
+  float* f = in.data() + od;
+  // the goal part: z_q (a code's codewords, or a raw goal's straight-through quantization), the
+  // normalized goal, or with relative_goal the target in world units
+  std::vector<float> zq, gn(static_cast<size_t>(gd)), world;
+  const bool code = subgoal.is_code && m.s.bottleneck;
+  if (!code)
+    for (int k = 0; k < gd; ++k) gn[k] = (static_cast<float>(subgoal.goal[k]) - gc[k]) / gh[k];
+  if (m.s.bottleneck) {
+    zq.resize(static_cast<size_t>(zdim));
+    if (code) {
+      const float* emb = m.vq->embedding.data_ptr<float>();
+      const int L = m.vq->codes(), d = m.vq->group_dim();
+      if (static_cast<int>(subgoal.code.size()) != m.s.vq.groups)
+        throw Error("TD3Agent::act: a code tuple of " + std::to_string(subgoal.code.size()) +
+                    " codes for " + std::to_string(m.s.vq.groups) + " groups");
+      for (int g = 0; g < m.s.vq.groups; ++g) {
+        const int c = subgoal.code[g];
+        if (c < 0 || c >= L)
+          throw Error("TD3Agent::act: code " + std::to_string(c) + " of group " +
+                      std::to_string(g) + " is not in 0.." + std::to_string(L - 1));
+        std::copy_n(emb + (static_cast<size_t>(g) * L + c) * d, d,
+                    zq.data() + static_cast<size_t>(g) * d);
+      }
+    } else {
+      std::vector<float> z;
+      std::vector<int64_t> idx(static_cast<size_t>(m.s.vq.groups));
+      mlp_row(m.encoder, gn.data(), &z);
+      m.vq->nearest_row(z.data(), idx.data(), zq.data());
+    }
+  }
+  if (!m.s.relative_goal) {
+    std::copy_n(m.s.bottleneck ? zq.data() : gn.data(), m.feat, f);
+  } else {
+    if (m.s.bottleneck) mlp_row(m.decoder, zq.data(), &world);
+    const float* w = m.s.bottleneck ? world.data() : gn.data();
+    const int at = m.spec.achieved_in_obs;
+    for (int k = 0; k < gd; ++k)
+      f[k] = (w[k] * gh[k] + gc[k]) - static_cast<float>(obs[at + k]);
+  }
+  std::vector<float> a;
+  mlp_row(m.actor, in.data(), &a);
+  for (int k = 0; k < m.ad; ++k) action[k] = std::tanh(a[k]);
 }
 
 void TD3Agent::act_batch(const float* obs, const float* goals, int n, float* actions) const {

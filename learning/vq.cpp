@@ -61,6 +61,35 @@ void FactorizedVQImpl::ema_update(const torch::Tensor& z, const torch::Tensor& i
   embedding.copy_(embed_avg / smoothed.unsqueeze(-1));
 }
 
+void FactorizedVQImpl::nearest_row(const float* z, int64_t* idx, float* zq) const {
+  TORCH_CHECK(embedding.is_contiguous(), "FactorizedVQ: codebooks are not contiguous");
+  const float* emb = embedding.data_ptr<float>();
+  for (int g = 0; g < G_; ++g) {
+    const float* zg = z + static_cast<size_t>(g) * d_;
+    const float* eg = emb + static_cast<size_t>(g) * L_ * d_;
+    float z2 = 0;
+    for (int k = 0; k < d_; ++k) z2 += zg[k] * zg[k];
+    int best = 0;
+    float best_d = 0;
+    for (int l = 0; l < L_; ++l) {
+      const float* e = eg + static_cast<size_t>(l) * d_;
+      float dot = 0, e2 = 0;
+      for (int k = 0; k < d_; ++k) {
+        dot += zg[k] * e[k];
+        e2 += e[k] * e[k];
+      }
+      const float dist = (z2 - 2 * dot) + e2;  // forward's ||z||^2 - 2 z.e + ||e||^2
+      if (l == 0 || dist < best_d) {            // the first of equal distances, as argmin
+        best = l;
+        best_d = dist;
+      }
+    }
+    idx[g] = best;
+    const float* e = eg + static_cast<size_t>(best) * d_;
+    for (int k = 0; k < d_; ++k) zq[g * d_ + k] = zg[k] + (e[k] - zg[k]);
+  }
+}
+
 torch::Tensor FactorizedVQImpl::embed(const torch::Tensor& indices) const {
   const int64_t B = indices.size(0);
   auto idx = indices.transpose(0, 1).contiguous();  // G x B
@@ -131,6 +160,20 @@ void encode_goal_codes(torch::nn::Sequential& encoder, FactorizedVQ& vq,
   const int gd = static_cast<int>(center.size(1));
   const int G = vq->groups();
   out->resize(n);
+  if (n == 1) {
+    // the planner's every-step lookup of the agent's achieved goal: loops, not ~30 torch ops
+    const float* c = center.data_ptr<float>();
+    const float* h = half.data_ptr<float>();
+    std::vector<float> g(static_cast<size_t>(gd)), z, zq(static_cast<size_t>(G) * vq->group_dim());
+    for (int k = 0; k < gd; ++k) g[k] = (static_cast<float>(goals[k]) - c[k]) / h[k];
+    mlp_row(encoder, g.data(), &z);
+    std::vector<int64_t> idx(static_cast<size_t>(G));
+    vq->nearest_row(z.data(), idx.data(), zq.data());
+    CodeTuple& code = (*out)[0];
+    code.resize(G);
+    for (int k = 0; k < G; ++k) code[k] = static_cast<int32_t>(idx[k]);
+    return;
+  }
   const int chunk = 4096;
   for (int start = 0; start < n; start += chunk) {
     const int b = std::min(chunk, n - start);

@@ -37,6 +37,11 @@ class FactorizedVQImpl : public torch::nn::Module {
   // caller check the batch's losses first and leave the codebooks untouched if they are not
   // finite.
   void ema_update(const torch::Tensor& z, const torch::Tensor& indices);
+  // forward(z, false) for one row z (G*d floats) as plain loops, without libtorch's per-op
+  // dispatch (the planner encodes the agent's achieved goal every step): each group's nearest
+  // codeword's index into idx (G) and the straight-through z + (e - z) into zq (G*d). The
+  // distances are summed in another order than forward's, so a near-tie may pick the other code.
+  void nearest_row(const float* z, int64_t* idx, float* zq) const;
   // codewords of index tuples: B x G int64 -> B x G*d
   torch::Tensor embed(const torch::Tensor& indices) const;
   // Re-seed codes whose EMA count is below dead_threshold with random rows of z (B x G*d).

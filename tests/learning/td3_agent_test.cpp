@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <limits>
 
 #include "core/error.h"
@@ -289,6 +290,53 @@ TEST(TD3Agent, RowsRepeatingAGoalKeepTheActionsTheyGetAlone) {
         EXPECT_NEAR(act[static_cast<size_t>(i) * 2], one[0], 1e-5)
             << "row " << i << " bottleneck " << bottleneck << " relative " << relative;
         EXPECT_NEAR(act[static_cast<size_t>(i) * 2 + 1], one[1], 1e-5) << "row " << i;
+      }
+    }
+}
+
+// act() runs one row through plain loops; it gives act_batch's action for every goal input, for
+// raw goals and for code tuples (whose codewords stand for the goal), and refuses a bad code.
+TEST(TD3Agent, OneRowActionIsTheBatchedOne) {
+  pin_compute_threads();
+  EnvSpec sp = spec2d();
+  sp.achieved_in_obs = 0;
+  for (bool bottleneck : {true, false})
+    for (bool relative : {true, false}) {
+      LowLevelSettings st = tiny(bottleneck);
+      st.relative_goal = relative;
+      TD3Agent a(sp, st, 13);
+      Rng r(1), data(6);
+      for (int i = 0; i < 10; ++i) a.update(random_batch(data, 16), r);
+      for (int trial = 0; trial < 40; ++trial) {
+        double obs[4];
+        for (double& v : obs) v = data.uniform(-2, 2);
+        Subgoal sg;
+        sg.goal.resize(2);
+        for (double& v : sg.goal) v = data.uniform(-2, 2);
+        if (bottleneck && trial % 2) {
+          sg.is_code = true;
+          sg.code = a.encode(sg.goal.data());
+          sg.goal = a.decode(sg.code);
+        }
+        double one[2];
+        a.act(obs, sg, one);
+        // the batched pass of the same goal: a raw goal as is; a code through its own raw goal,
+        // which the bottleneck quantizes to the same code
+        const float fo[4] = {float(obs[0]), float(obs[1]), float(obs[2]), float(obs[3])};
+        const float fg[2] = {float(sg.goal[0]), float(sg.goal[1])};
+        float batched[2];
+        a.act_batch(fo, fg, 1, batched);
+        if (sg.is_code && a.encode(sg.goal.data()) != sg.code) continue;  // a prototype off its cell
+        EXPECT_NEAR(one[0], batched[0], 1e-5) << bottleneck << relative << " trial " << trial;
+        EXPECT_NEAR(one[1], batched[1], 1e-5) << bottleneck << relative << " trial " << trial;
+      }
+      if (bottleneck) {
+        Subgoal bad;
+        bad.is_code = true;
+        bad.code = CodeTuple(st.vq.groups, st.vq.codes);  // one past the last code
+        bad.goal = Vec(2, 0.0);
+        double out[2];
+        EXPECT_THROW(a.act(std::array<double, 4>{0, 0, 0, 0}.data(), bad, out), Error);
       }
     }
 }

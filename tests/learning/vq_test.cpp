@@ -97,6 +97,35 @@ TEST(FactorizedVQ, GroupsQuantizeTheirOwnSegment) {
   EXPECT_TRUE(torch::allclose(out.z_q, torch::tensor({1.0f, -5.0f, 0.0f, 5.0f}).view({2, 2})));
 }
 
+// nearest_row (one row, plain loops) picks forward's codes and gives its straight-through z_q
+TEST(FactorizedVQ, OneRowLookupMatchesTheBatchedOne) {
+  VQSettings s;
+  s.groups = 3;
+  s.codes = 16;
+  s.group_dim = 4;
+  FactorizedVQ vq(s);
+  torch::manual_seed(5);
+  Rng rng(2);
+  vq->init_from(torch::randn({64, 12}), rng);
+  auto z = torch::randn({500, 12});
+  VQOutput q = vq->forward(z, false);
+  int same = 0;
+  for (int b = 0; b < 500; ++b) {
+    auto row = z[b].contiguous();
+    int64_t idx[3];
+    float zq[12];
+    vq->nearest_row(row.data_ptr<float>(), idx, zq);
+    bool all = true;
+    for (int g = 0; g < 3; ++g) all = all && idx[g] == q.indices[b][g].item<int64_t>();
+    same += all;
+    if (all) {
+      for (int k = 0; k < 12; ++k) EXPECT_EQ(zq[k], q.z_q[b][k].item<float>()) << b << " " << k;
+    }
+  }
+  // random rows are not near-ties: every one gets forward's codes
+  EXPECT_EQ(same, 500);
+}
+
 TEST(FactorizedVQ, DeadCodesAreRestartedAndUsageCounted) {
   VQSettings s = one_group(4, 1, 0.5);
   s.dead_threshold = 0.1;
