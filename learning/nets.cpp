@@ -53,7 +53,7 @@ void mlp_row(torch::nn::Sequential& net, const float* in, std::vector<float>* ou
       cur = act.data();
       width = n_out;
     } else if (child->as<torch::nn::ReLU>() && width >= 0) {
-      for (float& v : act) v = v > 0.f ? v : 0.f;
+      for (float& v : act) v = v < 0.f ? 0.f : v;  // a NaN stays NaN, as in torch's relu
     } else {
       TORCH_CHECK(false, "mlp_row: only Linear and ReLU layers, Linear first (make_mlp's)");
     }

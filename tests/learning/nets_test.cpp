@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 #include "learning/threads.h"
 
 namespace dgrl {
@@ -27,6 +30,15 @@ TEST(MlpRow, GivesTheNetworksOutputForOneRow) {
             << "in " << in << " out " << out << " unit " << k;
     }
   }
+}
+
+// a non-finite input comes out non-finite (the trainer's guards look for it), not clipped to 0
+TEST(MlpRow, PassesANaNOn) {
+  auto net = make_mlp(2, {4}, 1);
+  const float x[2] = {std::numeric_limits<float>::quiet_NaN(), 1};
+  std::vector<float> out;
+  mlp_row(net, x, &out);
+  EXPECT_TRUE(std::isnan(out.at(0)));
 }
 
 TEST(MlpRow, RefusesALayerItDoesNotKnow) {
