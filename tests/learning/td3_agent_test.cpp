@@ -5,6 +5,8 @@
 
 #include <array>
 #include <limits>
+#include <memory>
+#include <string>
 
 #include "core/error.h"
 #include "learning/threads.h"
@@ -233,44 +235,54 @@ TEST(TD3Agent, ARelativeGoalPolicyIsTheSameEverywhere) {
   EXPECT_NEAR(x[1], y[1], 1e-6);
 }
 
+// An agent with the achieved goal at obs[0:2], after ten updates on random batches from data.
+std::unique_ptr<TD3Agent> trained(bool bottleneck, bool relative, uint64_t seed, Rng& data) {
+  EnvSpec sp = spec2d();
+  sp.achieved_in_obs = 0;
+  LowLevelSettings st = tiny(bottleneck);
+  st.relative_goal = relative;
+  auto a = std::make_unique<TD3Agent>(sp, st, seed);
+  Rng r(1);
+  for (int i = 0; i < 10; ++i) a->update(random_batch(data, 16), r);
+  return a;
+}
+
+// Each listed row of one act_batch call over obs/goals gets the action a one-row call gives it.
+void expect_rows_act_alone(const TD3Agent& a, const std::vector<float>& obs,
+                           const std::vector<float>& goals, const std::vector<int>& rows,
+                           const std::string& what) {
+  const int n = static_cast<int>(goals.size() / 2);
+  std::vector<float> act(static_cast<size_t>(n) * 2);
+  a.act_batch(obs.data(), goals.data(), n, act.data());
+  for (int i : rows) {
+    float one[2];
+    a.act_batch(&obs[static_cast<size_t>(i) * 4], &goals[static_cast<size_t>(i) * 2], 1, one);
+    EXPECT_NEAR(act[static_cast<size_t>(i) * 2], one[0], 1e-5) << "row " << i << what;
+    EXPECT_NEAR(act[static_cast<size_t>(i) * 2 + 1], one[1], 1e-5) << "row " << i << what;
+  }
+}
+
 // act_batch works through big batches (HRAC's correction asks for ~15k rows) in chunks; every row
 // still gets the action a one-row call gives it, across the chunk boundaries.
 TEST(TD3Agent, BatchedActionsMatchSingleActionsAcrossChunks) {
   pin_compute_threads();
-  EnvSpec sp = spec2d();
-  sp.achieved_in_obs = 0;
-  LowLevelSettings st = tiny(true);
-  st.relative_goal = true;
-  TD3Agent a(sp, st, 7);
-  Rng r(1), data(3);
-  for (int i = 0; i < 10; ++i) a.update(random_batch(data, 16), r);
+  Rng data(3);
+  auto a = trained(true, true, 7, data);
   const int n = 2500;  // more than two chunks, the last one partial
   std::vector<float> obs(static_cast<size_t>(n) * 4), goals(static_cast<size_t>(n) * 2);
   for (auto& v : obs) v = static_cast<float>(data.uniform(-2, 2));
   for (auto& v : goals) v = static_cast<float>(data.uniform(-2, 2));
-  std::vector<float> act(static_cast<size_t>(n) * 2);
-  a.act_batch(obs.data(), goals.data(), n, act.data());
-  for (int i : {0, 1023, 1024, 2047, 2048, n - 1}) {
-    float one[2];
-    a.act_batch(&obs[static_cast<size_t>(i) * 4], &goals[static_cast<size_t>(i) * 2], 1, one);
-    EXPECT_NEAR(act[static_cast<size_t>(i) * 2], one[0], 1e-5) << "row " << i;
-    EXPECT_NEAR(act[static_cast<size_t>(i) * 2 + 1], one[1], 1e-5) << "row " << i;
-  }
+  expect_rows_act_alone(*a, obs, goals, {0, 1023, 1024, 2047, 2048, n - 1}, "");
 }
 
 // Rows that repeat a goal (HRAC's correction: each candidate subgoal over k steps) share its
 // encoding; each row still gets the action it gets alone, for every goal input the policy has.
 TEST(TD3Agent, RowsRepeatingAGoalKeepTheActionsTheyGetAlone) {
   pin_compute_threads();
-  EnvSpec sp = spec2d();
-  sp.achieved_in_obs = 0;
   for (bool bottleneck : {true, false})
     for (bool relative : {true, false}) {
-      LowLevelSettings st = tiny(bottleneck);
-      st.relative_goal = relative;
-      TD3Agent a(sp, st, 11);
-      Rng r(1), data(4);
-      for (int i = 0; i < 10; ++i) a.update(random_batch(data, 16), r);
+      Rng data(4);
+      auto a = trained(bottleneck, relative, 11, data);
       const int k = 7, runs = 400, n = k * runs;  // runs cross the chunk boundaries
       std::vector<float> obs(static_cast<size_t>(n) * 4), goals(static_cast<size_t>(n) * 2);
       for (auto& v : obs) v = static_cast<float>(data.uniform(-2, 2));
@@ -282,15 +294,11 @@ TEST(TD3Agent, RowsRepeatingAGoalKeepTheActionsTheyGetAlone) {
           goals[static_cast<size_t>(run * k + t) * 2 + 1] = run % 5 == 4 && t == 3 ? -g1 : g1;
         }
       }
-      std::vector<float> act(static_cast<size_t>(n) * 2);
-      a.act_batch(obs.data(), goals.data(), n, act.data());
-      for (int i = 0; i < n; i += 13) {
-        float one[2];
-        a.act_batch(&obs[static_cast<size_t>(i) * 4], &goals[static_cast<size_t>(i) * 2], 1, one);
-        EXPECT_NEAR(act[static_cast<size_t>(i) * 2], one[0], 1e-5)
-            << "row " << i << " bottleneck " << bottleneck << " relative " << relative;
-        EXPECT_NEAR(act[static_cast<size_t>(i) * 2 + 1], one[1], 1e-5) << "row " << i;
-      }
+      std::vector<int> rows;
+      for (int i = 0; i < n; i += 13) rows.push_back(i);
+      expect_rows_act_alone(*a, obs, goals, rows,
+                            " bottleneck " + std::to_string(bottleneck) + " relative " +
+                                std::to_string(relative));
     }
 }
 
@@ -298,15 +306,12 @@ TEST(TD3Agent, RowsRepeatingAGoalKeepTheActionsTheyGetAlone) {
 // raw goals and for code tuples (whose codewords stand for the goal), and refuses a bad code.
 TEST(TD3Agent, OneRowActionIsTheBatchedOne) {
   pin_compute_threads();
-  EnvSpec sp = spec2d();
-  sp.achieved_in_obs = 0;
   for (bool bottleneck : {true, false})
     for (bool relative : {true, false}) {
-      LowLevelSettings st = tiny(bottleneck);
-      st.relative_goal = relative;
-      TD3Agent a(sp, st, 13);
-      Rng r(1), data(6);
-      for (int i = 0; i < 10; ++i) a.update(random_batch(data, 16), r);
+      Rng data(6);
+      auto agent = trained(bottleneck, relative, 13, data);
+      const TD3Agent& a = *agent;
+      const LowLevelSettings st = tiny(bottleneck);
       for (int trial = 0; trial < 40; ++trial) {
         double obs[4];
         for (double& v : obs) v = data.uniform(-2, 2);
