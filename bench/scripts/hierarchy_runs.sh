@@ -72,9 +72,15 @@ run_one() {
   dir=runs/$name
   mkdir -p "$(dirname "$dir")"
   if done_record "$name"; then echo "skip $name (done)"; return; fi
-  # one process per run directory, even if the script is started twice
+  # One process per run directory. A run another process trains (a queue started again while an
+  # earlier queue's runs go on) is waited for, then skipped once done or resumed: queues that go
+  # down the same list keep as many runs going as one would.
   exec 9>"$dir.lock"
-  if ! flock -n 9; then echo "skip $name (another process trains it)"; return; fi
+  if ! flock -n 9; then
+    echo "$name: another process trains it; waiting"
+    flock 9
+    if done_record "$name"; then echo "skip $name (done)"; return; fi
+  fi
   start=$(date +%s)
   if [[ -f $dir/checkpoints/latest ]]; then
     bin=$DGRL

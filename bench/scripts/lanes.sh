@@ -6,9 +6,20 @@
 #   bench/scripts/lanes.sh            # new runs with a copy of build/bin/dgrl, runs/bin/dgrl-<commit>
 #   DGRL=runs/bin/dgrl-abc1234 bench/scripts/lanes.sh
 #   JOBS=1 bench/scripts/lanes.sh     # one run at a time
+#   RESTART=1 bench/scripts/lanes.sh  # a running queue's shell and xargs stop (its runs go on) and a
+#                                     # new queue starts: e.g. new runs with a new build, or a changed
+#                                     # queue file; its lanes wait for the old queue's runs
 # Log: runs/queue.log; each run's own output: runs/<task>/<name>.log.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
+if [[ ${RESTART:-0} == 1 ]]; then
+  for q in $(pgrep -f "hierarchy_runs.sh queue" || true); do
+    # xargs first, so that it starts nothing more; its children (the runs) are left alone
+    pkill -TERM -P "$q" -x xargs || true
+    kill -TERM "$q" 2>/dev/null || true
+  done
+  sleep 1
+fi
 if pgrep -f "hierarchy_runs.sh queue" >/dev/null; then
   echo "the queue is running already:"; pgrep -fa "hierarchy_runs.sh queue|dgrl-.* train"; exit 0
 fi

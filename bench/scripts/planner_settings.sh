@@ -4,6 +4,8 @@
 # Writes bench/results/<name>.md with success, final distance, replans, and where the episodes
 # ended (antmaze: how many at the inner wall's corner (12.4, 12.1), within 0.6).
 #   [REUSE=1] bench/scripts/planner_settings.sh RUN_DIR NAME [EPISODES, default 50]
+#   SETTINGS='|planner.prune_after=2|planner.horizon=10 planner.prune_after=2' bench/scripts/...
+#     (other rows: '|'-separated, an empty one for the run's own settings)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
@@ -27,6 +29,7 @@ settings=(
   "planner.recover_steps=30"
   "planner.reach_radius=1"
 )
+if [[ -n ${SETTINGS+x} ]]; then IFS='|' read -r -a settings <<<"$SETTINGS"; fi
 rows=()
 reused=()
 for s in "${settings[@]}"; do
