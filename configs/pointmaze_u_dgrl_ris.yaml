@@ -1,0 +1,43 @@
+# DGRL + RIS (the goal, achieved goals and subgoals through the DGRL encoder + factorized VQ) on PointMaze-U (goal (0, 8) behind the U's wall from
+# the start (0, 0); success within 0.5; sparse -1 reward; 300 steps): a small task on which to see
+# RIS learn, beside configs/ant-u_dgrl_ris.yaml. Evaluated flat (high_level: none), as in RIS; the
+# RIS settings are configs/ant-u_dgrl_ris.yaml's (batch 256 where RIS uses 2048 on a GPU).
+env: pointmaze-u
+seed: 0
+high_level: none
+total_steps: 100000
+train:
+  warmup_steps: 2000
+  explore_noise: 0.0        # unused: the Gaussian actor explores by sampling itself
+  random_eps: 0.0
+  updates_per_step: 0.5
+  end_on_success: true      # RIS: reaching the goal ends the episode
+  eval_interval: 5000
+  eval_episodes: 10
+  final_eval_episodes: 50
+  checkpoint_interval: 10000
+  graph_interval: 2000
+low:
+  algo: ris
+  bottleneck: true
+  td3:
+    hidden: [256, 256]
+    batch_size: 256
+    gamma: 0.99
+    tau: 0.005
+    actor_lr: 0.001
+    critic_lr: 0.001
+  ris:
+    alpha: 0.1
+    lambda: 0.1
+    n_ensemble: 10
+    epsilon: 1.0e-16
+    high_lr: 0.0001
+  vq:
+    groups: 2
+    codes: 32
+    group_dim: 4
+replay:
+  capacity: 1000000
+  her_strategy: future
+  her_ratio: 0.8
