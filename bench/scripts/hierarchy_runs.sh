@@ -71,7 +71,6 @@ run_one() {
   IFS='|' read -r cfg name overrides <<<"$1"
   dir=runs/$name
   mkdir -p "$(dirname "$dir")"
-  if done_record "$name"; then echo "skip $name (done)"; return; fi
   # One process per run directory. A run another process trains (a queue started again while an
   # earlier queue's runs go on) is waited for, then skipped once done or resumed: queues that go
   # down the same list keep as many runs going as one would.
@@ -79,8 +78,8 @@ run_one() {
   if ! flock -n 9; then
     echo "$name: another process trains it; waiting"
     flock 9
-    if done_record "$name"; then echo "skip $name (done)"; return; fi
   fi
+  if done_record "$name"; then echo "skip $name (done)"; return; fi
   start=$(date +%s)
   if [[ -f $dir/checkpoints/latest ]]; then
     bin=$DGRL

@@ -296,9 +296,9 @@ TEST(TD3Agent, RowsRepeatingAGoalKeepTheActionsTheyGetAlone) {
       }
       std::vector<int> rows;
       for (int i = 0; i < n; i += 13) rows.push_back(i);
-      expect_rows_act_alone(*a, obs, goals, rows,
-                            " bottleneck " + std::to_string(bottleneck) + " relative " +
-                                std::to_string(relative));
+      expect_rows_act_alone(
+          *a, obs, goals, rows,
+          " bottleneck " + std::to_string(bottleneck) + " relative " + std::to_string(relative));
     }
 }
 
@@ -311,7 +311,7 @@ TEST(TD3Agent, OneRowActionIsTheBatchedOne) {
       Rng data(6);
       auto agent = trained(bottleneck, relative, 13, data);
       const TD3Agent& a = *agent;
-      const LowLevelSettings st = tiny(bottleneck);
+      const VQSettings& vq = a.settings().vq;
       for (int trial = 0; trial < 40; ++trial) {
         double obs[4];
         for (double& v : obs) v = data.uniform(-2, 2);
@@ -331,14 +331,15 @@ TEST(TD3Agent, OneRowActionIsTheBatchedOne) {
         const float fg[2] = {float(sg.goal[0]), float(sg.goal[1])};
         float batched[2];
         a.act_batch(fo, fg, 1, batched);
-        if (sg.is_code && a.encode(sg.goal.data()) != sg.code) continue;  // a prototype off its cell
+        if (sg.is_code && a.encode(sg.goal.data()) != sg.code)
+          continue;  // a prototype off its cell
         EXPECT_NEAR(one[0], batched[0], 1e-5) << bottleneck << relative << " trial " << trial;
         EXPECT_NEAR(one[1], batched[1], 1e-5) << bottleneck << relative << " trial " << trial;
       }
       if (bottleneck) {
         Subgoal bad;
         bad.is_code = true;
-        bad.code = CodeTuple(st.vq.groups, st.vq.codes);  // one past the last code
+        bad.code = CodeTuple(vq.groups, vq.codes);  // one past the last code
         bad.goal = Vec(2, 0.0);
         double out[2];
         EXPECT_THROW(a.act(std::array<double, 4>{0, 0, 0, 0}.data(), bad, out), Error);
