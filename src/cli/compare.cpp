@@ -60,6 +60,10 @@ std::string agent_label(const RunConfig& c) {
   if (c.replay.goal_source == "subgoal" && c.high_level != "learned") name += " (subgoal replay)";
   // HRAC's controller input (goal relative to x, y, no x, y) is another low level, as above
   if (c.low.relative_goal) name += " (relative goal)";
+  // another number of code groups (the seed's ablation over G) is another agent, never pooled
+  // as seeds; the shipped configs all keep the default G = 2
+  if (c.low.bottleneck && c.low.vq.groups != VQSettings{}.groups)
+    name += " (G=" + std::to_string(c.low.vq.groups) + ")";
   // training-time variants of the graph planner are different agents, never pooled as seeds
   std::string trained = c.high_level;
   if (c.high_level == "graph" && c.planner.explore_frontier > 0) trained += "+frontier";

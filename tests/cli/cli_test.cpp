@@ -215,13 +215,18 @@ TEST(Cli, CompareTablesEveryHighLevelOfTheSameLowLevel) {
   Result rl =
       run("train " + config() + " " + tiny_overrides() + " low.relative_goal=true --out " + rel);
   ASSERT_EQ(rl.code, 0) << rl.out;
-  Result both = run("compare " + dirs[0] + " " + near + " " + rel + " --json");
+  // ... and so is one with another number of code groups (the seed's ablation over G)
+  const std::string g4 = base + "/g4_s0";
+  Result rg = run("train " + config() + " " + tiny_overrides() + " low.vq.groups=4 --out " + g4);
+  ASSERT_EQ(rg.code, 0) << rg.out;
+  Result both = run("compare " + dirs[0] + " " + near + " " + rel + " " + g4 + " --json");
   ASSERT_EQ(both.code, 0) << both.out;
   std::set<std::string> agents;
   for (const auto& row : nlohmann::json::parse(both.out)) agents.insert(row["agent"]);
   EXPECT_TRUE(agents.count("DGRL+TD3 [trained: graph]")) << both.out;
   EXPECT_TRUE(agents.count("DGRL+TD3 (HER future <= 5) [trained: graph]")) << both.out;
   EXPECT_TRUE(agents.count("DGRL+TD3 (relative goal) [trained: graph]")) << both.out;
+  EXPECT_TRUE(agents.count("DGRL+TD3 (G=4) [trained: graph]")) << both.out;
   Result bad = run("compare " + base + "/nothing");
   EXPECT_EQ(bad.code, 2);
   EXPECT_EQ(std::count(bad.out.begin(), bad.out.end(), '\n'), 1) << bad.out;
