@@ -16,6 +16,12 @@ dirs=$(for d in $( (find "runs/$task" "$kept" -mindepth 1 -maxdepth 1 -type d 2>
   sort); do
   if [[ $d == "$kept"/* && -d runs/$task/$(basename "$d") ]]; then continue; fi
   if [[ -f $d/metrics.csv && $(wc -l <"$d/metrics.csv") -gt 1 ]]; then echo "$d"; fi; done)
+# EXTRA: more run directories to report beside them (the G ablation's G = 2 point is
+# antmaze/dgrl_hrac_s0: EXTRA=runs/antmaze/dgrl_hrac_s0 bench/scripts/hierarchy_report.sh antmaze_groups)
+for d in ${EXTRA:-}; do
+  [[ -f $d/metrics.csv ]] || { echo "hierarchy_report: EXTRA: $d/metrics.csv not found" >&2; exit 2; }
+  dirs="$dirs $d"
+done
 [[ -n $dirs ]] || { echo "hierarchy_report: no runs in runs/$task or $kept" >&2; exit 2; }
 out=bench/results/$task.md
 for m in eval/success_rate rollout/success_rate eval/final_distance; do
