@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -118,7 +119,7 @@ int cmd_export(const std::string& dir, const std::string& out, const std::string
   return 0;
 }
 
-int cmd_graph_stats(const std::string& dir, bool json) {
+int cmd_graph_stats(const std::string& dir, bool json, const std::vector<double>& goal) {
   auto t = Trainer::open(dir);
   const GoalGraph& g = t->graph();
   VQStats vs = t->agent().vq_stats();
@@ -134,6 +135,20 @@ int cmd_graph_stats(const std::string& dir, bool json) {
                         {"codes_per_group", t->agent().settings().vq.codes},
                         {"used_codes", vs.used_codes},
                         {"perplexity", vs.perplexity}}}};
+  // --goal: the code a goal quantizes to and that code's decoded prototype, i.e. the goal a DGRL
+  // low level actually sees (its precision near a task's goal bounds a strict success threshold)
+  if (!goal.empty()) {
+    const int gd = t->env().spec().goal_dim;
+    if (static_cast<int>(goal.size()) != gd)
+      throw Error("graph stats --goal: " + std::to_string(goal.size()) + " values for a " +
+                  std::to_string(gd) + "-d goal; pass " + std::to_string(gd) +
+                  " comma-separated values");
+    const CodeTuple code = t->agent().encode(goal.data());
+    const Vec proto = t->agent().decode(code);
+    double d2 = 0;
+    for (int k = 0; k < gd; ++k) d2 += (proto[k] - goal[k]) * (proto[k] - goal[k]);
+    j["goal"] = {{"goal", goal}, {"code", code}, {"prototype", proto}, {"distance", std::sqrt(d2)}};
+  }
   if (json) {
     std::cout << j.dump(2) << "\n";
   } else {
@@ -142,6 +157,10 @@ int cmd_graph_stats(const std::string& dir, bool json) {
     for (size_t k = 0; k < vs.used_codes.size(); ++k)
       std::printf("group %zu: %d/%d codes used, perplexity %.2f\n", k, vs.used_codes[k],
                   t->agent().settings().vq.codes, vs.perplexity[k]);
+    if (j.contains("goal"))
+      std::printf("goal %s -> code %s -> prototype %s (distance %.3f)\n",
+                  j["goal"]["goal"].dump().c_str(), j["goal"]["code"].dump().c_str(),
+                  j["goal"]["prototype"].dump().c_str(), j["goal"]["distance"].get<double>());
   }
   return 0;
 }
@@ -332,6 +351,11 @@ int main(int argc, char** argv) {
   bool graph_json = false;
   gstats->add_option("run_dir", graph_dir, "run directory")->required();
   gstats->add_flag("--json", graph_json, "print JSON");
+  std::vector<double> stats_goal;
+  gstats
+      ->add_option("--goal", stats_goal,
+                   "also print the code this goal quantizes to and its decoded prototype (X,Y)")
+      ->delimiter(',');
 
   auto* bench = app.add_subcommand("bench", "throughput benchmarks");
   bench->require_subcommand(1);
@@ -448,7 +472,7 @@ int main(int argc, char** argv) {
     if (*train) return cmd_train(config, overrides, out, resume, help_config);
     if (*eval)
       return cmd_eval(eval_dir, eval_overrides, episodes, eval_hl, eval_protocol, eval_json);
-    if (*gstats) return cmd_graph_stats(graph_dir, graph_json);
+    if (*gstats) return cmd_graph_stats(graph_dir, graph_json, stats_goal);
     if (*exportc) return cmd_export(export_dir, export_out, export_ckpt);
     if (*gexport) return cli::graph_export(gx);
     if (*plotc) return cli::plot(pc);

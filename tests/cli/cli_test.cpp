@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -71,6 +72,17 @@ TEST(Cli, TrainEvalGraphStats) {
   EXPECT_LE(s["usable_edges"].get<int>(), s["edges"].get<int>());
   EXPECT_GE(s["components"].get<int>(), 1);
   EXPECT_EQ(s["codebook"]["used_codes"].size(), 2u);
+  // --goal: the code the goal quantizes to and the prototype the low level sees instead of it
+  Result gg = run("graph stats " + dir + " --goal 0,8 --json");
+  ASSERT_EQ(gg.code, 0) << gg.out;
+  auto q = nlohmann::json::parse(gg.out)["goal"];
+  EXPECT_EQ(q["code"].size(), 2u);
+  ASSERT_EQ(q["prototype"].size(), 2u);
+  const double dx = q["prototype"][0].get<double>(), dy = q["prototype"][1].get<double>() - 8;
+  EXPECT_NEAR(q["distance"].get<double>(), std::sqrt(dx * dx + dy * dy), 1e-9);
+  Result bad_goal = run("graph stats " + dir + " --goal 1,2,3");
+  EXPECT_EQ(bad_goal.code, 2);
+  EXPECT_NE(bad_goal.out.find("3 values for a 2-d goal"), std::string::npos) << bad_goal.out;
 
   // extending the finished run continues from its last checkpoint
   Result r = run("train --resume " + dir + " total_steps=1200");
