@@ -7,6 +7,7 @@
 #   bench/scripts/hierarchy_runs.sh queue   # the runs issue 4 still needs, in the order of bench/scripts/issue4_queue.txt
 #   DRY=1 bench/scripts/hierarchy_runs.sh queue   # list the jobs and their state, start nothing
 #   JOBS=1 bench/scripts/hierarchy_runs.sh queue  # one run at a time (default 2)
+#   QUEUE=my_queue.txt bench/scripts/hierarchy_runs.sh queue  # another job list, same format
 #   ONLY='antmaze/graph_s[01]' bench/scripts/hierarchy_runs.sh queue  # only the jobs whose run name matches (grep -E)
 # A job also counts as done when its kept record (bench/scripts/keep_runs.sh) has final_eval.json:
 # a new machine has no runs/, and a finished run is not trained again.
@@ -27,11 +28,12 @@ which=${1:?task: antmaze | antpush | antfall | ant-u | groups | explore | stay |
 seeds=${2:-0 1 2}
 jobs=()
 if [[ $which == queue ]]; then
-  # one job per line, "config|task/name|overrides"; '#' starts a comment
+  # one job per line, "config|task/name|overrides"; '#' starts a comment; overrides
+  # "extends=SRC total_steps=N" continue a finished run in a copy (run_one)
   while IFS= read -r line; do
     line=${line%%#*}
     [[ -n ${line// /} ]] && jobs+=("$(echo "$line" | sed 's/[[:space:]]*$//')")
-  done <bench/scripts/issue4_queue.txt
+  done <"${QUEUE:-bench/scripts/issue4_queue.txt}"
   seeds=""
 fi
 done_record() { [[ -f runs/$1/final_eval.json || -f bench/results/runs/$1/final_eval.json ]]; }
@@ -81,7 +83,24 @@ run_one() {
   fi
   if done_record "$name"; then echo "skip $name (done)"; return; fi
   start=$(date +%s)
-  if [[ -f $dir/checkpoints/latest ]]; then
+  # "extends=SRC total_steps=N": a finished run trained on to N steps in a copy of its directory
+  # (SRC stays as it was, with its record), resumed with the binary SRC was trained with
+  local src=
+  for o in $overrides; do [[ $o == extends=* ]] && src=${o#extends=}; done
+  if [[ -n $src && ! -f $dir/checkpoints/latest ]]; then
+    local total=
+    for o in $overrides; do [[ $o == total_steps=* ]] && total=$o; done
+    if [[ -z $total || ! -f runs/$src/checkpoints/latest ]]; then
+      echo "$name: extends=$src needs total_steps=N and runs/$src with a checkpoint" >&2; return
+    fi
+    rm -rf "$dir" "$dir.copying"
+    cp -a "runs/$src" "$dir.copying"
+    # its final evaluation is the source's: the extended run writes its own at the new end
+    rm -f "$dir.copying"/final_eval*.json "$dir.copying"/eval_*.json "$dir.copying"/*plans.jsonl
+    cp "runs/$src.binary" "$dir.binary"
+    mv "$dir.copying" "$dir"
+    "$(cat "$dir.binary")" train --resume "$dir" "$total" >>"$dir.log" 2>&1 || true
+  elif [[ -f $dir/checkpoints/latest ]]; then
     bin=$DGRL
     [[ -f $dir.binary ]] && bin=$(cat "$dir.binary")
     "$bin" train --resume "$dir" >>"$dir.log" 2>&1 || true
