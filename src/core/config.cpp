@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -10,6 +11,7 @@
 #include <limits>
 #include <set>
 #include <sstream>
+#include <vector>
 
 #include "core/error.h"
 
@@ -34,24 +36,44 @@ std::string fmt_double(double v) {
   throw Error(where + ": " + key + ": invalid value '" + value + "' (expected " + type + ")");
 }
 
-std::string closest_key(const std::vector<std::string>& keys, const std::string& key) {
-  // suggest a key with the same last component, or sharing the longest prefix
-  std::string best;
-  size_t best_score = 0;
-  std::string last = key.substr(key.rfind('.') == std::string::npos ? 0 : key.rfind('.') + 1);
-  for (const auto& k : keys) {
-    size_t score = 0;
-    std::string klast = k.substr(k.rfind('.') == std::string::npos ? 0 : k.rfind('.') + 1);
-    if (klast == last) score += 100;
-    size_t p = 0;
-    while (p < k.size() && p < key.size() && k[p] == key[p]) ++p;
-    score += p;
-    if (score > best_score) {
-      best_score = score;
-      best = k;
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diag = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
     }
   }
-  return best_score >= 3 ? best : std::string();
+  return row[b.size()];
+}
+
+std::string last_part(const std::string& key) {
+  const size_t dot = key.rfind('.');
+  return dot == std::string::npos ? key : key.substr(dot + 1);
+}
+
+// The keys a mistyped one most likely meant: a typo in the last component ("low.hiden") counts
+// three times a misplaced section ("train.total_steps" for "total_steps"). One or two names
+// (two when they score within one edit), or none when nothing is close.
+std::string closest_key(const std::vector<std::string>& keys, const std::string& key) {
+  const std::string last = last_part(key);
+  std::vector<std::pair<size_t, std::string>> scored;
+  for (const auto& k : keys) {
+    const size_t dl = edit_distance(last_part(k), last), df = edit_distance(k, key);
+    if (dl > std::max<size_t>(2, last.size() / 3) && df > key.size() / 3) continue;
+    scored.emplace_back(3 * dl + df, k);
+  }
+  if (scored.empty()) return {};
+  std::stable_sort(scored.begin(), scored.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::string hint = "'" + scored[0].second + "'";
+  if (scored.size() > 1 && scored[1].first <= scored[0].first + 1)
+    hint += " or '" + scored[1].second + "'";
+  return hint;
 }
 
 void flatten(const YAML::Node& node, const std::string& prefix,
@@ -197,7 +219,7 @@ void ConfigSchema::set(const std::string& key, const std::string& value,
     std::string hint = closest_key(order_, key);
     throw Error(source + ": unknown key '" + key + "'" +
                 (hint.empty() ? std::string(" (see `dgrl train --help-config` for valid keys)")
-                              : " (did you mean '" + hint + "'?)"));
+                              : " (did you mean " + hint + "?)"));
   }
   it->second.set(value, source);
 }

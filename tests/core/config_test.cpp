@@ -56,6 +56,13 @@ TEST(RunConfig, YamlFileErrorsNameFileLineAndKey) {
   e = error_of([&] { load_config(p, {}); });
   EXPECT_NE(e.find("unknown key 'trian.warmup_steps'"), std::string::npos) << e;
   EXPECT_NE(e.find("did you mean 'train.warmup_steps'"), std::string::npos) << e;
+  // a typo in the last component finds the key it meant, not one sharing a prefix
+  e = error_of([&] { load_config("", {"low.td3.hiden=64"}); });
+  EXPECT_NE(e.find("did you mean 'low.td3.hidden'?"), std::string::npos) << e;
+  e = error_of([&] { load_config("", {"train.total_steps=64"}); });
+  EXPECT_NE(e.find("did you mean 'total_steps'?"), std::string::npos) << e;
+  e = error_of([&] { load_config("", {"zzzzzz=1"}); });
+  EXPECT_NE(e.find("see `dgrl train --help-config`"), std::string::npos) << e;
   write_file_atomic(p, "env: [unclosed\n");
   EXPECT_NE(error_of([&] { load_config(p, {}); }).find("YAML syntax error"), std::string::npos);
   EXPECT_NE(error_of([&] { load_config(dir + "/missing.yaml", {}); }).find("cannot read"),
