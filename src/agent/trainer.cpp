@@ -407,7 +407,9 @@ void Trainer::load_latest(const std::string& chosen) {
       path = cdir + "/" + *it;
       found = true;
     }
-    if (!found) throw;
+    if (!found)
+      throw Error(std::string(bad.what()) + "; no older checkpoint in " + cdir +
+                  " reads cleanly either: train the run again from its config.yaml");
   }
   if (ck.config_hash != config_hash(cfg_, hash_keys_) &&
       ck.config_hash != legacy_config_hash(cfg_, hash_keys_))

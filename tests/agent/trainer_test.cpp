@@ -324,6 +324,7 @@ TEST(Trainer, CorruptNewestCheckpointFallsBackToTheOlderOne) {
     if (e.path().extension() == ".bin") write_file_atomic(e.path().string(), "garbage");
   std::string err = error_of([&] { Trainer::open(dir); });
   EXPECT_NE(err.find(newest), std::string::npos) << err;
+  EXPECT_NE(err.find("no older checkpoint"), std::string::npos) << err;  // and says what to do
 }
 
 TEST(Trainer, GeometryCheckedPlannerTrainsAndEvaluates) {
