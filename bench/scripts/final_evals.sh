@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# The evaluations issue 4 reports for each finished Ant-maze run, beside its own final one: the
+# same low level under the other high levels and protocols, 50 episodes each, with the binary the
+# run was trained with (runs/<task>/<name>.binary). Evaluations already there are not run again.
+#   bench/scripts/final_evals.sh runs/antmaze/dgrl_hrac_s2 [more runs ...]
+#   WAIT=1 bench/scripts/final_evals.sh ...   # wait for each run's final_eval.json first
+#   GOAL=0,16 (default: AntMaze's evaluation goal) for `dgrl graph stats --goal`
+# Per run:
+#   learned manager, strict protocol   eval RUN --protocol dhrl            (runs with one only)
+#   graph planner, as trained / SGM    eval RUN --high-level graph [planner.prune_after=1]
+#     pruning, each under both protocols  [--protocol dhrl]
+#   how the episodes ended               bench/scripts/end_pose.py RUN/*plans.jsonl
+#   where the goal's code decodes        dgrl graph stats RUN --goal $GOAL
+# Output: RUN/final_evals.txt (the end poses and graph stats) and the eval_*.json files `dgrl
+# eval` writes; bench/scripts/hierarchy_report.sh reads those.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
+(( $# )) || { sed -n '2,16p' "$0"; exit 2; }
+goal=${GOAL:-0,16}
+for run in "$@"; do
+  run=${run%/}
+  [[ -f $run/config.yaml ]] || { echo "$run: not a run directory (no config.yaml)" >&2; exit 2; }
+  while [[ ! -f $run/final_eval.json ]]; do
+    [[ ${WAIT:-0} == 1 ]] || { echo "$run: not finished (no final_eval.json); WAIT=1 waits" >&2; exit 2; }
+    sleep 60
+  done
+  bin=build/bin/dgrl
+  [[ -f $run.binary ]] && bin=$(cat "$run.binary")
+  one() {  # one() FILE ARGS...: `dgrl eval RUN ARGS` unless RUN/FILE is there
+    local file=$1; shift
+    if [[ -f $run/$file ]]; then echo "$run/$file: there"; return; fi
+    echo "$run: eval $*"
+    "$bin" eval "$run" "$@" --episodes 50 | grep -E '^success_rate' || true
+  }
+  if grep -qE '^high_level: learned' "$run/config.yaml"; then
+    one 'eval_learned@dhrl.json' --protocol dhrl
+  fi
+  one 'eval_graph~prune_after=1.json' --high-level graph planner.prune_after=1
+  one 'eval_graph@dhrl~prune_after=1.json' --high-level graph planner.prune_after=1 --protocol dhrl
+  if ! grep -qE '^high_level: graph' "$run/config.yaml"; then
+    one eval_graph.json --high-level graph
+    one 'eval_graph@dhrl.json' --high-level graph --protocol dhrl
+  fi
+  {
+    bench/scripts/end_pose.py "$run"/*plans.jsonl
+    echo
+    # the current build: --goal is newer than most runs' binaries; it only reads the checkpoint
+    build/bin/dgrl graph stats "$run" --goal "$goal"
+  } >"$run/final_evals.txt.tmp" && mv "$run/final_evals.txt.tmp" "$run/final_evals.txt"
+  echo "$run: $run/final_evals.txt"
+done
