@@ -24,9 +24,6 @@ double value_to_steps(double v, double gamma, bool sparse) {
 
 std::unique_ptr<LowLevelAgent> make_low_level(const EnvSpec& spec, const LowLevelSettings& settings,
                                               uint64_t seed) {
-  if (settings.relative_goal && settings.algo != "td3")
-    throw Error("low.relative_goal: only the td3 learner has it (low.algo is '" + settings.algo +
-                "'); set low.relative_goal: false or low.algo: td3");
   if (settings.relative_goal && settings.vq.critic_grad)
     throw Error(
         "low.vq.critic_grad: the relative goal input does not train the encoder; set "

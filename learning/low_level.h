@@ -25,7 +25,8 @@ struct LowLevelSettings {
   // z, stays: it is also the body's state), so that a skill learned in one
   // place applies everywhere. With the bottleneck the relative goal is the decoded prototype
   // of the goal's code minus the achieved goal, so the goal still reaches the policy only
-  // through its code. TD3 only; the env must declare EnvSpec::achieved_in_obs.
+  // through its code. Every learner (td3, sac, ris; for ris, pi_H still sees the whole
+  // observation: it places subgoals); the env must declare EnvSpec::achieved_in_obs.
   bool relative_goal = false;
   TD3Settings td3;
   VQSettings vq;

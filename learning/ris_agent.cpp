@@ -61,6 +61,7 @@ struct RISAgent::Impl {
   int od, gd, ad, feat;
   torch::Tensor goal_center, goal_half;  // 1 x gd: goal normalization from the spec's bounds
   torch::Tensor obs_offset, obs_scale;   // 1 x od
+  torch::Tensor obs_mask;  // 1 x od: 0 on the achieved goal's x, y (relative_goal), else 1
   torch::nn::Sequential encoder{nullptr}, decoder{nullptr};
   FactorizedVQ vq{nullptr};
   // actor: obs + goal features -> mean and log-std of the pre-tanh Gaussian (2 * act_dim)
@@ -86,11 +87,19 @@ struct RISAgent::Impl {
       throw Error("RISAgent: ris needs the achieved goal in obs[0:goal_dim] (obs_dim " +
                   std::to_string(od) + " < goal_dim " + std::to_string(gd) + ")");
     const int zdim = s.vq.groups * s.vq.group_dim;
-    feat = s.bottleneck ? zdim : gd;
+    feat = s.bottleneck && !s.relative_goal ? zdim : gd;
     // Networks are initialised from their own stream; nothing after construction draws from
     // torch's generator (noise comes from dgrl::Rng), so a checkpoint need not save it.
     torch::manual_seed(derive_seed(seed, "networks"));
     spec_normalizers(spec, &goal_center, &goal_half, &obs_offset, &obs_scale);
+    obs_mask = torch::ones({1, od});
+    if (s.relative_goal) {
+      if (spec.achieved_in_obs < 0 || spec.achieved_in_obs + gd > od)
+        throw Error("low.relative_goal: " + spec.name +
+                    "'s observation does not hold its achieved goal; set low.relative_goal: false");
+      // x, y only, as TD3Agent's (HRAC's no_xy)
+      obs_mask.narrow(1, spec.achieved_in_obs, std::min(gd, 2)).zero_();
+    }
     encoder = make_mlp(gd, s.vq.hidden, zdim);
     decoder = make_mlp(zdim, s.vq.hidden, gd);
     vq = FactorizedVQ(s.vq);
@@ -128,22 +137,48 @@ struct RISAgent::Impl {
   }
 
   torch::Tensor norm_goal(const torch::Tensor& g) const { return (g - goal_center) / goal_half; }
+  // the whole observation, normalized: what pi_H sees (it places subgoals, so it needs x, y)
   torch::Tensor norm_obs(const torch::Tensor& o) const { return (o - obs_offset) / obs_scale; }
-
-  // policy/critic features of normalized goals (no EMA update)
-  torch::Tensor goal_features(const torch::Tensor& gn) {
-    if (!s.bottleneck) return gn;
-    return vq->forward(encoder->forward(gn), false).z_q;
+  // the actor's and critics' view: with relative_goal without the achieved goal's x, y, which
+  // then enter only through the relative goal
+  torch::Tensor view_obs(const torch::Tensor& o) const {
+    return s.relative_goal ? norm_obs(o) * obs_mask : norm_obs(o);
+  }
+  torch::Tensor achieved(const torch::Tensor& o_raw) const {
+    return o_raw.narrow(1, spec.achieved_in_obs, gd);
   }
 
-  // the policy's goal features for one subgoal: a code's codewords, or the encoded goal
-  torch::Tensor subgoal_features(const Subgoal& subgoal) {
+  // The policy's goal input in two steps. goal_part: what depends on the goal alone, given its
+  // quantized embedding zq (with the bottleneck) or its normalized form gn: zq or gn, or with
+  // relative_goal the target in world units (the code's decoded prototype with the bottleneck).
+  torch::Tensor goal_part(const torch::Tensor& gn, const torch::Tensor& zq) {
+    if (!s.relative_goal) return s.bottleneck ? zq : gn;
+    torch::NoGradGuard no_grad;  // the decoder learns from the reconstruction loss only
+    return (s.bottleneck ? decoder->forward(zq) : gn) * goal_half + goal_center;
+  }
+  // seen_from: the observation's share (relative_goal: minus the achieved goal, HIRO's goal
+  // transition g' = s + g - s' when one target is seen from two states)
+  torch::Tensor seen_from(const torch::Tensor& part, const torch::Tensor& o_raw) const {
+    return s.relative_goal ? part - achieved(o_raw) : part;
+  }
+  // zq of normalized goals (no EMA update); undefined without the bottleneck
+  torch::Tensor quantized(const torch::Tensor& gn) {
+    return s.bottleneck ? vq->forward(encoder->forward(gn), false).z_q : torch::Tensor();
+  }
+  // goal inputs of normalized goals gn for raw observations o_raw
+  torch::Tensor goal_features(const torch::Tensor& gn, const torch::Tensor& o_raw) {
+    return seen_from(goal_part(gn, quantized(gn)), o_raw);
+  }
+
+  // the policy's goal input for one subgoal at raw observation o_raw: through a code's codewords,
+  // or the encoded goal
+  torch::Tensor subgoal_features(const Subgoal& subgoal, const torch::Tensor& o_raw) {
     if (subgoal.is_code && s.bottleneck) {
       auto idx = torch::tensor(std::vector<int64_t>(subgoal.code.begin(), subgoal.code.end()))
                      .view({1, -1});
-      return vq->embed(idx);
+      return seen_from(goal_part(torch::Tensor(), vq->embed(idx)), o_raw);
     }
-    return goal_features(norm_goal(to_tensor(subgoal.goal.data(), 1, gd)));
+    return goal_features(norm_goal(to_tensor(subgoal.goal.data(), 1, gd)), o_raw);
   }
 
   Gaussian policy(torch::nn::Sequential& net, const torch::Tensor& o, const torch::Tensor& f) {
@@ -169,9 +204,10 @@ struct RISAgent::Impl {
     return {out.slice(1, 0, gd), out.slice(1, gd, 2 * gd).clamp(kLogStdMin, kLogStdMax)};
   }
 
-  // features of raw goals (for the torch-free entry points)
-  torch::Tensor raw_goal_features(const float* goals, int n) {
-    return goal_features(norm_goal(torch::from_blob(const_cast<float*>(goals), {n, gd}).clone()));
+  // features of raw goals for raw observations (for the torch-free entry points)
+  torch::Tensor raw_goal_features(const float* goals, int n, const torch::Tensor& o_raw) {
+    return goal_features(norm_goal(torch::from_blob(const_cast<float*>(goals), {n, gd}).clone()),
+                         o_raw);
   }
 };
 
@@ -187,8 +223,10 @@ const RISStats& RISAgent::last_stats() const { return impl_->last; }
 void RISAgent::act(const double* obs, const Subgoal& subgoal, double* action) const {
   torch::NoGradGuard no_grad;
   Impl& m = *impl_;
-  auto o = m.norm_obs(to_tensor(obs, 1, m.od));
-  auto a = torch::tanh(m.policy(m.actor, o, m.subgoal_features(subgoal)).mean).contiguous();
+  auto o_raw = to_tensor(obs, 1, m.od);
+  auto a =
+      torch::tanh(m.policy(m.actor, m.view_obs(o_raw), m.subgoal_features(subgoal, o_raw)).mean)
+          .contiguous();
   const float* p = a.data_ptr<float>();
   for (int k = 0; k < m.ad; ++k) action[k] = p[k];
 }
@@ -197,8 +235,8 @@ bool RISAgent::act_sample(const double* obs, const Subgoal& subgoal, Rng& rng,
                           double* action) const {
   torch::NoGradGuard no_grad;
   Impl& m = *impl_;
-  auto o = m.norm_obs(to_tensor(obs, 1, m.od));
-  Gaussian g = m.policy(m.actor, o, m.subgoal_features(subgoal));
+  auto o_raw = to_tensor(obs, 1, m.od);
+  Gaussian g = m.policy(m.actor, m.view_obs(o_raw), m.subgoal_features(subgoal, o_raw));
   auto mean = g.mean.contiguous(), log_std = g.log_std.contiguous();
   const float* pm = mean.data_ptr<float>();
   const float* ps = log_std.data_ptr<float>();
@@ -210,17 +248,17 @@ bool RISAgent::act_sample(const double* obs, const Subgoal& subgoal, Rng& rng,
 void RISAgent::act_batch(const float* obs, const float* goals, int n, float* actions) const {
   torch::NoGradGuard no_grad;
   Impl& m = *impl_;
-  auto o = m.norm_obs(torch::from_blob(const_cast<float*>(obs), {n, m.od}).clone());
-  auto f = m.raw_goal_features(goals, n);
-  auto a = torch::tanh(m.policy(m.actor, o, f).mean).contiguous();
+  auto o_raw = torch::from_blob(const_cast<float*>(obs), {n, m.od}).clone();
+  auto f = m.raw_goal_features(goals, n, o_raw);
+  auto a = torch::tanh(m.policy(m.actor, m.view_obs(o_raw), f).mean).contiguous();
   std::copy(a.data_ptr<float>(), a.data_ptr<float>() + static_cast<size_t>(n) * m.ad, actions);
 }
 
 void RISAgent::distance_batch(const float* obs, const float* goals, int n, float* out) const {
   torch::NoGradGuard no_grad;
   Impl& m = *impl_;
-  auto o = m.norm_obs(torch::from_blob(const_cast<float*>(obs), {n, m.od}).clone());
-  auto v = m.value(o, m.raw_goal_features(goals, n)).view({n}).contiguous();
+  auto o_raw = torch::from_blob(const_cast<float*>(obs), {n, m.od}).clone();
+  auto v = m.value(m.view_obs(o_raw), m.raw_goal_features(goals, n, o_raw)).view({n}).contiguous();
   const double g = m.s.td3.gamma;
   const float* p = v.data_ptr<float>();
   for (int i = 0; i < n; ++i)
@@ -260,9 +298,9 @@ UpdateStats RISAgent::update(const Batch& batch, Rng& rng) {
                 batch.cand_goal.size() != static_cast<size_t>(n) * m.gd))
     throw Error(
         "RISAgent (ris): the batch has no subgoal candidates (ReplayBuffer::sample_candidates)");
-  auto obs_raw = to_tensor(batch.obs, n, m.od);
-  auto obs = m.norm_obs(obs_raw);
-  auto next_obs = m.norm_obs(to_tensor(batch.next_obs, n, m.od));
+  auto obs_raw = to_tensor(batch.obs, n, m.od), next_obs_raw = to_tensor(batch.next_obs, n, m.od);
+  auto obs = m.view_obs(obs_raw), next_obs = m.view_obs(next_obs_raw);
+  auto obs_full = m.norm_obs(obs_raw);  // pi_H's view
   auto act = to_tensor(batch.action, n, m.ad);
   auto rew = to_tensor(batch.reward, n, 1);
   auto gn = m.norm_goal(to_tensor(batch.goal, n, m.gd));
@@ -272,9 +310,10 @@ UpdateStats RISAgent::update(const Batch& batch, Rng& rng) {
     st.nonfinite = "batch input (observation, action, reward or goal)";
     return st;
   }
-  torch::Tensor cand_obs, cand_gn;  // ris: candidates, normalized
+  torch::Tensor cand_obs_raw, cand_obs, cand_gn;  // ris: candidates, the policy's view
   if (m.ris) {
-    cand_obs = m.norm_obs(to_tensor(batch.cand_obs, n, m.od));
+    cand_obs_raw = to_tensor(batch.cand_obs, n, m.od);
+    cand_obs = m.view_obs(cand_obs_raw);
     cand_gn = m.norm_goal(to_tensor(batch.cand_goal, n, m.gd));
     if (!all_finite(cand_obs) || !all_finite(cand_gn)) {
       st.nonfinite = "batch input (subgoal candidate)";
@@ -288,7 +327,7 @@ UpdateStats RISAgent::update(const Batch& batch, Rng& rng) {
   torch::Tensor sub;
   if (m.ris) {
     torch::NoGradGuard no_grad;
-    auto hd = m.high_dist(obs, gn);
+    auto hd = m.high_dist(obs_full, gn);
     // Laplace(mu, b) = mu + b (E1 - E2) with E1, E2 ~ Exp(1) = -log(1 - U), U in [0, 1): finite
     // for every U rng can return
     std::vector<float> lap(static_cast<size_t>(n) * K * m.gd);
@@ -328,16 +367,26 @@ UpdateStats RISAgent::update(const Batch& batch, Rng& rng) {
       auto qs = m.vq->forward(m.encoder->forward(sub), false);
       auto rep = qc.loss + q.loss + qs.loss;
       ae_loss = ae_loss + rep;
-      sub_feat = qs.z_q.detach();
+      sub_feat = m.seen_from(m.goal_part(sub, qs.z_q.detach()), obs_raw.repeat_interleave(K, 0));
       rs.rep_commit = rep.item<double>();
     }
   }
-  if (m.ris && !sub_feat.defined()) sub_feat = m.goal_features(sub).detach();
-  torch::Tensor feat;
-  if (m.s.bottleneck)
-    feat = m.s.vq.critic_grad ? q.z_q : q.z_q.detach();
-  else
-    feat = gn;
+  if (m.ris && !sub_feat.defined())
+    sub_feat = m.goal_features(sub, obs_raw.repeat_interleave(K, 0)).detach();
+  // The goal input at obs, and at next_obs for the TD target: they differ with relative_goal,
+  // where one target is seen from each state.
+  torch::Tensor feat, feat_next_d;
+  if (m.s.relative_goal) {
+    auto target = m.goal_part(gn, m.s.bottleneck ? q.z_q.detach() : torch::Tensor());
+    feat = m.seen_from(target, obs_raw);
+    feat_next_d = m.seen_from(target, next_obs_raw);
+  } else {
+    if (m.s.bottleneck)
+      feat = m.s.vq.critic_grad ? q.z_q : q.z_q.detach();
+    else
+      feat = gn;
+    feat_next_d = feat.detach();
+  }
   auto feat_d = feat.detach();
 
   // sac: the temperature as it stands before this update's alpha step; ris: the KL weight
@@ -348,11 +397,11 @@ UpdateStats RISAgent::update(const Batch& batch, Rng& rng) {
   torch::Tensor y;
   {
     torch::NoGradGuard no_grad;
-    Gaussian np = m.policy(m.actor, next_obs, feat_d);
+    Gaussian np = m.policy(m.actor, next_obs, feat_next_d);
     auto u = np.mean + torch::exp(np.log_std) *
                            to_tensor(normals(rng, static_cast<size_t>(n) * m.ad), n, m.ad);
     auto na = torch::tanh(u);
-    auto in = torch::cat({next_obs, feat_d, na}, 1);
+    auto in = torch::cat({next_obs, feat_next_d, na}, 1);
     auto qt = torch::min(m.q1_t->forward(in), m.q2_t->forward(in));
     if (!m.ris) qt = qt - alpha * (normal_log_prob(u, np.mean, np.log_std) - tanh_log_det(u));
     y = rew + t.gamma * qt;
@@ -453,7 +502,7 @@ UpdateStats RISAgent::update(const Batch& batch, Rng& rng) {
   // ris: pi_H by advantage-weighted regression onto the candidates. The cost of reaching g_i
   // through a point c is max(|V(s_i, c)|, |V(c, g_i)|); the baseline is that cost at pi_H's mean.
   if (m.ris) {
-    auto hd = m.high_dist(obs, gn);
+    auto hd = m.high_dist(obs_full, gn);
     torch::Tensor w;
     {
       torch::NoGradGuard no_grad;
@@ -464,9 +513,12 @@ UpdateStats RISAgent::update(const Batch& batch, Rng& rng) {
       auto obs_mu_raw = obs_raw.clone();
       obs_mu_raw.slice(1, 0, m.gd).copy_(mu * m.goal_half + m.goal_center);
       // the four values V(s, c), V(c, g), V(s, mu), V(s at mu, g) in one pass, 4n rows
-      auto o4 = torch::cat({obs, cand_obs, obs, m.norm_obs(obs_mu_raw)}, 0);
+      auto o4_raw = torch::cat({obs_raw, cand_obs_raw, obs_raw, obs_mu_raw}, 0);
       auto g4 = torch::cat({cand_gn, gn, mu, gn}, 0);
-      auto v = m.value(o4, m.goal_features(g4)).clamp(-r.value_clip, 0.0).abs().view({4, n, 1});
+      auto v = m.value(m.view_obs(o4_raw), m.goal_features(g4, o4_raw))
+                   .clamp(-r.value_clip, 0.0)
+                   .abs()
+                   .view({4, n, 1});
       auto cost_c = torch::max(v[0], v[1]);
       auto cost_mu = torch::max(v[2], v[3]);
       auto adv = cost_mu - cost_c;

@@ -45,8 +45,8 @@ ConfigSchema make_schema(RunConfig* c) {
         "train the goal encoder + VQ (always on with "
         "the bottleneck or the graph high level)");
   s.add("low.relative_goal", &l.relative_goal,
-        "td3: the policy sees the goal (with the bottleneck: its code's decoded prototype) minus "
-        "the achieved goal, and not its own achieved goal (HRAC's no_xy)");
+        "the policy and critics see the goal (with the bottleneck: its code's decoded prototype) "
+        "minus the achieved goal, and not their own achieved goal (HRAC's no_xy); td3, sac, ris");
   TD3Settings& d = l.td3;
   s.add("low.td3.hidden", &d.hidden, "actor and critic hidden sizes");
   s.add("low.td3.actor_lr", &d.actor_lr, "actor Adam learning rate", 1e-7, 1);

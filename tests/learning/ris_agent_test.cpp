@@ -389,6 +389,78 @@ TEST(RISAgent, LearnsAOneStepReachingTask) {
   }
 }
 
+// relative_goal (HRAC's no_xy) for SAC and RIS as for TD3: the actor and critics see the goal
+// minus the achieved goal and not their own x, y, so moving the agent and its goal together
+// leaves actions and values as they were; pi_H keeps the whole observation.
+TEST(RISAgent, ARelativeGoalPolicyIsTheSameEverywhere) {
+  pin_compute_threads();
+  EnvSpec sp = spec2d();
+  sp.achieved_in_obs = 0;
+  for (const Case& c : kCases) {
+    SCOPED_TRACE(std::string(c.algo) + (c.bottleneck ? " bottleneck" : " flat"));
+    LowLevelSettings st = tiny(c.algo, c.bottleneck);
+    st.relative_goal = true;
+    RISAgent a(sp, st, 5), b(sp, st, 5);
+    Rng r(1), data(2), rb(1), datab(2);
+    for (int i = 0; i < 10; ++i) {
+      UpdateStats u = a.update(random_batch(data, 16), r);
+      ASSERT_EQ(u.nonfinite, "");
+      EXPECT_TRUE(std::isfinite(u.critic_loss) && std::isfinite(u.actor_loss));
+      EXPECT_EQ(u.critic_loss, b.update(random_batch(datab, 16), rb).critic_loss);  // seeded
+    }
+    const float obs[8] = {1.0f, -2.0f, 0.3f, -0.1f, 3.0f, 1.5f, 0.3f, -0.1f};  // same velocity
+    const float goals[4] = {2.0f, -1.0f, 4.0f, 2.5f};  // the same offset (1, 1) from each
+    float act[4], dist[2];
+    a.act_batch(obs, goals, 2, act);
+    a.distance_batch(obs, goals, 2, dist);
+    if (!c.bottleneck) {
+      // (with the bottleneck the two goals have their own codes, whose prototypes sit at other
+      // offsets from the goals; the code test below covers that case)
+      EXPECT_NEAR(act[0], act[2], 1e-5);
+      EXPECT_NEAR(act[1], act[3], 1e-5);
+      EXPECT_NEAR(dist[0], dist[1], 1e-3);
+    }
+    // one-row calls act as the batched rows
+    for (int i = 0; i < 2; ++i) {
+      double o[4], x[2];
+      for (int k = 0; k < 4; ++k) o[k] = obs[i * 4 + k];
+      Subgoal g;
+      g.goal = {goals[i * 2], goals[i * 2 + 1]};
+      a.act(o, g, x);
+      EXPECT_NEAR(x[0], act[i * 2], 1e-5);
+      EXPECT_NEAR(x[1], act[i * 2 + 1], 1e-5);
+      if (c.bottleneck) {
+        // a raw goal and its code tuple reach the policy the same way
+        Subgoal code;
+        code.is_code = true;
+        const double gd[2] = {g.goal[0], g.goal[1]};
+        code.code = a.encode(gd);
+        code.goal = a.decode(code.code);
+        double y[2];
+        a.act(o, code, y);
+        EXPECT_NEAR(x[0], y[0], 1e-5);
+        EXPECT_NEAR(x[1], y[1], 1e-5);
+      }
+    }
+    // a different offset from the same place is another input
+    const float other[4] = {2.0f, -1.0f, -3.0f, 4.0f};
+    float act2[4];
+    a.act_batch(obs, other, 2, act2);
+    EXPECT_TRUE(act2[0] != act2[2] || act2[1] != act2[3]);
+    if (std::string(c.algo) == "ris") {
+      // pi_H places subgoals where the agent is: its x, y change its prediction
+      const double here[4] = {1, -2, 0.3, -0.1}, there[4] = {-3, 3, 0.3, -0.1}, g[2] = {2, 2};
+      EXPECT_NE(a.predict_subgoal(here, g), a.predict_subgoal(there, g));
+    }
+  }
+  // an env whose observation does not hold its achieved goal cannot have it
+  LowLevelSettings st = tiny("ris", false);
+  st.relative_goal = true;
+  EnvSpec none = spec2d();
+  none.achieved_in_obs = -1;
+  EXPECT_THROW(RISAgent(none, st, 1), Error);
+}
+
 TEST(RISAgent, MakeLowLevelDispatches) {
   EXPECT_FALSE(make_low_level(spec2d(), tiny("sac", true), 1)->wants_candidates());
   auto ris = make_low_level(spec2d(), tiny("ris", true), 1);

@@ -356,10 +356,14 @@ TEST(TD3Agent, ARelativeGoalNeedsTheAchievedGoalInTheObservation) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("low.relative_goal"), std::string::npos) << e.what();
   }
-  EnvSpec sp = spec2d();
-  sp.achieved_in_obs = 0;
-  st.algo = "sac";
-  EXPECT_THROW(make_low_level(sp, st, 1), Error);
+  // ... and so do SAC and RIS (tests/learning/ris_agent_test.cpp), which have it too
+  for (const char* algo : {"sac", "ris"}) {
+    st.algo = algo;
+    EXPECT_THROW(make_low_level(spec2d(), st, 1), Error);
+    EnvSpec sp = spec2d();
+    sp.achieved_in_obs = 0;
+    EXPECT_NO_THROW(make_low_level(sp, st, 1));
+  }
 }
 
 }  // namespace
