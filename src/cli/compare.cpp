@@ -1,5 +1,6 @@
 // dgrl compare RUN_DIR... [--json]: one row per (task, protocol, trained agent, evaluated high
-// level), seeds pooled.
+// level, training budget), seeds pooled. A run directory named twice counts once; two runs with
+// the same seed in one row are pooled with a warning.
 //
 // What a run contributes:
 //   - its own high level: final_eval.json when the run finished, else the latest metrics row
@@ -21,6 +22,7 @@
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "agent/settings.h"
 #include "cli/commands.h"
@@ -44,7 +46,9 @@ struct Point {
 
 struct Row {
   std::string env, protocol, agent, high_level, geometry;
+  long long budget = 0;  // train.total_steps of the row's runs
   std::vector<Point> seeds;
+  std::map<long long, std::string> dir_of_seed;  // which run gave each seed
 };
 
 // "DGRL+TD3 [trained: graph]": the learner, the bottleneck and the high level it was trained
@@ -153,7 +157,11 @@ double mean_of(const std::vector<Point>& seeds, double Point::*f) {
 int compare(const std::vector<std::string>& run_dirs, bool as_json) {
   if (run_dirs.empty()) throw Error("dgrl compare: name at least one run directory");
   std::map<std::string, Row> rows;
+  std::set<std::string> seen;
   for (const std::string& dir : run_dirs) {
+    std::error_code ec;
+    const auto canonical = std::filesystem::weakly_canonical(dir, ec);
+    if (!seen.insert(ec ? dir : canonical.string()).second) continue;
     const std::string cfg_path = dir + "/config.yaml";
     if (!file_exists(cfg_path))
       throw Error(dir + ": not a run directory (no config.yaml; create one with `dgrl train`)");
@@ -164,8 +172,19 @@ int compare(const std::vector<std::string>& run_dirs, bool as_json) {
       curve = read_metric_csv(read_file(metrics), "step", "eval/success_rate", metrics);
     auto add = [&](const std::string& hl, Point p, std::string protocol) {
       if (protocol.empty()) protocol = c.env_protocol.empty() ? "default" : c.env_protocol;
-      const std::string key = c.env + "|" + protocol + "|" + agent_label(c) + "|" + hl;
+      // runs trained for another number of steps (a 500k run beside a 1M one) are another
+      // experiment, never pooled as seeds; the "at step" column tells the rows apart
+      const std::string key = c.env + "|" + protocol + "|" + agent_label(c) + "|" + hl + "|" +
+                              std::to_string(c.train.total_steps);
       Row& r = rows[key];
+      r.budget = c.train.total_steps;
+      // the same seed twice (a run given twice, or a copy) would count as two seeds
+      auto [at, fresh] = r.dir_of_seed.emplace(c.seed, dir);
+      if (!fresh && at->second != dir)
+        std::fprintf(stderr,
+                     "dgrl compare: warning: %s and %s are both seed %lld of %s (%s); they are "
+                     "pooled as two seeds\n",
+                     at->second.c_str(), dir.c_str(), c.seed, agent_label(c).c_str(), hl.c_str());
       r.env = c.env;
       r.protocol = protocol;
       r.agent = agent_label(c);
@@ -255,6 +274,7 @@ int compare(const std::vector<std::string>& run_dirs, bool as_json) {
                    {"search_ms_per_decision", mean_of(r.seeds, &Point::search_ms)},
                    {"replans_per_episode", mean_of(r.seeds, &Point::replans)},
                    {"min_step", min_step},
+                   {"total_steps", r.budget},
                    {"partial", partial}});
   }
   if (as_json) {

@@ -239,6 +239,29 @@ TEST(Cli, CompareTablesEveryHighLevelOfTheSameLowLevel) {
   EXPECT_TRUE(agents.count("DGRL+TD3 (HER future <= 5) [trained: graph]")) << both.out;
   EXPECT_TRUE(agents.count("DGRL+TD3 (relative goal) [trained: graph]")) << both.out;
   EXPECT_TRUE(agents.count("DGRL+TD3 (G=4) [trained: graph]")) << both.out;
+  // a run trained for another number of steps is its own row, not a seed of the 900-step one
+  const std::string longer = base + "/graph_1200_s0";
+  Result lg =
+      run("train " + config() + " " + tiny_overrides() + " total_steps=1200 --out " + longer);
+  ASSERT_EQ(lg.code, 0) << lg.out;
+  Result budgets = run("compare " + dirs[0] + " " + longer + " --json");
+  ASSERT_EQ(budgets.code, 0) << budgets.out;
+  std::set<long long> totals;
+  for (const auto& row : nlohmann::json::parse(budgets.out)) {
+    EXPECT_EQ(row["seeds"], 1) << budgets.out;
+    totals.insert(row["total_steps"].get<long long>());
+  }
+  EXPECT_EQ(totals, (std::set<long long>{900, 1200})) << budgets.out;
+  // a run named twice counts once; a copy of a run (the same seed) is pooled with a warning
+  Result twice = run("compare " + dirs[0] + " " + dirs[0] + "/ --json");
+  ASSERT_EQ(twice.code, 0) << twice.out;
+  EXPECT_EQ(twice.out.find("warning"), std::string::npos) << twice.out;
+  for (const auto& row : nlohmann::json::parse(twice.out)) EXPECT_EQ(row["seeds"], 1) << twice.out;
+  const std::string copy = base + "/copy_of_graph_s0";
+  fs::copy(dirs[0], copy, fs::copy_options::recursive);
+  Result dup = run("compare " + dirs[0] + " " + copy);
+  ASSERT_EQ(dup.code, 0) << dup.out;
+  EXPECT_NE(dup.out.find("are both seed 0"), std::string::npos) << dup.out;
   Result bad = run("compare " + base + "/nothing");
   EXPECT_EQ(bad.code, 2);
   EXPECT_EQ(std::count(bad.out.begin(), bad.out.end(), '\n'), 1) << bad.out;
