@@ -83,9 +83,10 @@ struct RISAgent::Impl {
     od = spec.obs_dim;
     gd = spec.goal_dim;
     ad = spec.act_dim;
-    if (ris && od < gd)
-      throw Error("RISAgent: ris needs the achieved goal in obs[0:goal_dim] (obs_dim " +
-                  std::to_string(od) + " < goal_dim " + std::to_string(gd) + ")");
+    if (ris && std::max(0, spec.achieved_in_obs) + gd > od)
+      throw Error("RISAgent: ris needs the achieved goal in the observation (obs_dim " +
+                  std::to_string(od) + ", goal_dim " + std::to_string(gd) + " at " +
+                  std::to_string(std::max(0, spec.achieved_in_obs)) + ")");
     const int zdim = s.vq.groups * s.vq.group_dim;
     feat = s.bottleneck && !s.relative_goal ? zdim : gd;
     // Networks are initialised from their own stream; nothing after construction draws from
@@ -506,12 +507,13 @@ UpdateStats RISAgent::update(const Batch& batch, Rng& rng) {
     torch::Tensor w;
     {
       torch::NoGradGuard no_grad;
-      // The state at the mean mu_i is approximated by s_i with its achieved-goal entries
-      // obs[0:goal_dim] set to mu_i: true of every env here, whose achieved goal is
-      // obs[0:goal_dim] (the rest, velocities and joints, stays s_i's).
+      // The state at the mean mu_i is approximated by s_i with its achieved-goal entries set to
+      // mu_i (the rest, velocities and joints, stays s_i's); they are where the env declares them
+      // (EnvSpec::achieved_in_obs), obs[0:goal_dim] when it declares none.
       auto mu = hd.first.detach();
       auto obs_mu_raw = obs_raw.clone();
-      obs_mu_raw.slice(1, 0, m.gd).copy_(mu * m.goal_half + m.goal_center);
+      const int at = std::max(0, m.spec.achieved_in_obs);
+      obs_mu_raw.slice(1, at, at + m.gd).copy_(mu * m.goal_half + m.goal_center);
       // the four values V(s, c), V(c, g), V(s, mu), V(s at mu, g) in one pass, 4n rows
       auto o4_raw = torch::cat({obs_raw, cand_obs_raw, obs_raw, obs_mu_raw}, 0);
       auto g4 = torch::cat({cand_gn, gn, mu, gn}, 0);
@@ -565,6 +567,8 @@ std::string RISAgent::archive(bool policy_only) const {
   // which of the two algorithms wrote the archive, checked first on load
   ar.write("ris_algo", torch::tensor(static_cast<int64_t>(m.ris ? 1 : 0)));
   if (policy_only) ar.write("policy_only", torch::tensor(int64_t{1}));
+  // a flat relative and a flat absolute policy have the same shapes: the tag tells them apart
+  ar.write("relative_goal", torch::tensor(static_cast<int64_t>(m.s.relative_goal ? 1 : 0)));
   save_module(ar, "encoder", *m.encoder);
   save_module(ar, "decoder", *m.decoder);
   save_module(ar, "vq", *m.vq);
@@ -612,6 +616,12 @@ void RISAgent::load(const std::string& bytes, const std::string& source) {
                   ", not " + m.s.algo);
     torch::Tensor po;
     const bool policy_only = ar.try_read("policy_only", po);
+    torch::Tensor rel;
+    // (archives from before the tag have none; the checkpoint's config hash guards them)
+    if (ar.try_read("relative_goal", rel) && (rel.item<int64_t>() == 1) != m.s.relative_goal)
+      throw Error(source + ": learner state was trained with low.relative_goal=" +
+                  (m.s.relative_goal ? "false" : "true") + ", not " +
+                  (m.s.relative_goal ? "true" : "false"));
     load_module(ar, "encoder", *m.encoder);
     load_module(ar, "decoder", *m.decoder);
     load_module(ar, "vq", *m.vq);

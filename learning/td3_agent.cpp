@@ -182,8 +182,7 @@ void TD3Agent::act(const double* obs, const Subgoal& subgoal, double* action) co
     if (m.s.bottleneck) mlp_row(m.decoder, zq.data(), &world);
     const float* w = m.s.bottleneck ? world.data() : gn.data();
     const int at = m.spec.achieved_in_obs;
-    for (int k = 0; k < gd; ++k)
-      f[k] = (w[k] * gh[k] + gc[k]) - static_cast<float>(obs[at + k]);
+    for (int k = 0; k < gd; ++k) f[k] = (w[k] * gh[k] + gc[k]) - static_cast<float>(obs[at + k]);
   }
   std::vector<float> a;
   mlp_row(m.actor, in.data(), &a);
@@ -397,6 +396,8 @@ std::string TD3Agent::archive(bool policy_only) const {
   const Impl& m = *impl_;
   torch::serialize::OutputArchive ar;
   if (policy_only) ar.write("policy_only", torch::tensor(int64_t{1}));
+  // a flat relative and a flat absolute policy have the same shapes: the tag tells them apart
+  ar.write("relative_goal", torch::tensor(static_cast<int64_t>(m.s.relative_goal ? 1 : 0)));
   save_module(ar, "encoder", *m.encoder);
   save_module(ar, "decoder", *m.decoder);
   save_module(ar, "vq", *m.vq);
@@ -429,6 +430,12 @@ void TD3Agent::load(const std::string& bytes, const std::string& source) {
     ar.load_from(is);
     torch::Tensor tag;
     const bool policy_only = ar.try_read("policy_only", tag);
+    torch::Tensor rel;
+    // (archives from before the tag have none; the checkpoint's config hash guards them)
+    if (ar.try_read("relative_goal", rel) && (rel.item<int64_t>() == 1) != m.s.relative_goal)
+      throw Error(source + ": learner state was trained with low.relative_goal=" +
+                  (m.s.relative_goal ? "false" : "true") + ", not " +
+                  (m.s.relative_goal ? "true" : "false"));
     load_module(ar, "encoder", *m.encoder);
     load_module(ar, "decoder", *m.decoder);
     load_module(ar, "vq", *m.vq);

@@ -15,8 +15,7 @@ TEST(MlpRow, GivesTheNetworksOutputForOneRow) {
   pin_compute_threads();
   torch::manual_seed(3);
   // widths around the eight-lane blocks: 1, 7, 8, 9, 300 (HRAC's), and a net with no hidden layer
-  for (const auto& [in, hidden, out] :
-       std::vector<std::tuple<int, std::vector<int>, int>>{
+  for (const auto& [in, hidden, out] : std::vector<std::tuple<int, std::vector<int>, int>>{
            {2, {64, 64}, 8}, {32, {300, 300}, 8}, {9, {7}, 1}, {8, {}, 3}, {1, {9, 8}, 2}}) {
     auto net = make_mlp(in, hidden, out);
     for (int trial = 0; trial < 5; ++trial) {

@@ -453,6 +453,15 @@ TEST(RISAgent, ARelativeGoalPolicyIsTheSameEverywhere) {
       EXPECT_NE(a.predict_subgoal(here, g), a.predict_subgoal(there, g));
     }
   }
+  // a flat relative policy has the shapes of a flat absolute one: loading one as the other fails
+  {
+    LowLevelSettings rel = tiny("ris", false), abs_ = tiny("ris", false);
+    rel.relative_goal = true;
+    RISAgent r(sp, rel, 1), a(sp, abs_, 1);
+    EXPECT_THROW(a.load(r.save(), "rel.bin"), Error);
+    EXPECT_THROW(r.load(a.save(), "abs.bin"), Error);
+    EXPECT_NO_THROW(r.load(r.save(), "rel.bin"));
+  }
   // an env whose observation does not hold its achieved goal cannot have it
   LowLevelSettings st = tiny("ris", false);
   st.relative_goal = true;

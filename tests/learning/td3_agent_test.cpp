@@ -356,6 +356,22 @@ TEST(TD3Agent, ARelativeGoalNeedsTheAchievedGoalInTheObservation) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("low.relative_goal"), std::string::npos) << e.what();
   }
+  // a flat relative policy has the shapes of a flat absolute one: loading one as the other fails
+  {
+    EnvSpec sp = spec2d();
+    sp.achieved_in_obs = 0;
+    LowLevelSettings rel = tiny(false), abs_ = tiny(false);
+    rel.relative_goal = true;
+    TD3Agent r(sp, rel, 1), a(sp, abs_, 1);
+    try {
+      a.load(r.save(), "rel.bin");
+      FAIL() << "expected an error";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("low.relative_goal=true"), std::string::npos)
+          << e.what();
+    }
+    EXPECT_NO_THROW(r.load(r.save(), "rel.bin"));
+  }
   // ... and so do SAC and RIS (tests/learning/ris_agent_test.cpp), which have it too
   for (const char* algo : {"sac", "ris"}) {
     st.algo = algo;
