@@ -4,12 +4,14 @@
 # run was trained with (runs/<task>/<name>.binary). Evaluations already there are not run again.
 #   bench/scripts/final_evals.sh runs/antmaze/dgrl_hrac_s2 [more runs ...]
 #   WAIT=1 bench/scripts/final_evals.sh ...   # wait for each run's final_eval.json first
-#   GOAL=0,16 (default: AntMaze's evaluation goal) for `dgrl graph stats --goal`
+#   GOAL=X,Y for `dgrl graph stats --goal` (default: the evaluation goal of antmaze, 0,16, and
+#   of ant-u, 2.25,7.5; other tasks: graph stats without --goal)
 # Per run:
 #   learned manager, strict protocol   eval RUN --protocol dhrl            (runs with one only)
+#   (an evaluation the task does not have, say --protocol dhrl off antmaze, is reported and skipped)
 #   graph planner, as trained / SGM    eval RUN --high-level graph [planner.prune_after=1]
 #     pruning, each under both protocols  [--protocol dhrl]
-#   how the episodes ended               bench/scripts/end_pose.py RUN/*plans.jsonl
+#   how the episodes ended (Ant tasks)   bench/scripts/end_pose.py RUN/*plans.jsonl
 #   where the goal's code decodes        dgrl graph stats RUN --goal $GOAL
 # Output: RUN/final_evals.txt (the end poses and graph stats) and the eval_*.json files `dgrl
 # eval` writes; bench/scripts/hierarchy_report.sh reads those.
@@ -17,7 +19,6 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
 (( $# )) || { sed -n '2,16p' "$0"; exit 2; }
-goal=${GOAL:-0,16}
 for run in "$@"; do
   run=${run%/}
   [[ -f $run/config.yaml ]] || { echo "$run: not a run directory (no config.yaml)" >&2; exit 2; }
@@ -27,11 +28,18 @@ for run in "$@"; do
   done
   bin=build/bin/dgrl
   [[ -f $run.binary ]] && bin=$(cat "$run.binary")
+  env=$(sed -n 's/^env: *\([^ #]*\).*/\1/p' "$run/config.yaml")
+  case $env in antmaze) goal=${GOAL:-0,16} ;; ant-u) goal=${GOAL:-2.25,7.5} ;; *) goal=${GOAL:-} ;; esac
   one() {  # one() FILE ARGS...: `dgrl eval RUN ARGS` unless RUN/FILE is there
     local file=$1; shift
     if [[ -f $run/$file ]]; then echo "$run/$file: there"; return; fi
     echo "$run: eval $*"
-    "$bin" eval "$run" "$@" --episodes 50 | grep -E '^success_rate' || true
+    local out
+    if out=$("$bin" eval "$run" "$@" --episodes 50 2>&1); then
+      grep -E '^success_rate' <<<"$out" || true
+    else
+      echo "$run: eval $* failed: $(tail -1 <<<"$out")"
+    fi
   }
   if grep -qE '^high_level: learned' "$run/config.yaml"; then
     one 'eval_learned@dhrl.json' --protocol dhrl
@@ -43,10 +51,12 @@ for run in "$@"; do
     one 'eval_graph@dhrl.json' --high-level graph --protocol dhrl
   fi
   {
-    bench/scripts/end_pose.py "$run"/*plans.jsonl
-    echo
+    if [[ $env == ant* ]]; then  # the ant's pose; other bodies cannot flip
+      bench/scripts/end_pose.py "$run"/*plans.jsonl
+      echo
+    fi
     # the current build: --goal is newer than most runs' binaries; it only reads the checkpoint
-    build/bin/dgrl graph stats "$run" --goal "$goal"
+    build/bin/dgrl graph stats "$run" ${goal:+--goal "$goal"}
   } >"$run/final_evals.txt.tmp" && mv "$run/final_evals.txt.tmp" "$run/final_evals.txt"
   echo "$run: $run/final_evals.txt"
 done
