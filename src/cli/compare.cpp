@@ -281,11 +281,17 @@ int compare(const std::vector<std::string>& run_dirs, bool as_json) {
     std::cout << out.dump(2) << "\n";
     return 0;
   }
-  std::printf("%-16s %-8s %-34s %-8s %-6s %5s %-20s %-12s %-12s %6s %8s %8s %7s %s\n", "task",
-              "protocol", "agent", "eval HL", "geom", "seeds", "success (95% CI)", "to 0.5",
+  // the agent and high-level columns as wide as their longest entry, so the columns line up
+  int wa = 34, wh = 8;
+  for (const auto& [key, r] : rows) {
+    wa = std::max(wa, static_cast<int>(r.agent.size()));
+    wh = std::max(wh, static_cast<int>(r.high_level.size()));
+  }
+  std::printf("%-16s %-8s %-*s %-*s %-6s %5s %-20s %-12s %-12s %6s %8s %8s %7s %s\n", "task",
+              "protocol", wa, "agent", wh, "eval HL", "geom", "seeds", "success (95% CI)", "to 0.5",
               "to 0.8", "path/", "HL ms/", "search", "replans", "at step");
-  std::printf("%-16s %-8s %-34s %-8s %-6s %5s %-20s %-12s %-12s %6s %8s %8s %7s\n", "", "", "", "",
-              "", "", "", "", "", "geod.", "step", "ms", "/ep");
+  std::printf("%-16s %-8s %-*s %-*s %-6s %5s %-20s %-12s %-12s %6s %8s %8s %7s\n", "", "", wa, "",
+              wh, "", "", "", "", "", "", "geod.", "step", "ms", "/ep");
   for (const auto& [key, r] : rows) {
     const Pooled pool = pooled(r.seeds);
     const std::vector<double>& succ = pool.success;
@@ -297,8 +303,8 @@ int compare(const std::vector<std::string>& run_dirs, bool as_json) {
       std::snprintf(ratio, sizeof ratio, "%.2f", pr);
     else
       std::snprintf(ratio, sizeof ratio, "-");
-    std::printf("%-16s %-8s %-34s %-8s %-6s %5zu %-20s %-12s %-12s %6s %8.3f %8.3f %7.2f %lld%s\n",
-                r.env.c_str(), r.protocol.c_str(), r.agent.c_str(), r.high_level.c_str(),
+    std::printf("%-16s %-8s %-*s %-*s %-6s %5zu %-20s %-12s %-12s %6s %8.3f %8.3f %7.2f %lld%s\n",
+                r.env.c_str(), r.protocol.c_str(), wa, r.agent.c_str(), wh, r.high_level.c_str(),
                 r.geometry.c_str(), r.seeds.size(), fmt_ci(mean_ci95(succ)).c_str(),
                 fmt_reach(r.seeds, false).c_str(), fmt_reach(r.seeds, true).c_str(), ratio,
                 mean_of(r.seeds, &Point::decision_ms), mean_of(r.seeds, &Point::search_ms),
