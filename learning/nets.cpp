@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/error.h"
+
 namespace dgrl {
 
 torch::nn::Sequential make_mlp(int in, const std::vector<int>& hidden, int out) {
@@ -132,6 +134,28 @@ void load_module(torch::serialize::InputArchive& ar, const std::string& key, tor
   torch::serialize::InputArchive sub;
   ar.read(key, sub);
   m.load(sub);
+}
+
+torch::Tensor relative_obs_mask(const EnvSpec& spec, bool relative_goal) {
+  auto mask = torch::ones({1, spec.obs_dim});
+  if (!relative_goal) return mask;
+  if (spec.achieved_in_obs < 0 || spec.achieved_in_obs + spec.goal_dim > spec.obs_dim)
+    throw Error("low.relative_goal: " + spec.name +
+                "'s observation does not hold its achieved goal; set low.relative_goal: false");
+  mask.narrow(1, spec.achieved_in_obs, std::min(spec.goal_dim, 2)).zero_();
+  return mask;
+}
+
+void save_relative_tag(torch::serialize::OutputArchive& ar, bool relative_goal) {
+  ar.write("relative_goal", torch::tensor(static_cast<int64_t>(relative_goal ? 1 : 0)));
+}
+
+void check_relative_tag(torch::serialize::InputArchive& ar, bool relative_goal,
+                        const std::string& source) {
+  torch::Tensor rel;
+  if (ar.try_read("relative_goal", rel) && (rel.item<int64_t>() == 1) != relative_goal)
+    throw Error(source + ": learner state was trained with low.relative_goal=" +
+                (relative_goal ? "false" : "true") + ", not " + (relative_goal ? "true" : "false"));
 }
 
 }  // namespace dgrl

@@ -48,6 +48,11 @@ torch::Tensor to_tensor(const double* v, int rows, int cols);
 void spec_normalizers(const EnvSpec& spec, torch::Tensor* goal_center, torch::Tensor* goal_half,
                       torch::Tensor* obs_offset, torch::Tensor* obs_scale);
 
+// low.relative_goal's observation mask, 1 x obs_dim: 0 on the achieved goal's x, y (HRAC's
+// no_xy: a further goal component, AntFall's torso z, is also body state and stays), else 1; all
+// ones without relative_goal. Throws when the spec declares no achieved goal in its observation.
+torch::Tensor relative_obs_mask(const EnvSpec& spec, bool relative_goal);
+
 // true when every element of t is finite
 bool all_finite(const torch::Tensor& t);
 
@@ -55,6 +60,11 @@ bool all_finite(const torch::Tensor& t);
 void save_module(torch::serialize::OutputArchive& ar, const std::string& key,
                  const torch::nn::Module& m);
 void load_module(torch::serialize::InputArchive& ar, const std::string& key, torch::nn::Module& m);
+// The learner archive's relative_goal tag: a flat relative policy has an absolute one's shapes.
+// Archives from before the tag have none and pass (the checkpoint's config hash guards them).
+void save_relative_tag(torch::serialize::OutputArchive& ar, bool relative_goal);
+void check_relative_tag(torch::serialize::InputArchive& ar, bool relative_goal,
+                        const std::string& source);
 template <typename Opt>
 void save_opt(torch::serialize::OutputArchive& ar, const std::string& key, const Opt& o) {
   torch::serialize::OutputArchive sub;

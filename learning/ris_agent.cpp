@@ -93,14 +93,7 @@ struct RISAgent::Impl {
     // torch's generator (noise comes from dgrl::Rng), so a checkpoint need not save it.
     torch::manual_seed(derive_seed(seed, "networks"));
     spec_normalizers(spec, &goal_center, &goal_half, &obs_offset, &obs_scale);
-    obs_mask = torch::ones({1, od});
-    if (s.relative_goal) {
-      if (spec.achieved_in_obs < 0 || spec.achieved_in_obs + gd > od)
-        throw Error("low.relative_goal: " + spec.name +
-                    "'s observation does not hold its achieved goal; set low.relative_goal: false");
-      // x, y only, as TD3Agent's (HRAC's no_xy)
-      obs_mask.narrow(1, spec.achieved_in_obs, std::min(gd, 2)).zero_();
-    }
+    obs_mask = relative_obs_mask(spec, s.relative_goal);
     encoder = make_mlp(gd, s.vq.hidden, zdim);
     decoder = make_mlp(zdim, s.vq.hidden, gd);
     vq = FactorizedVQ(s.vq);
@@ -567,8 +560,7 @@ std::string RISAgent::archive(bool policy_only) const {
   // which of the two algorithms wrote the archive, checked first on load
   ar.write("ris_algo", torch::tensor(static_cast<int64_t>(m.ris ? 1 : 0)));
   if (policy_only) ar.write("policy_only", torch::tensor(int64_t{1}));
-  // a flat relative and a flat absolute policy have the same shapes: the tag tells them apart
-  ar.write("relative_goal", torch::tensor(static_cast<int64_t>(m.s.relative_goal ? 1 : 0)));
+  save_relative_tag(ar, m.s.relative_goal);
   save_module(ar, "encoder", *m.encoder);
   save_module(ar, "decoder", *m.decoder);
   save_module(ar, "vq", *m.vq);
@@ -616,12 +608,7 @@ void RISAgent::load(const std::string& bytes, const std::string& source) {
                   ", not " + m.s.algo);
     torch::Tensor po;
     const bool policy_only = ar.try_read("policy_only", po);
-    torch::Tensor rel;
-    // (archives from before the tag have none; the checkpoint's config hash guards them)
-    if (ar.try_read("relative_goal", rel) && (rel.item<int64_t>() == 1) != m.s.relative_goal)
-      throw Error(source + ": learner state was trained with low.relative_goal=" +
-                  (m.s.relative_goal ? "false" : "true") + ", not " +
-                  (m.s.relative_goal ? "true" : "false"));
+    check_relative_tag(ar, m.s.relative_goal, source);
     load_module(ar, "encoder", *m.encoder);
     load_module(ar, "decoder", *m.decoder);
     load_module(ar, "vq", *m.vq);

@@ -37,15 +37,7 @@ struct TD3Agent::Impl {
     // torch's generator (noise comes from dgrl::Rng), so a checkpoint need not save it.
     torch::manual_seed(derive_seed(seed, "networks"));
     spec_normalizers(spec, &goal_center, &goal_half, &obs_offset, &obs_scale);
-    obs_mask = torch::ones({1, od});
-    if (s.relative_goal) {
-      if (spec.achieved_in_obs < 0 || spec.achieved_in_obs + gd > od)
-        throw Error("low.relative_goal: " + spec.name +
-                    "'s observation does not hold its achieved goal; set low.relative_goal: false");
-      // x, y only, as HRAC's no_xy: a further goal component (AntFall's torso z) is also part of
-      // the body's state, which the policy keeps seeing
-      obs_mask.narrow(1, spec.achieved_in_obs, std::min(gd, 2)).zero_();
-    }
+    obs_mask = relative_obs_mask(spec, s.relative_goal);
     encoder = make_mlp(gd, s.vq.hidden, zdim);
     decoder = make_mlp(zdim, s.vq.hidden, gd);
     vq = FactorizedVQ(s.vq);
@@ -396,8 +388,7 @@ std::string TD3Agent::archive(bool policy_only) const {
   const Impl& m = *impl_;
   torch::serialize::OutputArchive ar;
   if (policy_only) ar.write("policy_only", torch::tensor(int64_t{1}));
-  // a flat relative and a flat absolute policy have the same shapes: the tag tells them apart
-  ar.write("relative_goal", torch::tensor(static_cast<int64_t>(m.s.relative_goal ? 1 : 0)));
+  save_relative_tag(ar, m.s.relative_goal);
   save_module(ar, "encoder", *m.encoder);
   save_module(ar, "decoder", *m.decoder);
   save_module(ar, "vq", *m.vq);
@@ -430,12 +421,7 @@ void TD3Agent::load(const std::string& bytes, const std::string& source) {
     ar.load_from(is);
     torch::Tensor tag;
     const bool policy_only = ar.try_read("policy_only", tag);
-    torch::Tensor rel;
-    // (archives from before the tag have none; the checkpoint's config hash guards them)
-    if (ar.try_read("relative_goal", rel) && (rel.item<int64_t>() == 1) != m.s.relative_goal)
-      throw Error(source + ": learner state was trained with low.relative_goal=" +
-                  (m.s.relative_goal ? "false" : "true") + ", not " +
-                  (m.s.relative_goal ? "true" : "false"));
+    check_relative_tag(ar, m.s.relative_goal, source);
     load_module(ar, "encoder", *m.encoder);
     load_module(ar, "decoder", *m.decoder);
     load_module(ar, "vq", *m.vq);
