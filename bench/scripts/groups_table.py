@@ -1,0 +1,114 @@
+#!/usr/bin/env python3
+"""The ablation over G (code groups) as one markdown table, a row per run, sorted by G.
+
+For each run directory (runs/<task>/<name> or its kept record bench/results/runs/<task>/<name>):
+  G and codes per group            config.yaml low.vq.groups / low.vq.codes
+  success, HRAC protocol           final_eval.json (the run's own high level, 50 episodes)
+  success, strict protocol         eval_learned@dhrl.json (learned managers; final_evals.sh)
+  graph planner with SGM pruning   eval_graph~prune_after=1.json, both protocols
+  first evaluation at 0.5 / 0.8    metrics.csv eval/success_rate (10 episodes every 10k steps)
+  codes used, perplexity           final_evals.txt (`dgrl graph stats`: each group's EMA counts),
+                                   else metrics.csv's last vq/used_codes and vq/perplexity (the
+                                   same counts as a total and a mean over groups)
+  goal's code prototype distance   final_evals.txt (`dgrl graph stats --goal`)
+  wall clock                       metrics.csv time/elapsed_s, scaled to 1M steps
+A run without final_eval.json is marked partial and shows its last periodic evaluation.
+  bench/scripts/groups_table.py RUN_DIR...
+"""
+import argparse
+import csv
+import json
+import os
+import re
+
+import yaml
+
+
+def load_json(path):
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return None
+
+
+def fmt_rate(j):
+    return "-" if j is None else "%.2f" % j.get("success_rate", 0.0)
+
+
+def first_reach(rows, level):
+    for r in rows:
+        v = r.get("eval/success_rate", "")
+        if v != "" and float(v) >= level:
+            return "%dk" % (int(float(r["step"])) // 1000)
+    return "-"
+
+
+def stats_from_text(path):
+    """Codes used per group, perplexities and the goal's prototype distance from final_evals.txt."""
+    used, perp, dist = [], [], None
+    try:
+        with open(path) as f:
+            text = f.read()
+    except OSError:
+        return None
+    for m in re.finditer(r"^group \d+: (\d+)/(\d+) codes used, perplexity ([0-9.]+)", text, re.M):
+        used.append(int(m.group(1)))
+        perp.append(float(m.group(3)))
+    m = re.search(r"\(distance ([0-9.]+)\)", text)
+    if m:
+        dist = float(m.group(1))
+    return used, perp, dist
+
+
+def row(run):
+    with open(os.path.join(run, "config.yaml")) as f:
+        cfg = yaml.safe_load(f)
+    vq = cfg.get("low", {}).get("vq", {})
+    groups, codes = vq.get("groups", "?"), vq.get("codes", "?")
+    with open(os.path.join(run, "metrics.csv")) as f:
+        rows = list(csv.DictReader(f))
+    last = rows[-1]
+    step = int(float(last["step"]))
+    final = load_json(os.path.join(run, "final_eval.json"))
+    own = fmt_rate(final) if final else "%s (last eval, partial)" % last.get("eval/success_rate", "-")
+    strict = fmt_rate(load_json(os.path.join(run, "eval_learned@dhrl.json")))
+    graph = "%s / %s" % (
+        fmt_rate(load_json(os.path.join(run, "eval_graph~prune_after=1.json"))),
+        fmt_rate(load_json(os.path.join(run, "eval_graph@dhrl~prune_after=1.json"))),
+    )
+    st = stats_from_text(os.path.join(run, "final_evals.txt"))
+    if st and st[0]:
+        used = "%d/%d" % (sum(st[0]), len(st[0]) * int(codes)) if codes != "?" else str(sum(st[0]))
+        perp = "%.1f-%.1f" % (min(st[1]), max(st[1]))
+        dist = "-" if st[2] is None else "%.2f" % st[2]
+    else:  # the last logged EMA counts (metrics.csv: a total and a mean), no decoding distance
+        u = last.get("vq/used_codes", "")
+        used = "-" if not u else "%d/%s" % (int(float(u)), groups * codes if codes != "?" else "?")
+        p = last.get("vq/perplexity", "")
+        perp = "%.1f (mean)" % float(p) if p else "-"
+        dist = "-"
+    elapsed = float(last.get("time/elapsed_s") or 0.0)
+    hours = "%.2f" % (elapsed / 3600.0 * 1e6 / step) if step else "-"
+    return groups, [
+        str(groups), str(codes), run, str(step), own, strict, graph,
+        "%s / %s" % (first_reach(rows, 0.5), first_reach(rows, 0.8)), used, perp, dist, hours,
+    ]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("runs", nargs="+")
+    a = ap.parse_args()
+    out = [row(r.rstrip("/")) for r in a.runs]
+    out.sort(key=lambda x: (x[0] if isinstance(x[0], int) else 1 << 30, x[1][2]))
+    print("| G | codes per group | run | steps | success, HRAC protocol | strict | graph + pruning, "
+          "HRAC / strict | first eval at 0.5 / 0.8 | codes used | perplexity per group | "
+          "goal's prototype distance | h per 1M |")
+    print("|" + "---|" * 12)
+    for _, cells in out:
+        print("| " + " | ".join(cells) + " |")
+
+
+if __name__ == "__main__":
+    main()
