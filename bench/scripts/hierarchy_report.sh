@@ -56,6 +56,14 @@ done
     tail -1 "$d/metrics.csv" | awk -F, -v r="$(basename "$d")" \
       '{printf "| %s | %d | %.0f | %.0f | %.0f | %.0f | %.0f | %.0f |\n", r, $1, $18, $20, $21, $22, $23, $24}'
   done
+  if [[ $task == *_groups ]]; then  # the ablation over G: one row per run, by G
+    echo
+    echo "The ablation over G (\`bench/scripts/groups_table.py\` on the same runs; the evaluations"
+    echo "and goal-code stats come from \`bench/scripts/final_evals.sh RUN\`):"
+    echo
+    # shellcheck disable=SC2086
+    bench/scripts/groups_table.py $dirs
+  fi
   # the hand-written reading of the results, kept beside the generated part
   if [[ -f bench/results/${task}_notes.md ]]; then echo; cat "bench/results/${task}_notes.md"; fi
 } >"$out.tmp"
