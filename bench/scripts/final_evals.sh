@@ -12,7 +12,8 @@
 #   graph planner, as trained / SGM    eval RUN --high-level graph [planner.prune_after=1]
 #     pruning, each under both protocols  [--protocol dhrl]
 #   how the episodes ended (Ant tasks)   bench/scripts/end_pose.py RUN/*plans.jsonl
-#   where the goal's code decodes        dgrl graph stats RUN --goal $GOAL
+#   where the goal's code decodes, and   dgrl graph stats RUN --goal $GOAL --goal-grid S
+#     how far codes decode from goals over the maze's free space (antmaze: S = 1, ant-u: 0.5)
 # Output: RUN/final_evals.txt (the end poses and graph stats) and the eval_*.json files `dgrl
 # eval` writes; bench/scripts/hierarchy_report.sh reads those.
 set -euo pipefail
@@ -29,7 +30,12 @@ for run in "$@"; do
   bin=build/bin/dgrl
   [[ -f $run.binary ]] && bin=$(cat "$run.binary")
   env=$(sed -n 's/^env: *\([^ #]*\).*/\1/p' "$run/config.yaml")
-  case $env in antmaze) goal=${GOAL:-0,16} ;; ant-u) goal=${GOAL:-2.25,7.5} ;; *) goal=${GOAL:-} ;; esac
+  # the evaluation goal, and a grid spacing for the decoding error over the maze's free space
+  case $env in
+    antmaze) goal=${GOAL:-0,16} grid=1 ;;
+    ant-u) goal=${GOAL:-2.25,7.5} grid=0.5 ;;
+    *) goal=${GOAL:-} grid= ;;
+  esac
   one() {  # one() FILE ARGS...: `dgrl eval RUN ARGS` unless RUN/FILE is there
     local file=$1; shift
     if [[ -f $run/$file ]]; then echo "$run/$file: there"; return; fi
@@ -56,7 +62,7 @@ for run in "$@"; do
       echo
     fi
     # the current build: --goal is newer than most runs' binaries; it only reads the checkpoint
-    build/bin/dgrl graph stats "$run" ${goal:+--goal "$goal"}
+    build/bin/dgrl graph stats "$run" ${goal:+--goal "$goal"} ${grid:+--goal-grid "$grid"}
   } >"$run/final_evals.txt.tmp" && mv "$run/final_evals.txt.tmp" "$run/final_evals.txt"
   echo "$run: $run/final_evals.txt"
 done

@@ -11,6 +11,8 @@ For each run directory (runs/<task>/<name> or its kept record bench/results/runs
                                    else metrics.csv's last vq/used_codes and vq/perplexity (the
                                    same counts as a total and a mean over groups)
   goal's code prototype distance   final_evals.txt (`dgrl graph stats --goal`)
+  decoding distance over the maze  final_evals.txt (`dgrl graph stats --goal-grid`): median, p90
+                                   and mean of |decode(encode(g)) - g| on a grid of free space
   wall clock                       metrics.csv time/elapsed_s, scaled to 1M steps
 A run without final_eval.json is marked partial and shows its last periodic evaluation.
   bench/scripts/groups_table.py RUN_DIR...
@@ -58,7 +60,10 @@ def stats_from_text(path):
     m = re.search(r"\(distance ([0-9.]+)\)", text)
     if m:
         dist = float(m.group(1))
-    return used, perp, dist
+    m = re.search(r"^goal grid: .*-> (\d+) distinct codes; decoding distance mean ([0-9.]+) "
+                  r"median ([0-9.]+) p90 ([0-9.]+)", text, re.M)
+    grid = "%s / %s / %s (%s codes)" % (m.group(3), m.group(4), m.group(2), m.group(1)) if m else "-"
+    return used, perp, dist, grid
 
 
 def row(run):
@@ -82,17 +87,18 @@ def row(run):
         used = "%d/%d" % (sum(st[0]), len(st[0]) * int(codes)) if codes != "?" else str(sum(st[0]))
         perp = "%.1f-%.1f" % (min(st[1]), max(st[1]))
         dist = "-" if st[2] is None else "%.2f" % st[2]
+        grid = st[3]
     else:  # the last logged EMA counts (metrics.csv: a total and a mean), no decoding distance
         u = last.get("vq/used_codes", "")
         used = "-" if not u else "%d/%s" % (int(float(u)), groups * codes if codes != "?" else "?")
         p = last.get("vq/perplexity", "")
         perp = "%.1f (mean)" % float(p) if p else "-"
-        dist = "-"
+        dist = grid = "-"
     elapsed = float(last.get("time/elapsed_s") or 0.0)
     hours = "%.2f" % (elapsed / 3600.0 * 1e6 / step) if step else "-"
     return groups, [
         str(groups), str(codes), run, str(step), own, strict, graph,
-        "%s / %s" % (first_reach(rows, 0.5), first_reach(rows, 0.8)), used, perp, dist, hours,
+        "%s / %s" % (first_reach(rows, 0.5), first_reach(rows, 0.8)), used, perp, dist, grid, hours,
     ]
 
 
@@ -104,8 +110,9 @@ def main():
     out.sort(key=lambda x: (x[0] if isinstance(x[0], int) else 1 << 30, x[1][2]))
     print("| G | codes per group | run | steps | success, HRAC protocol | strict | graph + pruning, "
           "HRAC / strict | first eval at 0.5 / 0.8 | codes used | perplexity per group | "
-          "goal's prototype distance | h per 1M |")
-    print("|" + "---|" * 12)
+          "goal's prototype distance | decoding distance over free space: median / p90 / mean "
+          "(distinct codes) | h per 1M |")
+    print("|" + "---|" * 13)
     for _, cells in out:
         print("| " + " | ".join(cells) + " |")
 

@@ -5,6 +5,8 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -12,6 +14,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "agent/settings.h"
 #include "agent/trainer.h"
@@ -21,6 +24,7 @@
 #include "core/error.h"
 #include "core/fs.h"
 #include "core/heap.h"
+#include "core/maze_spec.h"
 #include "envs/registry.h"
 #include "graph/search.h"
 #include "learning/low_level.h"
@@ -119,7 +123,62 @@ int cmd_export(const std::string& dir, const std::string& out, const std::string
   return 0;
 }
 
-int cmd_graph_stats(const std::string& dir, bool json, const std::vector<double>& goal) {
+// --goal-grid: how precisely the codes cover the task's goal space, i.e. decode(encode(g)) - g
+// over a grid of goals (the maze's free space, or the env's goal box without a maze), with the
+// number of distinct codes that cover it. One goal (--goal) says little about a code's
+// precision elsewhere; the ablation over G compares this spread.
+nlohmann::json goal_grid_stats(const Trainer& t, double spacing) {
+  const EnvSpec& spec = t.env().spec();
+  if (spec.goal_dim != 2)
+    throw Error("graph stats --goal-grid: the env's goals are " + std::to_string(spec.goal_dim) +
+                "-d; the grid covers 2-d goals only (use --goal X,Y,...)");
+  if (!(spacing > 0) || !std::isfinite(spacing))
+    throw Error("graph stats --goal-grid: spacing must be a positive number of goal units");
+  const MazeSpec* maze = t.env().maze();
+  Rect b = maze ? maze->bounds()
+                : Rect{spec.goal_low[0], spec.goal_low[1], spec.goal_high[0], spec.goal_high[1]};
+  const double nx = (b.x_max - b.x_min) / spacing, ny = (b.y_max - b.y_min) / spacing;
+  if (nx * ny > 1e6)
+    throw Error("graph stats --goal-grid: spacing " + std::to_string(spacing) + " makes " +
+                std::to_string(static_cast<long long>(nx * ny)) +
+                " grid points; pass a larger spacing (at most 1e6 points)");
+  std::vector<double> dist;
+  std::vector<std::array<double, 2>> where;
+  std::set<CodeTuple> codes;
+  for (double y = b.y_min + spacing / 2; y < b.y_max; y += spacing)
+    for (double x = b.x_min + spacing / 2; x < b.x_max; x += spacing) {
+      if (maze && !maze->point_free(x, y)) continue;
+      const double g[2] = {x, y};
+      const CodeTuple code = t.agent().encode(g);
+      const Vec p = t.agent().decode(code);
+      codes.insert(code);
+      dist.push_back(std::hypot(p[0] - x, p[1] - y));
+      where.push_back({x, y});
+    }
+  if (dist.empty())
+    throw Error("graph stats --goal-grid: no free grid point at spacing " +
+                std::to_string(spacing) + "; pass a smaller spacing");
+  const size_t worst = std::max_element(dist.begin(), dist.end()) - dist.begin();
+  std::vector<double> sorted = dist;
+  std::sort(sorted.begin(), sorted.end());
+  const auto pct = [&](double q) {
+    return sorted[std::min(sorted.size() - 1, static_cast<size_t>(q * (sorted.size() - 1) + 0.5))];
+  };
+  double mean = 0;
+  for (double d : dist) mean += d / dist.size();
+  return {{"spacing", spacing},
+          {"space", maze ? "maze free space" : "goal box"},
+          {"points", dist.size()},
+          {"distinct_codes", codes.size()},
+          {"mean", mean},
+          {"median", pct(0.5)},
+          {"p90", pct(0.9)},
+          {"max", sorted.back()},
+          {"max_at", {where[worst][0], where[worst][1]}}};
+}
+
+int cmd_graph_stats(const std::string& dir, bool json, const std::vector<double>& goal,
+                    double grid) {
   auto t = Trainer::open(dir);
   const GoalGraph& g = t->graph();
   VQStats vs = t->agent().vq_stats();
@@ -149,6 +208,7 @@ int cmd_graph_stats(const std::string& dir, bool json, const std::vector<double>
     for (int k = 0; k < gd; ++k) d2 += (proto[k] - goal[k]) * (proto[k] - goal[k]);
     j["goal"] = {{"goal", goal}, {"code", code}, {"prototype", proto}, {"distance", std::sqrt(d2)}};
   }
+  if (grid != 0) j["goal_grid"] = goal_grid_stats(*t, grid);
   if (json) {
     std::cout << j.dump(2) << "\n";
   } else {
@@ -161,6 +221,16 @@ int cmd_graph_stats(const std::string& dir, bool json, const std::vector<double>
       std::printf("goal %s -> code %s -> prototype %s (distance %.3f)\n",
                   j["goal"]["goal"].dump().c_str(), j["goal"]["code"].dump().c_str(),
                   j["goal"]["prototype"].dump().c_str(), j["goal"]["distance"].get<double>());
+    if (j.contains("goal_grid")) {
+      const auto& gg = j["goal_grid"];
+      std::printf(
+          "goal grid: %zu points of the %s, spacing %g -> %zu distinct codes; decoding distance "
+          "mean %.3f median %.3f p90 %.3f max %.3f at %s\n",
+          gg["points"].get<size_t>(), gg["space"].get<std::string>().c_str(),
+          gg["spacing"].get<double>(), gg["distinct_codes"].get<size_t>(), gg["mean"].get<double>(),
+          gg["median"].get<double>(), gg["p90"].get<double>(), gg["max"].get<double>(),
+          gg["max_at"].dump().c_str());
+    }
   }
   return 0;
 }
@@ -356,6 +426,10 @@ int main(int argc, char** argv) {
       ->add_option("--goal", stats_goal,
                    "also print the code this goal quantizes to and its decoded prototype (X,Y)")
       ->delimiter(',');
+  double stats_grid = 0;
+  gstats->add_option("--goal-grid", stats_grid,
+                     "also sum up decode(encode(g)) - g over a grid of this spacing on the "
+                     "maze's free space (or the goal box): how precisely the codes cover it");
 
   auto* bench = app.add_subcommand("bench", "throughput benchmarks");
   bench->require_subcommand(1);
@@ -472,7 +546,7 @@ int main(int argc, char** argv) {
     if (*train) return cmd_train(config, overrides, out, resume, help_config);
     if (*eval)
       return cmd_eval(eval_dir, eval_overrides, episodes, eval_hl, eval_protocol, eval_json);
-    if (*gstats) return cmd_graph_stats(graph_dir, graph_json, stats_goal);
+    if (*gstats) return cmd_graph_stats(graph_dir, graph_json, stats_goal, stats_grid);
     if (*exportc) return cmd_export(export_dir, export_out, export_ckpt);
     if (*gexport) return cli::graph_export(gx);
     if (*plotc) return cli::plot(pc);

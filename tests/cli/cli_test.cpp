@@ -83,6 +83,29 @@ TEST(Cli, TrainEvalGraphStats) {
   Result bad_goal = run("graph stats " + dir + " --goal 1,2,3");
   EXPECT_EQ(bad_goal.code, 2);
   EXPECT_NE(bad_goal.out.find("3 values for a 2-d goal"), std::string::npos) << bad_goal.out;
+  // --goal-grid: the decoding error over the maze's free space; its worst point decodes as far
+  // off when asked for alone
+  Result gr = run("graph stats " + dir + " --goal-grid 0.5 --json");
+  ASSERT_EQ(gr.code, 0) << gr.out;
+  auto grid = nlohmann::json::parse(gr.out)["goal_grid"];
+  EXPECT_EQ(grid["space"], "maze free space");
+  const int points = grid["points"].get<int>();
+  EXPECT_GT(points, 10);
+  EXPECT_GE(grid["distinct_codes"].get<int>(), 1);
+  EXPECT_LE(grid["distinct_codes"].get<int>(), std::min(points, 8 * 8));
+  EXPECT_LE(grid["median"].get<double>(), grid["p90"].get<double>());
+  EXPECT_LE(grid["p90"].get<double>(), grid["max"].get<double>());
+  EXPECT_LE(grid["mean"].get<double>(), grid["max"].get<double>());
+  const std::string at = std::to_string(grid["max_at"][0].get<double>()) + "," +
+                         std::to_string(grid["max_at"][1].get<double>());
+  Result worst = run("graph stats " + dir + " --goal " + at + " --json");
+  ASSERT_EQ(worst.code, 0) << worst.out;
+  EXPECT_NEAR(nlohmann::json::parse(worst.out)["goal"]["distance"].get<double>(),
+              grid["max"].get<double>(), 1e-5);
+  Result bad_grid = run("graph stats " + dir + " --goal-grid -1");
+  EXPECT_EQ(bad_grid.code, 2);
+  EXPECT_NE(bad_grid.out.find("--goal-grid: spacing must be a positive"), std::string::npos)
+      << bad_grid.out;
 
   // extending the finished run continues from its last checkpoint
   Result r = run("train --resume " + dir + " total_steps=1200");
