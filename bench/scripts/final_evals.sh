@@ -11,6 +11,8 @@
 #   (an evaluation the task does not have, say --protocol dhrl off antmaze, is reported and skipped)
 #   graph planner, as trained / SGM    eval RUN --high-level graph [planner.prune_after=1]
 #     pruning, each under both protocols  [--protocol dhrl]
+#   on graphs of over 10^4 nodes, also   ... planner.prune_after=1 planner.time_limit_ms=0
+#     with no search time limit
 #   how the episodes ended (Ant tasks)   bench/scripts/end_pose.py RUN/*plans.jsonl
 #   where the goal's code decodes, and   dgrl graph stats RUN --goal $GOAL --goal-grid S
 #     how far codes decode from goals over the maze's free space (antmaze: S = 1, ant-u: 0.5)
@@ -19,7 +21,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
-(( $# )) || { sed -n '2,16p' "$0"; exit 2; }
+(( $# )) || { sed -n '2,20p' "$0"; exit 2; }
 for run in "$@"; do
   run=${run%/}
   [[ -f $run/config.yaml ]] || { echo "$run: not a run directory (no config.yaml)" >&2; exit 2; }
@@ -55,6 +57,17 @@ for run in "$@"; do
   if ! grep -qE '^high_level: graph' "$run/config.yaml"; then
     one eval_graph.json --high-level graph
     one 'eval_graph@dhrl.json' --high-level graph --protocol dhrl
+  fi
+  # The planner's search budget (planner.time_limit_ms, 50 in the configs) is sized for graphs of
+  # up to ~10^4 nodes (bench/results/planner.md); on larger ones (many code groups: G = 8 gave
+  # 24,668 nodes, 1.39M edges) a search runs out of time and the agent is left chasing the goal,
+  # so those graphs are also evaluated without the limit.
+  nodes=$(build/bin/dgrl graph stats "$run" --json | python3 -c 'import json,sys; print(json.load(sys.stdin)["nodes"])')
+  if ((nodes > 10000)); then
+    one 'eval_graph~prune_after=1,time_limit_ms=0.json' --high-level graph planner.prune_after=1 \
+      planner.time_limit_ms=0
+    one 'eval_graph@dhrl~prune_after=1,time_limit_ms=0.json' --high-level graph \
+      planner.prune_after=1 planner.time_limit_ms=0 --protocol dhrl
   fi
   {
     if [[ $env == ant* ]]; then  # the ant's pose; other bodies cannot flip

@@ -5,7 +5,8 @@ For each run directory (runs/<task>/<name> or its kept record bench/results/runs
   G and codes per group            config.yaml low.vq.groups / low.vq.codes
   success, HRAC protocol           final_eval.json (the run's own high level, 50 episodes)
   success, strict protocol         eval_learned@dhrl.json (learned managers; final_evals.sh)
-  graph planner with SGM pruning   eval_graph~prune_after=1.json, both protocols
+  graph planner with SGM pruning   eval_graph~prune_after=1.json, both protocols (and, for graphs
+                                   of over 10^4 nodes, without the search's time limit)
   first evaluation at 0.5 / 0.8    metrics.csv eval/success_rate (10 episodes every 10k steps)
   codes used, perplexity           final_evals.txt (`dgrl graph stats`: each group's EMA counts),
                                    else metrics.csv's last vq/used_codes and vq/perplexity (the
@@ -82,6 +83,11 @@ def row(run):
         fmt_rate(load_json(os.path.join(run, "eval_graph~prune_after=1.json"))),
         fmt_rate(load_json(os.path.join(run, "eval_graph@dhrl~prune_after=1.json"))),
     )
+    # large graphs (final_evals.sh: over 10^4 nodes) are also searched without a time limit
+    unl = [load_json(os.path.join(run, "eval_graph%s~prune_after=1,time_limit_ms=0.json" % p))
+           for p in ("", "@dhrl")]
+    if any(unl):
+        graph += "; no search time limit: %s / %s" % (fmt_rate(unl[0]), fmt_rate(unl[1]))
     st = stats_from_text(os.path.join(run, "final_evals.txt"))
     if st and st[0]:
         used = "%d/%d" % (sum(st[0]), len(st[0]) * int(codes)) if codes != "?" else str(sum(st[0]))
