@@ -373,33 +373,40 @@ int GoalGraph::connected_components() const {
 }
 
 std::string GoalGraph::to_json() const {
-  json root;
-  root["format"] = kFormat;
-  root["version"] = kVersion;
-  root["goal_dim"] = goal_dim_;
-  root["settings"] = {{"window", settings_.window},
-                      {"edge_cost", settings_.edge_cost},
-                      {"min_edge_count", settings_.min_edge_count}};
-  json nodes = json::array();
-  for (const GraphNode& n : nodes_) {
-    nodes.push_back({{"code", n.code}, {"visits", n.visits}, {"mean_goal", n.mean_goal}});
+  // Written element by element rather than as one document: a DOM holds roughly 1 KB per edge
+  // (an 8-key object), and a graph of many code groups has millions of edges (G = 8 on AntMaze:
+  // 1.39M), all of it at every checkpoint. The text is byte for byte what dumping the whole
+  // document compactly gives (keys in the same sorted order; checked on that graph), and doubles
+  // carry enough digits to read back bit-identical.
+  std::string out = "{\"edges\":[";
+  out.reserve(static_cast<size_t>(edges_.size()) * 130 + static_cast<size_t>(nodes_.size()) * 80);
+  for (size_t e = 0; e < edges_.size(); ++e) {
+    const GraphEdge& ed = edges_[e];
+    if (e > 0) out += ',';
+    out += json{{"from", ed.from},
+                {"to", ed.to},
+                {"count", ed.count},
+                {"min_steps", ed.min_steps},
+                {"mean_steps", ed.mean_steps},
+                {"cost", ed.cost},
+                {"pruned", ed.pruned},
+                {"cost_overridden", ed.cost_overridden}}
+               .dump();
   }
-  json edges = json::array();
-  for (const GraphEdge& e : edges_) {
-    edges.push_back({{"from", e.from},
-                     {"to", e.to},
-                     {"count", e.count},
-                     {"min_steps", e.min_steps},
-                     {"mean_steps", e.mean_steps},
-                     {"cost", e.cost},
-                     {"pruned", e.pruned},
-                     {"cost_overridden", e.cost_overridden}});
+  out += "],\"format\":" + json(kFormat).dump() + ",\"goal_dim\":" + std::to_string(goal_dim_) +
+         ",\"nodes\":[";
+  for (size_t i = 0; i < nodes_.size(); ++i) {
+    const GraphNode& n = nodes_[i];
+    if (i > 0) out += ',';
+    out += json{{"code", n.code}, {"visits", n.visits}, {"mean_goal", n.mean_goal}}.dump();
   }
-  root["nodes"] = std::move(nodes);
-  root["edges"] = std::move(edges);
-  // Compact: graphs can hold many thousands of nodes. Doubles are written with enough digits to
-  // read back bit-identical.
-  return root.dump() + "\n";
+  out += "],\"settings\":" +
+         json{{"window", settings_.window},
+              {"edge_cost", settings_.edge_cost},
+              {"min_edge_count", settings_.min_edge_count}}
+             .dump() +
+         ",\"version\":" + std::to_string(kVersion) + "}\n";
+  return out;
 }
 
 GoalGraph GoalGraph::from_json(const std::string& text, const std::string& source) {

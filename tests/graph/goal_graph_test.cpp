@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <string>
 #include <vector>
@@ -328,6 +329,9 @@ TEST(GoalGraphJson, RoundTripIsIdentical) {
   }
   for (int i = 0; i < g.num_nodes(); ++i) EXPECT_EQ(h.out_edges(i), g.out_edges(i));
   EXPECT_EQ(h.to_json(), text);
+  // to_json writes element by element; the text is the compact dump of the whole document (the
+  // file format graph.json has always had)
+  EXPECT_EQ(text, nlohmann::json::parse(text).dump() + "\n");
   // The loaded graph keeps learning like the original.
   std::vector<double> goals = {0, 0, 1, 1};
   g.observe_episode({g.node(0).code, g.node(1).code}, goals.data());
