@@ -62,7 +62,11 @@ for run in "$@"; do
   # up to ~10^4 nodes (bench/results/planner.md); on larger ones (many code groups: G = 8 gave
   # 24,668 nodes, 1.39M edges) a search runs out of time and the agent is left chasing the goal,
   # so those graphs are also evaluated without the limit.
-  nodes=$(build/bin/dgrl graph stats "$run" --json | python3 -c 'import json,sys; print(json.load(sys.stdin)["nodes"])')
+  # one checkpoint load (a minute for a large graph's run) gives the node count and the stats for
+  # final_evals.txt; the current build: --goal is newer than most runs' binaries, and it only
+  # reads the checkpoint
+  stats=$(build/bin/dgrl graph stats "$run" ${goal:+--goal "$goal"} ${grid:+--goal-grid "$grid"})
+  nodes=$(sed -n 's/^nodes \([0-9]*\) .*/\1/p' <<<"$stats")
   if ((nodes > 10000)); then
     one 'eval_graph~prune_after=1,time_limit_ms=0.json' --high-level graph planner.prune_after=1 \
       planner.time_limit_ms=0
@@ -74,8 +78,7 @@ for run in "$@"; do
       bench/scripts/end_pose.py "$run"/*plans.jsonl
       echo
     fi
-    # the current build: --goal is newer than most runs' binaries; it only reads the checkpoint
-    build/bin/dgrl graph stats "$run" ${goal:+--goal "$goal"} ${grid:+--goal-grid "$grid"}
+    echo "$stats"
   } >"$run/final_evals.txt.tmp" && mv "$run/final_evals.txt.tmp" "$run/final_evals.txt"
   echo "$run: $run/final_evals.txt"
 done

@@ -173,7 +173,7 @@ nlohmann::json goal_grid_stats(const Trainer& t, double spacing) {
           {"mean", mean},
           {"median", pct(0.5)},
           {"p90", pct(0.9)},
-          {"max", sorted.back()},
+          {"max", dist[worst]},
           {"max_at", {where[worst][0], where[worst][1]}}};
 }
 
