@@ -111,6 +111,41 @@ const json& get_object(const json& v, const std::string& source, const std::stri
   return v;
 }
 
+// An element of the file's "edges" array, read while parsing: every field but the node indices is
+// checked here; from and to are kept as read and checked once the nodes (written after the edges)
+// are known.
+struct PendingEdge {
+  json from, to;
+  GraphEdge edge;
+};
+
+PendingEdge read_edge(const json& je, const std::string& source, const std::string& path) {
+  constexpr long long kIntMax = std::numeric_limits<int>::max();
+  constexpr long long kLongMax = std::numeric_limits<long long>::max();
+  get_object(je, source, path,
+             "an object with from, to, count, min_steps, mean_steps, cost, pruned");
+  PendingEdge p;
+  const std::string node_range = "a node index";
+  p.from = member(je, "from", source, path, node_range);
+  p.to = member(je, "to", source, path, node_range);
+  GraphEdge& e = p.edge;
+  e.count = get_int(member(je, "count", source, path, "an integer >= 1"), source, path + ".count",
+                    1, kLongMax);
+  e.min_steps = static_cast<int>(get_int(member(je, "min_steps", source, path, "an integer >= 1"),
+                                         source, path + ".min_steps", 1, kIntMax));
+  // The mean of gaps >= min_steps; the slack absorbs rounding in the running mean.
+  const double mean_lo = e.min_steps * (1 - 1e-9);
+  e.mean_steps = get_double(member(je, "mean_steps", source, path, "a number"), source,
+                            path + ".mean_steps", mean_lo, "a finite number >= min_steps");
+  e.cost = get_double(member(je, "cost", source, path, "a number"), source, path + ".cost", 0,
+                      "a finite number >= 0");
+  e.pruned =
+      get_bool(member(je, "pruned", source, path, "true or false"), source, path + ".pruned");
+  auto over = je.find("cost_overridden");  // optional: files written by hand may omit it
+  if (over != je.end()) e.cost_overridden = get_bool(*over, source, path + ".cost_overridden");
+  return p;
+}
+
 }  // namespace
 
 GoalGraph::GoalGraph(int goal_dim, GraphSettings settings)
@@ -412,9 +447,37 @@ std::string GoalGraph::to_json() const {
 GoalGraph GoalGraph::from_json(const std::string& text, const std::string& source) {
   constexpr long long kIntMax = std::numeric_limits<int>::max();
   constexpr long long kLongMax = std::numeric_limits<long long>::max();
+  // The top-level "edges" array is read element by element while parsing, each element checked
+  // and dropped from the document at once: a whole-file DOM holds ~1 KB per edge, and graphs of
+  // many code groups have millions of edges (G = 8 on AntMaze: 1.39M; opening that run took 2.7 GB
+  // with the graph parsed as one document). The rest of the file (nodes, settings) is small.
+  std::vector<PendingEdge> pending;
+  std::string top_key;    // the last key seen at the top level
+  bool in_edges = false;  // inside the top-level "edges" array
+  size_t edge_count = 0;  // elements of that array seen so far
+  auto on_event = [&](int depth, json::parse_event_t event, json& parsed) {
+    using E = json::parse_event_t;
+    if (depth == 1) {
+      if (event == E::key) top_key = parsed.get<std::string>();
+      if (event == E::array_start && top_key == "edges") {
+        in_edges = true;
+        pending.clear();  // a repeated key: the last value counts, as in a parsed document
+        edge_count = 0;
+      }
+      if (event == E::array_end) in_edges = false;
+      return true;
+    }
+    if (!in_edges || depth != 2) return true;
+    // one whole element: an object, or a value or array where an object belongs
+    if (event == E::object_end || event == E::value || event == E::array_end) {
+      pending.push_back(read_edge(parsed, source, "edges[" + std::to_string(edge_count++) + "]"));
+      return false;
+    }
+    return true;
+  };
   json root;
   try {
-    root = json::parse(text);
+    root = json::parse(text, on_event);
   } catch (const json::parse_error& e) {
     // nlohmann's message carries line and column; drop its "[json.exception...] " tag.
     std::string what = e.what();
@@ -511,42 +574,21 @@ GoalGraph GoalGraph::from_json(const std::string& text, const std::string& sourc
       g.out_.emplace_back();
     }
 
-    const json& edges = get_array(member(root, "edges", source, "", "an array"), source, "edges",
-                                  "an array of edges");
+    get_array(member(root, "edges", source, "", "an array"), source, "edges", "an array of edges");
     const long long n_nodes = g.num_nodes();
-    for (size_t i = 0; i < edges.size(); ++i) {
+    g.edges_.reserve(pending.size());
+    for (size_t i = 0; i < pending.size(); ++i) {
       const std::string path = "edges[" + std::to_string(i) + "]";
-      const json& je = get_object(edges[i], source, path,
-                                  "an object with from, to, count, min_steps, mean_steps, cost, "
-                                  "pruned");
-      GraphEdge e;
-      const std::string node_range = "a node index";
+      GraphEdge e = pending[i].edge;
       if (n_nodes == 0) fail(source, path, "refers to a node but there are no nodes", "no edges");
-      e.from = static_cast<int>(get_int(member(je, "from", source, path, node_range), source,
-                                        path + ".from", 0, n_nodes - 1));
-      e.to = static_cast<int>(get_int(member(je, "to", source, path, node_range), source,
-                                      path + ".to", 0, n_nodes - 1));
+      e.from = static_cast<int>(get_int(pending[i].from, source, path + ".from", 0, n_nodes - 1));
+      e.to = static_cast<int>(get_int(pending[i].to, source, path + ".to", 0, n_nodes - 1));
       if (e.from == e.to) fail(source, path, "is a self-loop", "from != to");
       if (g.edge_index_.count(edge_key(e.from, e.to))) {
         fail(source, path,
              "repeats the edge " + std::to_string(e.from) + " -> " + std::to_string(e.to),
              "each edge once");
       }
-      e.count = get_int(member(je, "count", source, path, "an integer >= 1"), source,
-                        path + ".count", 1, kLongMax);
-      e.min_steps =
-          static_cast<int>(get_int(member(je, "min_steps", source, path, "an integer >= 1"), source,
-                                   path + ".min_steps", 1, kIntMax));
-      // The mean of gaps >= min_steps; the slack absorbs rounding in the running mean.
-      const double mean_lo = e.min_steps * (1 - 1e-9);
-      e.mean_steps = get_double(member(je, "mean_steps", source, path, "a number"), source,
-                                path + ".mean_steps", mean_lo, "a finite number >= min_steps");
-      e.cost = get_double(member(je, "cost", source, path, "a number"), source, path + ".cost", 0,
-                          "a finite number >= 0");
-      e.pruned =
-          get_bool(member(je, "pruned", source, path, "true or false"), source, path + ".pruned");
-      auto over = je.find("cost_overridden");  // optional: files written by hand may omit it
-      if (over != je.end()) e.cost_overridden = get_bool(*over, source, path + ".cost_overridden");
       const int id = g.num_edges();
       g.edge_index_.emplace(edge_key(e.from, e.to), id);
       g.out_[e.from].push_back(id);

@@ -429,8 +429,11 @@ void Trainer::load_latest(const std::string& chosen) {
       throw Error(path + ": checkpoint has no 'manager' section (high_level=learned)");
     manager_->load(ck.sections["manager"], path);
   }
+  // each large section is dropped once read, so a load holds the checkpoint about once
   if (!exported_) replay_->deserialize(ck.sections["replay"], path);
+  ck.sections.erase("replay");
   graph_ = GoalGraph::from_json(ck.sections["graph"], path);
+  ck.sections.erase("graph");
   // the occupancy map as of the last graph rebuild; checkpoints written before it was kept get
   // one learned from their replay
   occupancy_ = OccupancyGrid{};

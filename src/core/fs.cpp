@@ -17,7 +17,7 @@ namespace {
 
 std::string os_error() { return std::strerror(errno); }
 
-void write_all(int fd, const std::string& data, const std::string& path) {
+void write_all(int fd, std::string_view data, const std::string& path) {
   size_t done = 0;
   while (done < data.size()) {
     ssize_t n = ::write(fd, data.data() + done, data.size() - done);
@@ -32,11 +32,15 @@ void write_all(int fd, const std::string& data, const std::string& path) {
 }  // namespace
 
 void write_file_atomic(const std::string& path, const std::string& data) {
+  write_file_atomic(path, std::vector<std::string_view>{data});
+}
+
+void write_file_atomic(const std::string& path, const std::vector<std::string_view>& parts) {
   std::string tmp = path + ".tmp";
   int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw Error(path + ": cannot write: " + os_error());
   try {
-    write_all(fd, data, path);
+    for (std::string_view part : parts) write_all(fd, part, path);
     if (::fsync(fd) != 0) throw Error(path + ": fsync failed: " + os_error());
   } catch (...) {
     ::close(fd);
@@ -62,9 +66,21 @@ void write_file_atomic(const std::string& path, const std::string& data) {
 std::string read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot read (does it exist?)");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  // Sized up front and read in one go: a stringstream grows by doubling and then copies out, three
+  // to four times a checkpoint's size (hundreds of MB) in memory at once.
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  if (size < 0) {  // not seekable (a pipe): read it as a stream
+    in.clear();
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  }
+  std::string data(static_cast<size_t>(size), '\0');
+  in.seekg(0);
+  in.read(data.data(), size);
+  if (in.gcount() != size) throw Error(path + ": read failed (the file changed while being read?)");
+  return data;
 }
 
 bool file_exists(const std::string& path) {

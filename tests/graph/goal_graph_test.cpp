@@ -367,6 +367,26 @@ void expect_load_error(const std::string& text, const std::string& want) {
   }
 }
 
+// from_json reads the edges while parsing, before the nodes that follow them in the file: a file
+// with its keys in another order, or with a key repeated, still loads as a parsed document would.
+TEST(GoalGraphJson, KeyOrderAndRepeatedKeys) {
+  GoalGraph g = sample_graph();
+  const std::string text = g.to_json();
+  nlohmann::json doc = nlohmann::json::parse(text);
+  // nodes before edges, the way a hand-written or other tool's file may put them
+  std::string reordered = "{\"nodes\":" + doc["nodes"].dump() + ",\"version\":1,\"goal_dim\":2," +
+                          "\"settings\":" + doc["settings"].dump() +
+                          ",\"format\":\"dgrl-goal-graph\",\"edges\":" + doc["edges"].dump() + "}";
+  EXPECT_EQ(GoalGraph::from_json(reordered, "reordered.json").to_json(), text);
+  // a repeated "edges" key: the last value counts (each value's elements are checked as read)
+  std::string repeated = text;
+  repeated.insert(1, "\"edges\":[" + doc["edges"][0].dump() + "],");
+  EXPECT_EQ(GoalGraph::from_json(repeated, "repeated.json").to_json(), text);
+  // an "edges" key below the top level is not the graph's edge list
+  std::string nested = replace_first(text, "\"settings\":{", "\"settings\":{\"edges\":[1],");
+  EXPECT_EQ(GoalGraph::from_json(nested, "nested.json").num_edges(), g.num_edges());
+}
+
 TEST(GoalGraphJson, CorruptedInputsThrow) {
   GoalGraph g(2);
   std::vector<double> goals = {0, 0, 1, 0, 1, 1};
@@ -395,6 +415,14 @@ TEST(GoalGraphJson, CorruptedInputsThrow) {
   expect_load_error(replace_first(ok, "\"cost\":1.0", "\"cost\":-1.0"), "edges[0].cost: is -1");
   expect_load_error(replace_first(ok, "\"cost\":1.0", "\"cost\":1e999"), "number overflow");
   expect_load_error(replace_first(ok, "\"pruned\":false", "\"pruned\":0"), "edges[0].pruned");
+  // elements that are not objects, after the sample's three edges: named by their index
+  expect_load_error(replace_first(ok, "\"edges\":[{", "\"edges\":[{\"x\":0},{"),
+                    "edges[0].from: missing");
+  expect_load_error(replace_first(ok, "}],\"format\"", "},7],\"format\""),
+                    "edges[3]: is number (expected an object");
+  expect_load_error(replace_first(ok, "}],\"format\"", "},[1]],\"format\""), "edges[3]: is array");
+  expect_load_error(replace_first(ok, "\"edges\":[", "\"edges\":{\"a\":["), "invalid JSON");
+  expect_load_error(replace_first(ok, "\"edges\":[", "\"edges\":3,\"x\":["), "edges: is number");
   expect_load_error(replace_first(ok, "\"code\":[0,1]", "\"code\":[0,1,2]"),
                     "nodes[1].code: has 3 entries");
   expect_load_error(replace_first(ok, "\"code\":[0,1]", "\"code\":[0,0]"),
