@@ -1,6 +1,7 @@
 #include "graph/goal_graph.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -146,10 +147,17 @@ PendingEdge read_edge(const json& je, const std::string& source, const std::stri
   return p;
 }
 
+// Revisions are drawn from one process-wide counter, so two graphs never share one by accident
+// (a graph loaded into the object a planner points to gets a new one).
+std::atomic<unsigned long long> g_revisions{0};
+
 }  // namespace
+
+void GoalGraph::touch() { revision_ = ++g_revisions; }
 
 GoalGraph::GoalGraph(int goal_dim, GraphSettings settings)
     : goal_dim_(goal_dim), settings_(std::move(settings)) {
+  touch();
   if (goal_dim_ < 1) {
     throw Error("graph: goal_dim: " + std::to_string(goal_dim_) + " (expected an integer >= 1)");
   }
@@ -168,6 +176,7 @@ GoalGraph::GoalGraph(int goal_dim, GraphSettings settings)
 }
 
 void GoalGraph::clear() {
+  touch();
   nodes_.clear();
   edges_.clear();
   out_.clear();
@@ -272,6 +281,7 @@ void GoalGraph::observe_episode(const std::vector<CodeTuple>& codes, const doubl
     }
   }
 
+  touch();
   std::vector<int> ids(steps);
   for (size_t t = 0; t < steps; ++t) {
     ids[t] = intern(codes[t]);
@@ -302,6 +312,7 @@ int GoalGraph::add_node(const CodeTuple& code, const double* goal) {
       throw Error(std::string(where) + ": goal is not finite (expected finite values)");
     }
   }
+  touch();
   int id = intern(code);
   visit(id, goal);
   return id;
@@ -322,6 +333,7 @@ void GoalGraph::add_edge_observation(const CodeTuple& from, const CodeTuple& to,
   if (steps < 1)
     throw Error(std::string(where) + ": steps " + std::to_string(steps) +
                 " (expected an integer >= 1)");
+  touch();
   observe_edge(a, b, steps);
 }
 
@@ -366,12 +378,14 @@ void GoalGraph::set_edge_cost(int e, double cost) {
     throw Error("GoalGraph::set_edge_cost: cost " + std::to_string(cost) +
                 " (expected a finite value >= 0; clamp learned distances before setting them)");
   }
+  touch();
   edges_[e].cost = cost;
   edges_[e].cost_overridden = true;
 }
 
 void GoalGraph::prune_edge(int e) {
   check_edge_index(e, "GoalGraph::prune_edge");
+  touch();
   edges_[e].pruned = true;
 }
 
@@ -594,6 +608,7 @@ GoalGraph GoalGraph::from_json(const std::string& text, const std::string& sourc
       g.out_[e.from].push_back(id);
       g.edges_.push_back(e);
     }
+    g.touch();
     return g;
   } catch (const json::exception& e) {
     // Backstop: every access above is type-checked first, but a library error must still come

@@ -94,6 +94,10 @@ class GoalGraph {
   double heuristic_scale() const;
   // Weakly connected components over usable edges; an isolated node is its own component.
   int connected_components() const;
+  // Changes with every change to the graph (and differs between graphs that were built apart),
+  // so that a structure derived from it (SearchIndex) can tell whether it is still current. A
+  // copy shares its source's revision until either changes.
+  unsigned long long revision() const { return revision_; }
 
   // JSON text with settings, nodes and edges; load checks the format and throws dgrl::Error
   // naming `source` and the field on bad input.
@@ -108,6 +112,9 @@ class GoalGraph {
   std::vector<std::vector<int>> out_;
   std::unordered_map<CodeTuple, int, CodeTupleHash> index_;
   std::unordered_map<long long, int> edge_index_;  // key from * 2^32 + to
+  unsigned long long revision_ = 0;
+
+  void touch();  // a fresh revision, before a change
 
   int intern(const CodeTuple& code);
   double base_cost(const GraphEdge& e) const;

@@ -27,22 +27,61 @@ struct OpenOrder {
   }
 };
 
-double goal_distance(const GoalGraph& g, int n, int to) {
-  const std::vector<double>& a = g.node(n).mean_goal;
-  const std::vector<double>& b = g.node(to).mean_goal;
+// Euclidean distance of two goal_dim-vectors, summed in index order: the graph adjacency and the
+// index adjacency must give bit-identical heuristics.
+double euclid(const double* a, const double* b, size_t dim) {
   double s = 0;
-  for (size_t i = 0; i < a.size(); ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
+  for (size_t i = 0; i < dim; ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
   return std::sqrt(s);
 }
+
+// The graph itself as best_first's adjacency.
+struct GraphAdjacency {
+  const GoalGraph& g;
+  int num_nodes() const { return g.num_nodes(); }
+  double distance(int a, int b) const {
+    return euclid(g.node(a).mean_goal.data(), g.node(b).mean_goal.data(),
+                  g.node(a).mean_goal.size());
+  }
+  // f(edge index, target, cost) for each usable out-edge of u, in out_edges order
+  template <class F>
+  void for_each_out(int u, F&& f) const {
+    for (int e : g.out_edges(u)) {
+      if (!g.usable(e)) continue;
+      const GraphEdge& edge = g.edge(e);
+      f(e, edge.to, edge.cost);
+    }
+  }
+};
+
+}  // namespace
+
+// A SearchIndex as best_first's adjacency (a friend of SearchIndex, outside the anonymous
+// namespace for that reason).
+struct IndexAdjacency {
+  const SearchIndex& x;
+  int num_nodes() const { return x.num_nodes(); }
+  double distance(int a, int b) const {
+    const size_t d = static_cast<size_t>(x.goal_dim_);
+    return euclid(x.proto_.data() + a * d, x.proto_.data() + b * d, d);
+  }
+  template <class F>
+  void for_each_out(int u, F&& f) const {
+    for (int k = x.offset_[u]; k < x.offset_[u + 1]; ++k) f(x.edge_[k], x.target_[k], x.cost_[k]);
+  }
+};
+
+namespace {
 
 // A* over usable edges; scale 0 is plain Dijkstra. Binary heap with lazy deletion: a node may
 // sit in the heap several times and only its first pop (the settled one) is expanded. With a
 // consistent heuristic that first pop carries the optimal g.
-PlanResult best_first(const GoalGraph& g, int from, int to, double scale,
+template <class Adjacency>
+PlanResult best_first(const Adjacency& adj, int from, int to, double scale,
                       const SearchLimits& limits = {}) {
   const auto t0 = std::chrono::steady_clock::now();
   PlanResult r;
-  const int n = g.num_nodes();
+  const int n = adj.num_nodes();
   if (from < 0 || from >= n) {
     r.status = SearchStatus::kUnknownStart;
     return r;
@@ -53,7 +92,9 @@ PlanResult best_first(const GoalGraph& g, int from, int to, double scale,
   }
   // NaN or negative scales would break admissibility; treat them as "no heuristic".
   if (!(scale > 0) || !std::isfinite(scale)) scale = 0;
-  auto h = [&](int v) { return scale > 0 ? scale * goal_distance(g, v, to) : 0.0; };
+  auto h = [&](int v) { return scale > 0 ? scale * adj.distance(v, to) : 0.0; };
+  const std::vector<char>* blocked = limits.blocked;
+  const int n_blocked = blocked ? static_cast<int>(blocked->size()) : 0;
 
   std::vector<double> dist(n, kInf);
   std::vector<int> parent(n, -1);
@@ -79,20 +120,16 @@ PlanResult best_first(const GoalGraph& g, int from, int to, double scale,
       r.status = SearchStatus::kLimitReached;
       return r;
     }
-    for (int e : g.out_edges(u)) {
-      if (!g.usable(e)) continue;
-      if (limits.blocked && e < static_cast<int>(limits.blocked->size()) && (*limits.blocked)[e])
-        continue;
-      const GraphEdge& edge = g.edge(e);
-      const int v = edge.to;
-      if (closed[v]) continue;
-      const double nd = dist[u] + edge.cost;
+    adj.for_each_out(u, [&](int e, int v, double cost) {
+      if (e < n_blocked && (*blocked)[e]) return;
+      if (closed[v]) return;
+      const double nd = dist[u] + cost;
       if (nd < dist[v]) {
         dist[v] = nd;
         parent[v] = u;
         open.push({nd + h(v), nd, v});
       }
-    }
+    });
   }
   if (!closed[to]) {
     r.status = SearchStatus::kUnreachable;
@@ -123,23 +160,57 @@ const char* to_string(SearchStatus s) {
   return "unknown";
 }
 
-PlanResult dijkstra(const GoalGraph& g, int from, int to) { return best_first(g, from, to, 0); }
+PlanResult dijkstra(const GoalGraph& g, int from, int to) {
+  return best_first(GraphAdjacency{g}, from, to, 0);
+}
 
 PlanResult astar(const GoalGraph& g, int from, int to) {
   // Skip the O(E) scale computation when the query is rejected anyway.
   if (from < 0 || from >= g.num_nodes() || to < 0 || to >= g.num_nodes()) {
-    return best_first(g, from, to, 0);
+    return best_first(GraphAdjacency{g}, from, to, 0);
   }
-  return best_first(g, from, to, g.heuristic_scale());
+  return best_first(GraphAdjacency{g}, from, to, g.heuristic_scale());
 }
 
 PlanResult astar(const GoalGraph& g, int from, int to, double heuristic_scale) {
-  return best_first(g, from, to, heuristic_scale);
+  return best_first(GraphAdjacency{g}, from, to, heuristic_scale);
 }
 
 PlanResult search(const GoalGraph& g, int from, int to, double heuristic_scale,
                   const SearchLimits& limits) {
-  return best_first(g, from, to, heuristic_scale, limits);
+  return best_first(GraphAdjacency{g}, from, to, heuristic_scale, limits);
+}
+
+SearchIndex::SearchIndex(const GoalGraph& g)
+    : revision_(g.revision()), goal_dim_(g.goal_dim()), scale_(g.heuristic_scale()) {
+  const int n = g.num_nodes();
+  offset_.assign(n + 1, 0);
+  for (int u = 0; u < n; ++u) {
+    int usable = 0;
+    for (int e : g.out_edges(u)) usable += g.usable(e);
+    offset_[u + 1] = offset_[u] + usable;
+  }
+  target_.resize(offset_[n]);
+  edge_.resize(offset_[n]);
+  cost_.resize(offset_[n]);
+  for (int u = 0, k = 0; u < n; ++u) {
+    for (int e : g.out_edges(u)) {
+      if (!g.usable(e)) continue;
+      target_[k] = g.edge(e).to;
+      edge_[k] = e;
+      cost_[k] = g.edge(e).cost;
+      ++k;
+    }
+  }
+  proto_.resize(static_cast<size_t>(n) * goal_dim_);
+  for (int u = 0; u < n; ++u)
+    std::copy(g.node(u).mean_goal.begin(), g.node(u).mean_goal.end(),
+              proto_.begin() + static_cast<size_t>(u) * goal_dim_);
+}
+
+PlanResult SearchIndex::search(int from, int to, double heuristic_scale,
+                               const SearchLimits& limits) const {
+  return best_first(IndexAdjacency{*this}, from, to, heuristic_scale, limits);
 }
 
 std::vector<double> costs_to(const GoalGraph& g, int to) {

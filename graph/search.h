@@ -44,4 +44,32 @@ PlanResult search(const GoalGraph& g, int from, int to, double heuristic_scale,
 // a node index.
 std::vector<double> costs_to(const GoalGraph& g, int to);
 
+// The graph's usable edges as one contiguous adjacency (per node: target, cost and edge index of
+// each out-edge, in out_edges order) and its node prototypes as one array, with the heuristic
+// scale, for many searches on one unchanging graph. Searching it gives exactly what search() on
+// the graph gives (same relaxation order, same arithmetic), faster: search() follows out_edges to
+// scattered GraphEdge records and each node's own mean_goal vector, and on a large graph that
+// memory traffic is most of its time. Building it is O(N + E), about one search's cost.
+class SearchIndex {
+ public:
+  explicit SearchIndex(const GoalGraph& g);
+  // whether the graph is unchanged since the index was built (GoalGraph::revision)
+  bool current(const GoalGraph& g) const { return g.revision() == revision_; }
+  // g.heuristic_scale() as of the build
+  double heuristic_scale() const { return scale_; }
+  int num_nodes() const { return static_cast<int>(offset_.size()) - 1; }
+  PlanResult search(int from, int to, double heuristic_scale, const SearchLimits& limits) const;
+
+ private:
+  unsigned long long revision_;
+  int goal_dim_;
+  double scale_;
+  std::vector<int> offset_;    // node u's edges are [offset_[u], offset_[u + 1])
+  std::vector<int> target_;    // per adjacency entry: the edge's target node
+  std::vector<int> edge_;      // per adjacency entry: the edge's index in the graph
+  std::vector<double> cost_;   // per adjacency entry: the edge's cost
+  std::vector<double> proto_;  // num_nodes x goal_dim prototypes (mean goals), row-major
+  friend struct IndexAdjacency;
+};
+
 }  // namespace dgrl

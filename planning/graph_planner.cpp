@@ -126,14 +126,15 @@ void GraphPlanner::plan(int from) {
   limits.max_expansions = settings_.max_expansions;
   limits.time_limit_s = settings_.time_limit_ms / 1000.0;
   limits.blocked = &blocked_;
-  const double scale = settings_.search == "astar" ? graph_.heuristic_scale() : 0.0;
-  PlanResult r = search(graph_, from, goal_node_, scale, limits);
+  if (!index_ || !index_->current(graph_)) index_.emplace(graph_);
+  const double scale = settings_.search == "astar" ? index_->heuristic_scale() : 0.0;
+  PlanResult r = index_->search(from, goal_node_, scale, limits);
   // blocking edges only raises costs, so the heuristic stays admissible on the re-searches
   for (int k = 0; r && geometry_ && k < settings_.max_geometry_replans; ++k) {
     int bad = first_rejected_edge(r.path);
     if (bad < 0) break;
     blocked_[graph_.find_edge(r.path[bad], r.path[bad + 1])] = 1;
-    r = search(graph_, from, goal_node_, scale, limits);
+    r = index_->search(from, goal_node_, scale, limits);
     stats_.expanded += r.expanded;
   }
   if (r && geometry_ && first_rejected_edge(r.path) >= 0) r = PlanResult{};

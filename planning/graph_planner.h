@@ -36,6 +36,7 @@
 // explore-after-return): the low level conditioned on an edge code only goes back to that code's
 // centre, so new ground comes from the random steps alone. Then it plans afresh from where it
 // is: to the episode's goal, or, with frontier_stay, to the next frontier node.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -181,6 +182,9 @@ class GraphPlanner {
  private:
   const GoalGraph& graph_;
   PlannerSettings settings_;
+  // the graph's adjacency for search, rebuilt when the graph has changed since (its revision):
+  // also caches the O(E) heuristic scale, which each plan() recomputed before
+  std::optional<SearchIndex> index_;
   int goal_node_ = -1;
   bool exploring_ = false;
   bool goal_beyond_ = false;        // the goal lies beyond its node (farther than frontier_radius)

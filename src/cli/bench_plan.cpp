@@ -1,7 +1,9 @@
 // dgrl bench plan: planner cost. A* and Dijkstra on goal graphs of 10^2 .. 10^4 nodes laid over a
 // task's maze (nodes at random free points, edges to the nearest neighbours whose segment is
 // free, cost = length), and FCL geometry checks per second (disc and capsule sweep) on the same
-// maze, plus OMPL queries per second between random free points.
+// maze, plus OMPL queries per second between random free points. Each graph is searched both
+// directly (search()) and through the SearchIndex the planner uses; `--graph FILE` adds real goal
+// graphs (a run's graph.json) to the synthetic ones.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -11,6 +13,7 @@
 
 #include "commands.h"
 #include "core/error.h"
+#include "core/fs.h"
 #include "core/rng.h"
 #include "envs/registry.h"
 #include "graph/search.h"
@@ -33,9 +36,58 @@ std::array<double, 2> free_point(const Geometry& g, Rng& rng) {
   }
 }
 
+// `queries` random node pairs of g: A* and Dijkstra on the graph and on its SearchIndex, whose
+// results must agree exactly.
+nlohmann::json search_row(const GoalGraph& g, int queries, Rng& rng) {
+  const int n = g.num_nodes();
+  auto s0 = Clock::now();
+  const double scale = g.heuristic_scale();
+  const double t_scale = since(s0);
+  s0 = Clock::now();
+  SearchIndex index(g);
+  const double t_index = since(s0);
+  double t_astar = 0, t_dijkstra = 0, t_index_astar = 0, t_index_dijkstra = 0;
+  long long e_astar = 0, e_dijkstra = 0;
+  int found = 0;
+  for (int q = 0; q < queries; ++q) {
+    int a = static_cast<int>(rng.index(n)), c = static_cast<int>(rng.index(n));
+    s0 = Clock::now();
+    PlanResult ra = search(g, a, c, scale, {});
+    t_astar += since(s0);
+    s0 = Clock::now();
+    PlanResult rd = search(g, a, c, 0, {});
+    t_dijkstra += since(s0);
+    s0 = Clock::now();
+    PlanResult ia = index.search(a, c, scale, {});
+    t_index_astar += since(s0);
+    s0 = Clock::now();
+    PlanResult id = index.search(a, c, 0, {});
+    t_index_dijkstra += since(s0);
+    if (ia.path != ra.path || ia.expanded != ra.expanded || id.path != rd.path ||
+        id.expanded != rd.expanded)
+      throw Error("bench plan: SearchIndex and search() disagree on the query " +
+                  std::to_string(a) + " -> " + std::to_string(c) + " (a bug; please report it)");
+    e_astar += ra.expanded;
+    e_dijkstra += rd.expanded;
+    found += static_cast<bool>(ra);
+  }
+  return {{"nodes", n},
+          {"edges", g.num_edges()},
+          {"astar_ms", 1e3 * t_astar / queries},
+          {"dijkstra_ms", 1e3 * t_dijkstra / queries},
+          {"heuristic_scale_ms", 1e3 * t_scale},
+          {"index_build_ms", 1e3 * t_index},
+          {"index_astar_ms", 1e3 * t_index_astar / queries},
+          {"index_dijkstra_ms", 1e3 * t_index_dijkstra / queries},
+          {"astar_expanded", static_cast<double>(e_astar) / queries},
+          {"dijkstra_expanded", static_cast<double>(e_dijkstra) / queries},
+          {"found", found}};
+}
+
 }  // namespace
 
-int bench_plan(const std::string& env_name, const std::vector<int>& sizes, int queries, bool json) {
+int bench_plan(const std::string& env_name, const std::vector<int>& sizes,
+               const std::vector<std::string>& graphs, int queries, bool json) {
   if (queries < 1) throw Error("command line: --queries must be >= 1");
   for (int n : sizes)
     if (n < 2) throw Error("command line: --nodes sizes must be >= 2");
@@ -94,29 +146,15 @@ int bench_plan(const std::string& env_name, const std::vector<int>& sizes, int q
           g.add_edge_observation({i}, {k}, std::max(1, static_cast<int>(std::lround(d[m].first))));
       }
     }
-    const double scale = g.heuristic_scale();
-    double t_astar = 0, t_dijkstra = 0;
-    long long e_astar = 0, e_dijkstra = 0;
-    int found = 0;
-    for (int q = 0; q < queries; ++q) {
-      int a = static_cast<int>(rng.index(n)), c = static_cast<int>(rng.index(n));
-      auto s0 = Clock::now();
-      PlanResult ra = search(g, a, c, scale, {});
-      t_astar += since(s0);
-      s0 = Clock::now();
-      PlanResult rd = search(g, a, c, 0, {});
-      t_dijkstra += since(s0);
-      e_astar += ra.expanded;
-      e_dijkstra += rd.expanded;
-      found += static_cast<bool>(ra);
-    }
-    rows.push_back({{"nodes", n},
-                    {"edges", g.num_edges()},
-                    {"astar_ms", 1e3 * t_astar / queries},
-                    {"dijkstra_ms", 1e3 * t_dijkstra / queries},
-                    {"astar_expanded", static_cast<double>(e_astar) / queries},
-                    {"dijkstra_expanded", static_cast<double>(e_dijkstra) / queries},
-                    {"found", found}});
+    rows.push_back(search_row(g, queries, rng));
+  }
+  for (const std::string& file : graphs) {
+    GoalGraph g = GoalGraph::from_json(read_file(file), file);
+    if (g.num_nodes() < 2)
+      throw Error(file + ": the graph has fewer than 2 nodes to search between");
+    nlohmann::json row = search_row(g, queries, rng);
+    row["graph"] = file;
+    rows.push_back(row);
   }
   j["search"] = rows;
   if (json) {
@@ -128,11 +166,18 @@ int bench_plan(const std::string& env_name, const std::vector<int>& sizes, int q
         env_name.c_str(), j["disc_checks_per_s"].get<double>(),
         j["sweep_checks_per_s"].get<double>(), j["ompl_queries_per_s"].get<double>(), exact,
         motions);
-    for (const auto& r : rows)
-      std::printf("  %5d nodes %6d edges: A* %.3f ms (%.0f expanded), Dijkstra %.3f ms (%.0f)\n",
-                  r["nodes"].get<int>(), r["edges"].get<int>(), r["astar_ms"].get<double>(),
-                  r["astar_expanded"].get<double>(), r["dijkstra_ms"].get<double>(),
-                  r["dijkstra_expanded"].get<double>());
+    for (const auto& r : rows) {
+      std::printf(
+          "  %6d nodes %8d edges: A* %.3f ms (%.0f expanded), Dijkstra %.3f ms (%.0f); "
+          "indexed A* %.3f ms, Dijkstra %.3f ms (index built in %.1f ms, heuristic scale %.1f "
+          "ms)%s%s\n",
+          r["nodes"].get<int>(), r["edges"].get<int>(), r["astar_ms"].get<double>(),
+          r["astar_expanded"].get<double>(), r["dijkstra_ms"].get<double>(),
+          r["dijkstra_expanded"].get<double>(), r["index_astar_ms"].get<double>(),
+          r["index_dijkstra_ms"].get<double>(), r["index_build_ms"].get<double>(),
+          r["heuristic_scale_ms"].get<double>(), r.contains("graph") ? " " : "",
+          r.contains("graph") ? r["graph"].get<std::string>().c_str() : "");
+    }
   }
   return 0;
 }

@@ -93,7 +93,8 @@ int bench_agents(const std::vector<std::string>& configs, long long warmup, long
                  bool json);
 
 // dgrl bench plan: graph search time on graphs of the given sizes over a task's maze, FCL checks
-// per second and OMPL queries per second.
-int bench_plan(const std::string& env_name, const std::vector<int>& sizes, int queries, bool json);
+// per second and OMPL queries per second; `graphs` are goal graph JSON files searched as well.
+int bench_plan(const std::string& env_name, const std::vector<int>& sizes,
+               const std::vector<std::string>& graphs, int queries, bool json);
 
 }  // namespace dgrl::cli

@@ -504,6 +504,9 @@ int main(int argc, char** argv) {
   bool bplan_json = false;
   bplan->add_option("--env", bplan_env, "task whose maze the graphs and checks use");
   bplan->add_option("--nodes", bplan_sizes, "graph sizes, e.g. 100,1000,10000")->delimiter(',');
+  std::vector<std::string> bplan_graphs;
+  bplan->add_option("--graph", bplan_graphs,
+                    "goal graph JSON files (a run's graph.json) to search as well");
   bplan->add_option("--queries", bplan_queries, "searches per size");
   bplan->add_flag("--json", bplan_json, "print JSON");
 
@@ -554,7 +557,8 @@ int main(int argc, char** argv) {
     if (*brender) return cli::bench_render(bench_render_cmd);
     if (*bagents)
       return cli::bench_agents(bagents_configs, bagents_warmup, bagents_steps, bagents_json);
-    if (*bplan) return cli::bench_plan(bplan_env, bplan_sizes, bplan_queries, bplan_json);
+    if (*bplan)
+      return cli::bench_plan(bplan_env, bplan_sizes, bplan_graphs, bplan_queries, bplan_json);
     if (*reportc) return cli::report(rc);
     if (*comparec) return cli::compare(compare_dirs, compare_json);
     if (*sweepc) return cli::sweep(sweep_file, sweep_jobs, self_exe(argv[0]));

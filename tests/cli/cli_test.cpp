@@ -107,6 +107,20 @@ TEST(Cli, TrainEvalGraphStats) {
   EXPECT_NE(bad_grid.out.find("--goal-grid: spacing must be a positive"), std::string::npos)
       << bad_grid.out;
 
+  // bench plan on the run's own graph: the planner's SearchIndex agrees with search() (the command
+  // fails otherwise) and the row names the file
+  Result bp = run("bench plan --env pointmaze-u --nodes 20 --queries 5 --graph " + dir +
+                  "/graph.json --json");
+  ASSERT_EQ(bp.code, 0) << bp.out;
+  auto rows = nlohmann::json::parse(bp.out)["search"];
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[1]["graph"], dir + "/graph.json");
+  EXPECT_EQ(rows[1]["nodes"].get<int>(), s["nodes"].get<int>());
+  EXPECT_GE(rows[1]["index_astar_ms"].get<double>(), 0);
+  Result bad_graph = run("bench plan --env pointmaze-u --nodes 20 --graph " + dir + "/nosuch.json");
+  EXPECT_EQ(bad_graph.code, 2);
+  EXPECT_NE(bad_graph.out.find("nosuch.json: cannot read"), std::string::npos) << bad_graph.out;
+
   // extending the finished run continues from its last checkpoint
   Result r = run("train --resume " + dir + " total_steps=1200");
   ASSERT_EQ(r.code, 0) << r.out;

@@ -276,5 +276,66 @@ TEST(Search, AStarOnEpisodeGraphWithUnitCosts) {
   EXPECT_LT(a.expanded, d.expanded);
 }
 
+// SearchIndex gives exactly what search() on the graph gives: status, path, cost and expansions,
+// for A* and Dijkstra, with pruned, rare and blocked edges and an expansion budget.
+TEST(SearchIndex, MatchesSearchOnTheGraph) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0, 1);
+  int compared = 0, found = 0;
+  for (int trial = 0; trial < 150; ++trial) {
+    GoalGraph g = random_graph(rng);
+    SearchIndex index(g);
+    ASSERT_TRUE(index.current(g));
+    ASSERT_EQ(index.num_nodes(), g.num_nodes());
+    EXPECT_EQ(index.heuristic_scale(), g.heuristic_scale());
+    std::vector<char> blocked(g.num_edges());
+    for (char& b : blocked) b = u(rng) < 0.1;
+    const int n = g.num_nodes();
+    for (int from = -1; from <= n; from += 3) {
+      for (int to = 0; to < n; to += 2) {
+        for (double scale : {0.0, index.heuristic_scale()}) {
+          SearchLimits limits;
+          if (u(rng) < 0.5) limits.blocked = &blocked;
+          if (u(rng) < 0.2) limits.max_expansions = 1 + static_cast<int>(5 * u(rng));
+          PlanResult a = search(g, from, to, scale, limits);
+          PlanResult b = index.search(from, to, scale, limits);
+          ASSERT_EQ(a.status, b.status);
+          EXPECT_EQ(a.path, b.path);
+          EXPECT_EQ(a.cost, b.cost);  // bit-identical
+          EXPECT_EQ(a.expanded, b.expanded);
+          ++compared;
+          found += static_cast<bool>(a);
+        }
+      }
+    }
+  }
+  EXPECT_GT(found, 100);
+  EXPECT_GT(compared - found, 100);
+}
+
+TEST(SearchIndex, EveryChangeToTheGraphMakesItStale) {
+  GoalGraph g(2);
+  std::vector<double> p = {0, 0, 1, 0, 2, 0};
+  g.observe_episode({{0}, {1}, {2}}, p.data());
+  auto stale_after = [&](const char* what, auto change) {
+    SCOPED_TRACE(what);
+    SearchIndex index(g);
+    EXPECT_TRUE(index.current(g));
+    change();
+    EXPECT_FALSE(index.current(g));
+  };
+  stale_after("observe_episode", [&] { g.observe_episode({{0}, {2}}, p.data()); });
+  stale_after("add_node", [&] { g.add_node({3}, p.data()); });
+  stale_after("add_edge_observation", [&] { g.add_edge_observation({3}, {0}, 1); });
+  stale_after("set_edge_cost", [&] { g.set_edge_cost(0, 7); });
+  stale_after("prune_edge", [&] { g.prune_edge(0); });
+  stale_after("assigning a loaded graph", [&] { g = GoalGraph::from_json(g.to_json(), "g.json"); });
+  stale_after("clear", [&] { g.clear(); });
+  // a copy is current for an index of its source until either changes
+  GoalGraph h = g;
+  SearchIndex index(g);
+  EXPECT_TRUE(index.current(h));
+}
+
 }  // namespace
 }  // namespace dgrl
