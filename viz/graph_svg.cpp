@@ -60,6 +60,7 @@ void check_options(const GoalGraph& g, const SvgOptions& opt) {
     throw Error(where + "edge_opacity must be in [0, 1]");
   if (!(opt.edge_width > 0) || !std::isfinite(opt.edge_width))
     throw Error(where + "edge_width must be a finite number > 0");
+  if (opt.max_edges < 0) throw Error(where + "max_edges must be >= 0 (0: all edges)");
   const int groups = g.num_nodes() == 0 ? 0 : static_cast<int>(g.node(0).code.size());
   if (opt.color_group < 0 || (g.num_nodes() > 0 && opt.color_group >= groups))
     throw Error(where + "color_group " + std::to_string(opt.color_group) +
@@ -148,8 +149,19 @@ std::string graph_to_svg(const GoalGraph& g, const MazeSpec* maze, const SvgOpti
   const int caption_rows = 1 + !opt.title.empty();
   const double height = caption_top + caption_rows * kCaptionRow + m / 2;
 
-  int usable = 0;
-  for (int e = 0; e < g.num_edges(); ++e) usable += g.usable(e);
+  // the usable edges to draw, in index order (the most observed max_edges of them)
+  std::vector<int> drawn;
+  for (int e = 0; e < g.num_edges(); ++e)
+    if (g.usable(e)) drawn.push_back(e);
+  const long long usable = static_cast<long long>(drawn.size());
+  if (opt.max_edges > 0 && usable > opt.max_edges) {
+    auto more_seen = [&](int a, int b) {
+      return g.edge(a).count != g.edge(b).count ? g.edge(a).count > g.edge(b).count : a < b;
+    };
+    std::nth_element(drawn.begin(), drawn.begin() + opt.max_edges, drawn.end(), more_seen);
+    drawn.resize(static_cast<size_t>(opt.max_edges));
+    std::sort(drawn.begin(), drawn.end());
+  }
 
   std::ostringstream os;
   os.imbue(std::locale::classic());  // integers too: no digit grouping from a global locale
@@ -194,8 +206,7 @@ std::string graph_to_svg(const GoalGraph& g, const MazeSpec* maze, const SvgOpti
   // edges under the nodes; the group opacity also fades the arrowheads
   os << "<g class=\"edges\" stroke=\"#555\" stroke-width=\"" << px(opt.edge_width)
      << "\" opacity=\"" << num(opt.edge_opacity) << "\">\n";
-  for (int e = 0; e < g.num_edges(); ++e) {
-    if (!g.usable(e)) continue;
+  for (int e : drawn) {
     const GraphEdge& edge = g.edge(e);
     const GraphNode &a = g.node(edge.from), &c = g.node(edge.to);
     double x1 = X(gx(a)), y1 = Y(gy(a)), x2 = X(gx(c)), y2 = Y(gy(c));
@@ -311,6 +322,9 @@ std::string graph_to_svg(const GoalGraph& g, const MazeSpec* maze, const SvgOpti
   cy += kCaptionRow;
   os << "<text x=\"" << px(m) << "\" y=\"" << px(cy - 4) << "\" font-size=\"11\" fill=\"#555\">"
      << g.num_nodes() << " nodes, " << usable << " of " << g.num_edges() << " edges usable"
+     << (static_cast<long long>(drawn.size()) < usable
+             ? " (the " + std::to_string(drawn.size()) + " most observed drawn)"
+             : "")
      << (opt.plan.empty() ? "" : ", plan of " + std::to_string(opt.plan.size()) + " nodes")
      << (maze ? ", maze " + xml_escape(maze->name) : "") << "</text>\n";
   os << "</g>\n";

@@ -23,7 +23,12 @@ struct SvgOptions {
   double max_node_radius = 12;  // px, for the most visited node; radius grows with sqrt(visits)
   double edge_opacity = 0.35;   // 0..1, edges are many and should not hide the nodes
   double edge_width = 1.0;      // px
-  std::vector<int> plan;        // node indices drawn as a thick polyline on top; empty: none
+  // At most this many edges are drawn, the most observed first (ties: lower edge index); 0: all.
+  // A graph of many code groups has millions (G = 8 on AntMaze: 1.39M edges made a 298 MB SVG),
+  // which no viewer or rsvg-convert opens in useful time, and the frequent ones are the graph's
+  // skeleton. The caption says how many were drawn.
+  long long max_edges = 50000;
+  std::vector<int> plan;  // node indices drawn as a thick polyline on top; empty: none
   // the path the agent actually took (world points), a thin dark polyline under the plan
   std::vector<std::array<double, 2>> trajectory;
   std::optional<std::array<double, 2>> start;  // world point marked with a triangle
@@ -38,11 +43,11 @@ struct SvgOptions {
 // <rect class="chasm">, movable blocks <rect class="block"> at their start, both with a <title>.
 // Elements:
 // one <circle class="node"> per node and one <line class="edge"> per usable edge (pruned and
-// rarely seen ones are left out, as search ignores them), each with a <title>; the plan as one
-// <polyline class="plan">, the trajectory as <polyline class="trajectory">; a legend of the colour
-// group's values and the caption below the map. Numbers are written in the C locale. Throws
-// dgrl::Error for a plan index that is not a node, a color_group outside the codes' groups,
-// non-finite start/goal, or bad sizes.
+// rarely seen ones are left out, as search ignores them; at most max_edges), each with a <title>;
+// the plan as one <polyline class="plan">, the trajectory as <polyline class="trajectory">; a
+// legend of the colour group's values and the caption below the map. Numbers are written in the C
+// locale. Throws dgrl::Error for a plan index that is not a node, a color_group outside the codes'
+// groups, non-finite start/goal, a negative max_edges, or bad sizes.
 std::string graph_to_svg(const GoalGraph& g, const MazeSpec* maze = nullptr,
                          const SvgOptions& opt = {});
 

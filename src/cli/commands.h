@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "viz/graph_svg.h"
+
 namespace dgrl {
 class Trainer;
 }
@@ -17,11 +19,13 @@ struct GraphExportOptions {
   std::string checkpoint;  // checkpoint file name or step; empty: latest
   int plan_episode = -1;   // evaluation episode whose plan and trajectory are drawn (-1: none)
   int color_group = 0;     // code group that colours the nodes (svg/png)
+  long long max_edges = SvgOptions{}.max_edges;  // most observed edges drawn (svg/png); 0: all
 };
 int graph_export(const GraphExportOptions& o);
 // The SVG picture of a run's graph over its maze; plan_episode >= 0 runs that evaluation
 // episode with the graph planner and draws its first plan and its trajectory.
-std::string graph_picture(Trainer& t, int plan_episode, int color_group);
+std::string graph_picture(Trainer& t, int plan_episode, int color_group,
+                          long long max_edges = SvgOptions{}.max_edges);
 
 // Turns "12000" into "ckpt_000000012000.bin"; a file name is returned as it is.
 std::string checkpoint_name(const std::string& step_or_name);

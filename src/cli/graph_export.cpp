@@ -35,10 +35,11 @@ void write_svg_as_png(const std::string& path, const std::string& svg) {
   }
 }
 
-std::string graph_picture(Trainer& t, int plan_episode, int color_group) {
+std::string graph_picture(Trainer& t, int plan_episode, int color_group, long long max_edges) {
   const GoalGraph& g = t.graph();
   SvgOptions opt;
   opt.color_group = color_group;
+  opt.max_edges = max_edges;
   // the picture's second line gives the node and edge counts
   opt.title = t.config().env + " at step " + std::to_string(t.steps()) + ", colour: code group " +
               std::to_string(color_group);
@@ -71,6 +72,7 @@ int graph_export(const GraphExportOptions& o) {
     throw Error("command line: --format '" + o.format + "' is unknown (valid: json, dot, " +
                 "graphml, svg, png)");
   if (o.out.empty()) throw Error("command line: dgrl graph export needs --out FILE");
+  if (o.max_edges < 0) throw Error("command line: --max-edges must be >= 0 (0: all edges)");
   auto t = Trainer::open(o.run_dir, checkpoint_name(o.checkpoint));
   const GoalGraph& g = t->graph();
   std::string text;
@@ -81,7 +83,7 @@ int graph_export(const GraphExportOptions& o) {
   } else if (o.format == "graphml") {
     text = graph_to_graphml(g);
   } else {
-    text = graph_picture(*t, o.plan_episode, o.color_group);
+    text = graph_picture(*t, o.plan_episode, o.color_group, o.max_edges);
   }
   if (o.format != "png") {
     write_file_atomic(o.out, text);

@@ -467,6 +467,9 @@ int main(int argc, char** argv) {
   gexport->add_option("--plan", gx.plan_episode,
                       "draw this evaluation episode's plan and trajectory (svg/png)");
   gexport->add_option("--color-group", gx.color_group, "code group that colours the nodes");
+  gexport->add_option("--max-edges", gx.max_edges,
+                      "svg/png: draw at most this many edges, the most observed (0: all; default " +
+                          std::to_string(gx.max_edges) + ")");
 
   auto* plotc = app.add_subcommand("plot", "learning curves of runs, mean and 95% CI over seeds");
   cli::PlotCommand pc;

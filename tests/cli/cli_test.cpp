@@ -141,6 +141,8 @@ TEST(Cli, BadInputGetsOneLineAndExitCode2) {
       {"graph stats /nonexistent_run_dir", "not a run directory"},
       {"train --resume /nonexistent_run_dir", "not a run directory"},
       {"bench update --iters 0", "must be > 0"},
+      {"graph export " + dir + " --format svg --out /tmp/x.svg --max-edges -1",
+       "--max-edges must be >= 0"},
   };
   for (const auto& [args, needle] : cases) {
     Result r = run(args);

@@ -150,6 +150,31 @@ TEST(GraphSvg, RadiusGrowsWithVisits) {
   EXPECT_NE(circles[0].find("r=\"6.9\""), std::string::npos) << circles[0];
 }
 
+TEST(GraphSvg, MaxEdgesDrawsTheMostObservedOnes) {
+  GoalGraph g = maze_graph();
+  // 1 -> 2 seen three times, 1 -> 0 twice, 0 -> 1 once; 2 -> 3 pruned
+  for (int k = 0; k < 2; ++k) g.add_edge_observation({1, 1}, {2, 0}, 3);
+  g.add_edge_observation({1, 1}, {0, 1}, 2);
+  SvgOptions opt;
+  opt.max_edges = 2;
+  const std::string svg = graph_to_svg(g, nullptr, opt);
+  EXPECT_EQ(count(svg, "<line"), 2);
+  EXPECT_NE(svg.find("<title>1-1 -&gt; 2-0\ncount 3"), std::string::npos) << svg;
+  EXPECT_NE(svg.find("<title>1-1 -&gt; 0-1\ncount 2"), std::string::npos) << svg;
+  EXPECT_EQ(svg.find("<title>0-1 -&gt; 1-1"), std::string::npos) << svg;
+  EXPECT_NE(svg.find("3 of 4 edges usable (the 2 most observed drawn)"), std::string::npos);
+  // at or above the usable count, and 0, draw them all
+  for (long long m : {0LL, 3LL}) {
+    opt.max_edges = m;
+    const std::string all = graph_to_svg(g, nullptr, opt);
+    EXPECT_EQ(count(all, "<line"), 3);
+    EXPECT_EQ(all.find("most observed drawn"), std::string::npos);
+  }
+  opt.max_edges = -1;
+  EXPECT_NE(error_of([&] { graph_to_svg(g, nullptr, opt); }).find("max_edges must be >= 0"),
+            std::string::npos);
+}
+
 TEST(GraphSvg, BadOptionsAreErrors) {
   const GoalGraph g = maze_graph();
   SvgOptions opt;
