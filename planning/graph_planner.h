@@ -121,6 +121,9 @@ struct PlannerSettings {
   // code is the node's (arriving at the goal node itself still takes its code). Why: path nodes are
   // small code cells; at AntMaze's inner corner the ant stands ~0.7 from its waypoint's prototype
   // in a neighbouring cell and never enters it, so the planner never hands out the next waypoint.
+  // With many code groups the cells are about one step of the ant (G = 8: ~0.1 m), and the ant
+  // steps over its waypoint's cell: 0.5 took G = 8's AntMaze eval from 0.12 to 0.98. With G = 2's
+  // ~1-2 m cells it changed little and lowered strict-protocol success (reach_radius.md).
   // 0: the code alone.
   double reach_radius = 0;
 };
