@@ -12,8 +12,9 @@
 #   graph planner, as trained / SGM    eval RUN --high-level graph [planner.prune_after=1]
 #     pruning, each under both protocols  [--protocol dhrl]
 #   on graphs of over 10^4 nodes, also   ... planner.prune_after=1 planner.time_limit_ms=0
-#     with no search time limit, and     ... planner.reach_radius=0.5 planner.time_limit_ms=0
-#     with progress near a path node
+#     with no search time limit
+#   progress near a path node, too       ... planner.prune_after=1 planner.reach_radius=0.5
+#                                        (and time_limit_ms=0 on graphs of over 10^4 nodes)
 #   how the episodes ended (Ant tasks)   bench/scripts/end_pose.py RUN/*plans.jsonl
 #   where the goal's code decodes, and   dgrl graph stats RUN --goal $GOAL --goal-grid S
 #     how far codes decode from goals over the maze's free space (antmaze: S = 1, ant-u: 0.5)
@@ -68,20 +69,22 @@ for run in "$@"; do
   # reads the checkpoint
   stats=$(build/bin/dgrl graph stats "$run" ${goal:+--goal "$goal"} ${grid:+--goal-grid "$grid"})
   nodes=$(sed -n 's/^nodes \([0-9]*\) .*/\1/p' <<<"$stats")
+  nolimit=() tag=
   if ((nodes > 10000)); then
+    nolimit=(planner.time_limit_ms=0) tag=,time_limit_ms=0
     one 'eval_graph~prune_after=1,time_limit_ms=0.json' --high-level graph planner.prune_after=1 \
       planner.time_limit_ms=0
     one 'eval_graph@dhrl~prune_after=1,time_limit_ms=0.json' --high-level graph \
       planner.prune_after=1 planner.time_limit_ms=0 --protocol dhrl
-    # A path node is a code cell (~0.1 m across at G = 8), which the ant steps over without its
-    # code ever being the node's, so progress along the path also counts within
-    # planner.reach_radius of a node's prototype (G = 8: 0.12 / 0.04 with the code alone, 0.98 /
-    # 0.98 with 0.5; antmaze_groups_notes.md, session 20)
-    one 'eval_graph~prune_after=1,reach_radius=0.5,time_limit_ms=0.json' --high-level graph \
-      planner.prune_after=1 planner.reach_radius=0.5 planner.time_limit_ms=0
-    one 'eval_graph@dhrl~prune_after=1,reach_radius=0.5,time_limit_ms=0.json' --high-level graph \
-      planner.prune_after=1 planner.reach_radius=0.5 planner.time_limit_ms=0 --protocol dhrl
   fi
+  # A path node is a code cell (~0.1 m across at G = 8), which the ant steps over without its
+  # code ever being the node's, so progress along the path also counts within
+  # planner.reach_radius of a node's prototype (G = 8: 0.12 / 0.04 with the code alone, 0.98 /
+  # 0.98 with 0.5; G = 2: no better; bench/results/reach_radius.md)
+  one "eval_graph~prune_after=1,reach_radius=0.5$tag.json" --high-level graph \
+    planner.prune_after=1 planner.reach_radius=0.5 "${nolimit[@]}"
+  one "eval_graph@dhrl~prune_after=1,reach_radius=0.5$tag.json" --high-level graph \
+    planner.prune_after=1 planner.reach_radius=0.5 "${nolimit[@]}" --protocol dhrl
   {
     if [[ $env == ant* ]]; then  # the ant's pose; other bodies cannot flip
       bench/scripts/end_pose.py "$run"/*plans.jsonl

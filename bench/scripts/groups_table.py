@@ -3,10 +3,14 @@
 
 For each run directory (runs/<task>/<name> or its kept record bench/results/runs/<task>/<name>):
   G and codes per group            config.yaml low.vq.groups / low.vq.codes
+  high level it trained with       config.yaml high_level (learned: DGRL+HRAC; graph: the planner)
   success, HRAC protocol           final_eval.json (the run's own high level, 50 episodes)
-  success, strict protocol         eval_learned@dhrl.json (learned managers; final_evals.sh)
+  success, strict protocol         eval_learned@dhrl.json (learned managers; final_evals.sh), or
+                                   eval_graph@dhrl.json (graph-trained runs)
   graph planner with SGM pruning   eval_graph~prune_after=1.json, both protocols (and, for graphs
-                                   of over 10^4 nodes, without the search's time limit)
+                                   of over 10^4 nodes, without the search's time limit), and
+                                   with planner.reach_radius=0.5 (eval_graph~prune_after=1,
+                                   reach_radius=0.5[,time_limit_ms=0].json)
   first evaluation at 0.5 / 0.8    metrics.csv eval/success_rate (10 episodes every 10k steps)
   codes used, perplexity           final_evals.txt (`dgrl graph stats`: each group's EMA counts),
                                    else metrics.csv's last vq/used_codes and vq/perplexity (the
@@ -78,7 +82,9 @@ def row(run):
     step = int(float(last["step"]))
     final = load_json(os.path.join(run, "final_eval.json"))
     own = fmt_rate(final) if final else "%s (last eval, partial)" % last.get("eval/success_rate", "-")
-    strict = fmt_rate(load_json(os.path.join(run, "eval_learned@dhrl.json")))
+    high = cfg.get("high_level", "?")
+    strict = fmt_rate(load_json(os.path.join(
+        run, "eval_graph@dhrl.json" if high == "graph" else "eval_learned@dhrl.json")))
     graph = "%s / %s" % (
         fmt_rate(load_json(os.path.join(run, "eval_graph~prune_after=1.json"))),
         fmt_rate(load_json(os.path.join(run, "eval_graph@dhrl~prune_after=1.json"))),
@@ -88,6 +94,14 @@ def row(run):
            for p in ("", "@dhrl")]
     if any(unl):
         graph += "; no search time limit: %s / %s" % (fmt_rate(unl[0]), fmt_rate(unl[1]))
+    # progress near a path node (final_evals.sh; on large graphs also without the time limit)
+    rr = ["-", "-"]
+    for i, p in enumerate(("", "@dhrl")):
+        for tag in ("", ",time_limit_ms=0"):
+            j = load_json(os.path.join(run, "eval_graph%s~prune_after=1,reach_radius=0.5%s.json"
+                                       % (p, tag)))
+            if j:
+                rr[i] = fmt_rate(j)
     st = stats_from_text(os.path.join(run, "final_evals.txt"))
     if st and st[0]:
         used = "%d/%d" % (sum(st[0]), len(st[0]) * int(codes)) if codes != "?" else str(sum(st[0]))
@@ -103,7 +117,7 @@ def row(run):
     elapsed = float(last.get("time/elapsed_s") or 0.0)
     hours = "%.2f" % (elapsed / 3600.0 * 1e6 / step) if step else "-"
     return groups, [
-        str(groups), str(codes), run, str(step), own, strict, graph,
+        str(groups), str(codes), run, high, str(step), own, strict, graph, " / ".join(rr),
         "%s / %s" % (first_reach(rows, 0.5), first_reach(rows, 0.8)), used, perp, dist, grid, hours,
     ]
 
@@ -114,11 +128,12 @@ def main():
     a = ap.parse_args()
     out = [row(r.rstrip("/")) for r in a.runs]
     out.sort(key=lambda x: (x[0] if isinstance(x[0], int) else 1 << 30, x[1][2]))
-    print("| G | codes per group | run | steps | success, HRAC protocol | strict | graph + pruning, "
-          "HRAC / strict | first eval at 0.5 / 0.8 | codes used | perplexity per group | "
+    print("| G | codes per group | run | trained with | steps | success, HRAC protocol | strict | "
+          "graph + pruning, HRAC / strict | graph + pruning + reach_radius 0.5, HRAC / strict | "
+          "first eval at 0.5 / 0.8 | codes used | perplexity per group | "
           "goal's prototype distance | decoding distance over free space: median / p90 / mean "
           "(distinct codes) | h per 1M |")
-    print("|" + "---|" * 13)
+    print("|" + "---|" * 15)
     for _, cells in out:
         print("| " + " | ".join(cells) + " |")
 
