@@ -185,6 +185,8 @@ std::string EvalResult::to_json() const {
                       {"mean_final_distance", mean_final_distance},
                       {"replans_per_episode", replans_per_episode},
                       {"search_ms_per_decision", search_ms_per_decision},
+                      {"searches", searches},
+                      {"searches_limited", searches_limited},
                       {"decision_ms_per_step", decision_ms_per_step},
                       {"path_ratio", path_ratio},
                       {"geodesic", geodesic},
@@ -817,6 +819,8 @@ EvalResult Trainer::evaluate(const std::string& high_level, int episodes,
   if (const PlannerStats* ps = hl->stats()) {
     r.replans_per_episode = static_cast<double>(ps->replans) / episodes;
     r.search_ms_per_decision = ps->searches ? 1e3 * ps->search_seconds / ps->searches : 0;
+    r.searches = ps->searches;
+    r.searches_limited = ps->limited;
   }
   return r;
 }

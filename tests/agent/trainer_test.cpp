@@ -381,6 +381,15 @@ TEST(Trainer, EvaluationMayChangeOnlyThePlannerSettings) {
   EXPECT_EQ(t->evaluate("graph", 2).geometry, "octomap");
   t->override_planner({"planner.geometry=none"});
   EXPECT_EQ(t->geometry(), nullptr);
+  // searches cut short by their budget are counted, so `dgrl eval` can say so
+  EvalResult full = t->evaluate("graph", 2);
+  EXPECT_GT(full.searches, 0);
+  EXPECT_EQ(full.searches_limited, 0);
+  t->override_planner({"planner.max_expansions=1"});
+  EvalResult cut = t->evaluate("graph", 2);
+  EXPECT_GT(cut.searches_limited, 0);
+  EXPECT_LE(cut.searches_limited, cut.searches);
+  t->override_planner({"planner.max_expansions=0"});
   for (const std::string bad : {"low.td3.gamma=0.5", "seed=3", "planner.horizon=ten",
                                 "planner.no_such_key=1", "planner.horizon"}) {
     try {
