@@ -47,13 +47,14 @@ struct EvalResult {
   double mean_final_distance = 0;
   double replans_per_episode = 0;
   double search_ms_per_decision = 0;  // mean wall time of one graph search
-  long long searches = 0;             // graph searches run (first plans and replans)
-  // of those, searches stopped by planner.time_limit_ms / max_expansions without a path: the
-  // agent chased the raw goal meanwhile (a graph too large for the budget)
-  long long searches_limited = 0;
   double decision_ms_per_step = 0;    // mean wall time of the high level's subgoal() per step
   double path_ratio = 0;              // see above
   double geodesic = 0;                // mean OMPL geodesic length over the episodes (0: no maze)
+  // graph searches run (first plans and replans)
+  long long searches = 0;
+  // of those, searches stopped by planner.time_limit_ms / max_expansions without a path: the
+  // agent chased the raw goal meanwhile (a graph too large for the budget)
+  long long searches_limited = 0;
   std::string to_json() const;
 };
 
