@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Starts issue 4's run queue (bench/scripts/issue4_queue.txt) in the background, two runs at a
-# time, detached from the shell, unless it is running already. A session's end stops its processes
-# but leaves runs/ (checkpoints every 20k steps), so start it again first thing in a session: every
-# interrupted run resumes from its latest checkpoint with the binary it began with.
+# time, detached from the shell, unless it is running already. A session's end stops its processes;
+# runs/ (checkpoints every 20k steps) stays while the machine does (sessions 12-20), so start it
+# again first thing in a session: every interrupted run resumes from its latest checkpoint with the
+# binary it began with. A new machine starts without runs/ (session 21): keep_runs.sh before a
+# session ends saves each run's curve, not its checkpoints (hundreds of MB with the replay).
 #   bench/scripts/lanes.sh            # new runs with a copy of build/bin/dgrl, runs/bin/dgrl-<commit>
 #   DGRL=runs/bin/dgrl-abc1234 bench/scripts/lanes.sh
 #   JOBS=1 bench/scripts/lanes.sh     # one run at a time
@@ -32,10 +34,18 @@ if [[ -z ${DGRL:-} ]]; then
   [[ -x $DGRL ]] || cp build/bin/dgrl "$DGRL"
 fi
 [[ -x $DGRL ]] || { echo "DGRL=$DGRL is not an executable" >&2; exit 2; }
-# OpenBLAS's AVX-512 kernels where the CPU has them (the SkylakeX set ran dgrl's TD3 update 1.34x
-# faster than the Haswell one a machine's environment pinned; bench/results/agents_cost.md)
-if [[ -z ${OPENBLAS_CORETYPE:-} || $OPENBLAS_CORETYPE == Haswell ]] && grep -qw avx512f /proc/cpuinfo; then
-  export OPENBLAS_CORETYPE=SkylakeX
+# The OpenBLAS kernel set that runs dgrl's updates fastest on this machine, measured (`dgrl bench
+# blas --best`, ~20 s) unless OPENBLAS_CORETYPE is set (Haswell, which one machine's environment
+# pinned, counts as unset). Measured, not ranked by generation: SkylakeX ran a TD3 update 1.34x
+# faster than Haswell on an AVX-512 Zen 5, SandyBridge 1.46x faster than Zen on an AVX2 "AMD
+# EPYC" VM (bench/results/agents_cost.md). The current build measures it: the choice is the
+# machine's, and older binaries have no `bench blas`.
+if [[ -z ${OPENBLAS_CORETYPE:-} || $OPENBLAS_CORETYPE == Haswell ]]; then
+  if best=$(env -u OPENBLAS_CORETYPE build/bin/dgrl bench blas --best 2>/dev/null); then
+    export OPENBLAS_CORETYPE=$best
+  elif grep -qw avx512f /proc/cpuinfo; then
+    export OPENBLAS_CORETYPE=SkylakeX
+  fi
 fi
 mkdir -p runs
 echo "$(date -u +%FT%TZ) lanes: JOBS=${JOBS:-2} DGRL=$DGRL OPENBLAS_CORETYPE=${OPENBLAS_CORETYPE:-}" >>runs/queue.log

@@ -102,3 +102,33 @@ int bench_plan(const std::string& env_name, const std::vector<int>& sizes,
                const std::vector<std::string>& graphs, int queries, bool json);
 
 }  // namespace dgrl::cli
+
+namespace dgrl::cli {
+
+// The shape of a low-level TD3 update for `dgrl bench update` and `dgrl bench blas`.
+struct UpdateShape {
+  std::vector<int> hidden{300, 300};  // HRAC's network sizes
+  int batch = 128;
+  int obs_dim = 30;  // the Ant mazes' observation, goal and action sizes
+  int goal_dim = 2;
+  int act_dim = 8;
+  bool bottleneck = true;  // with the VQ bottleneck and its losses, as DGRL trains it
+};
+// Seconds that `iters` updates of a fresh TD3 agent on one random batch take (after up to 20
+// untimed ones).
+double td3_update_seconds(const UpdateShape& shape, int iters);
+
+// dgrl bench blas: each OpenBLAS kernel set this CPU can run (runnable_cores(), and the set in
+// use), timed in a child process of its own, since OpenBLAS picks its kernels when it is loaded:
+// sgemm GFLOP/s on the products of a 300-300 layer (forward at batch 128 and 1024, both backward
+// ones), their largest error against a double-precision sum, and TD3 updates per second.
+struct BenchBlasOptions {
+  double seconds = 0.3;   // timing per product and kernel set
+  int update_iters = 30;  // timed TD3 updates per kernel set
+  bool json = false;
+  bool best = false;   // print only the fastest set's name (for OPENBLAS_CORETYPE=$(...))
+  bool child = false;  // internal: time the kernels this process runs and print one JSON line
+};
+int bench_blas(const BenchBlasOptions& o, const std::string& self_exe);
+
+}  // namespace dgrl::cli

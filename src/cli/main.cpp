@@ -247,38 +247,8 @@ int cmd_bench_update(const std::vector<int>& hidden, int batch, int obs_dim, int
                      int act_dim, int iters, bool bottleneck, bool json) {
   if (iters <= 0 || batch <= 0 || obs_dim <= 0 || goal_dim <= 0 || act_dim <= 0)
     throw Error("command line: --iters, --batch and the dims must be > 0");
-  EnvSpec spec;
-  spec.name = "bench";
-  spec.obs_dim = obs_dim;
-  spec.goal_dim = goal_dim;
-  spec.act_dim = act_dim;
-  spec.obs_scale.assign(obs_dim, 1.0);
-  spec.obs_offset.assign(obs_dim, 0.0);
-  spec.goal_low.assign(goal_dim, -1.0);
-  spec.goal_high.assign(goal_dim, 1.0);
-  spec.max_episode_steps = 100;
-  LowLevelSettings s;
-  s.bottleneck = bottleneck;
-  s.train_quantizer = bottleneck;
-  s.td3.hidden = hidden;
-  s.td3.batch_size = batch;
-  TD3Agent agent(spec, s, 0);
-  Rng rng(0);
-  Batch b;
-  b.n = batch;
-  auto fill = [&](std::vector<float>& v, size_t n) {
-    v.resize(n);
-    for (auto& x : v) x = static_cast<float>(rng.uniform(-1, 1));
-  };
-  fill(b.obs, static_cast<size_t>(batch) * obs_dim);
-  fill(b.next_obs, static_cast<size_t>(batch) * obs_dim);
-  fill(b.goal, static_cast<size_t>(batch) * goal_dim);
-  fill(b.action, static_cast<size_t>(batch) * act_dim);
-  fill(b.reward, batch);
-  for (int i = 0; i < std::min(iters, 20); ++i) agent.update(b, rng);  // warm-up
-  auto t0 = std::chrono::steady_clock::now();
-  for (int i = 0; i < iters; ++i) agent.update(b, rng);
-  double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double secs =
+      cli::td3_update_seconds({hidden, batch, obs_dim, goal_dim, act_dim, bottleneck}, iters);
   const BlasKernels blas = blas_kernels();
   double ups = iters / secs;
   std::string h;
@@ -531,6 +501,17 @@ int main(int argc, char** argv) {
   bagents->add_option("--steps", bagents_steps, "learning steps timed");
   bagents->add_flag("--json", bagents_json, "print JSON");
 
+  auto* bblas = bench->add_subcommand(
+      "blas", "times OpenBLAS's kernel sets on this CPU and names the fastest");
+  cli::BenchBlasOptions bblas_opts;
+  bblas->add_option("--seconds", bblas_opts.seconds, "timing per product and kernel set");
+  bblas->add_option("--update-iters", bblas_opts.update_iters, "timed TD3 updates per set");
+  bblas->add_flag("--json", bblas_opts.json, "print JSON");
+  bblas->add_flag("--best", bblas_opts.best,
+                  "print only the fastest set's name, e.g. OPENBLAS_CORETYPE=$(dgrl bench blas "
+                  "--best)");
+  bblas->add_flag("--child", bblas_opts.child, "internal: time this process's kernels")->group("");
+
   cli::RenderCommand render_cmd;
   auto* renderc = cli::add_render_command(app, render_cmd);
   cli::BenchRenderCommand bench_render_cmd;
@@ -566,6 +547,7 @@ int main(int argc, char** argv) {
     if (*plotc) return cli::plot(pc);
     if (*renderc) return cli::render(render_cmd);
     if (*brender) return cli::bench_render(bench_render_cmd);
+    if (*bblas) return cli::bench_blas(bblas_opts, self_exe(argv[0]));
     if (*bagents)
       return cli::bench_agents(bagents_configs, bagents_warmup, bagents_steps, bagents_json);
     if (*bplan)

@@ -32,7 +32,7 @@ std::string lower(std::string s) {
 }
 
 // OpenBLAS's x86-64 cores that have at least AVX2 kernels. Anything else on an AVX2 CPU is a
-// fallback; which of these suits a given AVX2 CPU best is left to OpenBLAS.
+// fallback; which set suits a given CPU best is left to OpenBLAS, or measured by `dgrl bench blas`.
 bool in(const std::string& core, std::initializer_list<const char*> names) {
   std::string c = lower(core);
   for (const char* k : names)
@@ -58,6 +58,18 @@ std::string best_core_for_cpu() {
 }
 
 }  // namespace
+
+std::vector<std::string> runnable_cores() {
+  __builtin_cpu_init();
+  std::vector<std::string> cores;
+  if (__builtin_cpu_supports("sse3")) cores.push_back("Prescott");
+  if (__builtin_cpu_supports("sse4.2")) cores.push_back("Nehalem");
+  if (__builtin_cpu_supports("avx")) cores.push_back("SandyBridge");
+  if (__builtin_cpu_supports("fma4")) cores.push_back("Piledriver");
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) cores.push_back("Haswell");
+  if (best_core_for_cpu() == "SkylakeX") cores.push_back("SkylakeX");
+  return cores;
+}
 
 std::string faster_core(const std::string& core, const std::string& cpu_best) {
   const bool avx2_only = has_avx2_kernels(core) && !has_avx512_kernels(core);
@@ -88,6 +100,7 @@ BlasKernels blas_kernels() {
   k.library = dlsym(RTLD_DEFAULT, "openblas_get_config") ? "OpenBLAS" : "other";
   const char* detected = std::getenv(kDetectedVar);
   if (detected && lower(detected) != lower(k.core)) k.detected = detected;
+  k.user_set = std::getenv(kCoreVar) && !detected;
   const std::string best = best_core_for_cpu();
   k.fallback =
       k.library == "OpenBLAS" && !k.core.empty() && !has_avx2_kernels(k.core) && !best.empty();
@@ -99,7 +112,10 @@ std::string BlasKernels::describe() const {
   if (library != "OpenBLAS") return "BLAS: not OpenBLAS (libtorch may be slow)";
   std::string s = "BLAS: OpenBLAS " + (core.empty() ? std::string("(core unknown)") : core);
   if (!detected.empty()) s += " (OpenBLAS read this CPU as " + detected + "; set by dgrl)";
-  if (fallback) s += " (a fallback on this CPU; set OPENBLAS_CORETYPE=" + best_core_for_cpu() + ")";
+  if (fallback && user_set)
+    s += " (pre-AVX2 kernels, as OPENBLAS_CORETYPE asks; `dgrl bench blas` times each set here)";
+  else if (fallback)
+    s += " (a fallback on this CPU; set OPENBLAS_CORETYPE=" + best_core_for_cpu() + ")";
   if (!faster.empty())
     s +=
         " (this CPU also runs the faster " + faster + " kernels: OPENBLAS_CORETYPE=" + faster + ")";

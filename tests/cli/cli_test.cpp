@@ -141,6 +141,7 @@ TEST(Cli, BadInputGetsOneLineAndExitCode2) {
       {"graph stats /nonexistent_run_dir", "not a run directory"},
       {"train --resume /nonexistent_run_dir", "not a run directory"},
       {"bench update --iters 0", "must be > 0"},
+      {"bench blas --seconds 0", "--seconds must be > 0"},
       {"graph export " + dir + " --format svg --out /tmp/x.svg --max-edges -1",
        "--max-edges must be >= 0"},
   };
@@ -325,6 +326,34 @@ TEST(Cli, BenchAgentsReportsTheCostSplitPerConfig) {
 }  // namespace
 
 namespace {
+
+// dgrl bench blas times each OpenBLAS kernel set in a process of its own: every set it reports
+// ran the kernels it was asked for, with sums that agree with double precision, and the fastest
+// it names is one of them (which one depends on the CPU: SandyBridge on one AMD VM, SkylakeX on an
+// AVX-512 one).
+TEST(Cli, BenchBlasTimesEachKernelSetThisCpuRuns) {
+  Result r = run("bench blas --json --seconds 0.01 --update-iters 2");
+  ASSERT_EQ(r.code, 0) << r.out;
+  auto j = nlohmann::json::parse(r.out.substr(r.out.find('{')));
+  std::set<std::string> ran;
+  int in_use = 0;
+  for (const auto& set : j["sets"]) {
+    in_use += set["in_use"].get<bool>();
+    if (set.contains("error")) continue;
+    ran.insert(set["core"].get<std::string>());
+    for (const char* p : {"fwd_128", "fwd_1024", "bwd_input", "bwd_weight"})
+      EXPECT_GT(set["gflops"][p].get<double>(), 0) << set.dump();
+    EXPECT_LT(set["max_rel_error"].get<double>(), 1e-4) << set.dump();
+    EXPECT_GT(set["td3_updates_per_s"].get<double>(), 0) << set.dump();
+  }
+  EXPECT_EQ(in_use, 1) << r.out;
+  EXPECT_TRUE(ran.count("Prescott")) << r.out;  // SSE3: every x86-64 CPU dgrl runs on
+  EXPECT_TRUE(ran.count(j["best"].get<std::string>())) << r.out;
+  Result best = run_shell(dgrl_exe() + " bench blas --best --seconds 0.01 --update-iters 2");
+  ASSERT_EQ(best.code, 0) << best.out;
+  ASSERT_FALSE(best.out.empty());
+  EXPECT_TRUE(ran.count(best.out.substr(0, best.out.size() - 1))) << best.out;  // one line
+}
 
 // --version names the build: the project version and the commit (core/build_info.h).
 TEST(Cli, VersionNamesTheCommit) {
