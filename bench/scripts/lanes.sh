@@ -35,7 +35,7 @@ if [[ -z ${DGRL:-} ]]; then
 fi
 [[ -x $DGRL ]] || { echo "DGRL=$DGRL is not an executable" >&2; exit 2; }
 # The OpenBLAS kernel set that runs dgrl's updates fastest on this machine, measured (`dgrl bench
-# blas --best`, ~20 s) unless OPENBLAS_CORETYPE is set (Haswell, which one machine's environment
+# blas --best`, ~45 s) unless OPENBLAS_CORETYPE is set (Haswell, which one machine's environment
 # pinned, counts as unset). Measured, not ranked by generation: SkylakeX ran a TD3 update 1.34x
 # faster than Haswell on an AVX-512 Zen 5, SandyBridge 1.46x faster than Zen on an AVX2 "AMD
 # EPYC" VM (bench/results/agents_cost.md). The current build measures it: the choice is the

@@ -8,6 +8,7 @@
 // kernels also change a run's numbers in their last bits.
 #include <dlfcn.h>
 #include <sys/wait.h>
+#include <time.h>
 
 #include <algorithm>
 #include <array>
@@ -26,8 +27,17 @@
 #include "learning/td3_agent.h"
 
 namespace dgrl::cli {
+namespace {
 
-double td3_update_seconds(const UpdateShape& shape, int iters) {
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+}  // namespace
+
+double td3_update_seconds(const UpdateShape& shape, int iters, bool cpu_time) {
   EnvSpec spec;
   spec.name = "bench";
   spec.obs_dim = shape.obs_dim;
@@ -58,8 +68,10 @@ double td3_update_seconds(const UpdateShape& shape, int iters) {
   fill(b.action, rows * shape.act_dim);
   fill(b.reward, rows);
   for (int i = 0; i < std::min(iters, 20); ++i) agent.update(b, rng);  // warm-up
-  auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = std::chrono::steady_clock::now();
+  const double c0 = thread_cpu_seconds();
   for (int i = 0; i < iters; ++i) agent.update(b, rng);
+  if (cpu_time) return thread_cpu_seconds() - c0;
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
@@ -82,8 +94,8 @@ constexpr std::array<Product, 4> kProducts = {{{"fwd_128", 'T', 'N', 300, 128, 3
                                                {"bwd_input", 'N', 'N', 300, 128, 300},
                                                {"bwd_weight", 'N', 'T', 300, 300, 128}}};
 
-// GFLOP/s of one product over ~`seconds`, and its largest error (relative to the largest entry)
-// against a double-precision sum over the first 8 columns.
+// GFLOP/s of one product over ~`seconds` of CPU time, and its largest error (relative to the
+// largest entry) against a double-precision sum over the first 8 columns.
 std::pair<double, double> time_product(Sgemm sgemm, const Product& p, double seconds) {
   const int lda = p.ta == 'N' ? p.m : p.k, ldb = p.tb == 'N' ? p.k : p.n;
   std::vector<float> a(static_cast<size_t>(p.m) * p.k), b(static_cast<size_t>(p.k) * p.n),
@@ -112,12 +124,12 @@ std::pair<double, double> time_product(Sgemm sgemm, const Product& p, double sec
       scale = std::max(scale, std::abs(sum));
     }
   long reps = 0;
-  const auto t0 = std::chrono::steady_clock::now();
+  const double t0 = thread_cpu_seconds();
   double t = 0;
   do {
     call();
     ++reps;
-    t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    t = thread_cpu_seconds() - t0;
   } while (t < seconds || reps < 3);
   return {2.0 * p.m * p.n * p.k * reps / t / 1e9, err / scale};
 }
@@ -133,7 +145,7 @@ int child(const BenchBlasOptions& o) {
     worst = std::max(worst, err);
   }
   j["max_rel_error"] = worst;
-  j["td3_updates_per_s"] = o.update_iters / td3_update_seconds({}, o.update_iters);
+  j["td3_updates_per_s"] = o.update_iters / td3_update_seconds({}, o.update_iters, true);
   std::cout << j.dump() << std::endl;
   return 0;
 }
@@ -177,8 +189,8 @@ nlohmann::json time_core(const std::string& core, const BenchBlasOptions& o,
 }  // namespace
 
 int bench_blas(const BenchBlasOptions& o, const std::string& self_exe) {
-  if (!(o.seconds > 0) || o.update_iters < 1)
-    throw Error("command line: --seconds must be > 0 and --update-iters >= 1");
+  if (!(o.seconds > 0) || o.update_iters < 1 || o.rounds < 1)
+    throw Error("command line: --seconds must be > 0, --update-iters and --rounds >= 1");
   if (o.child) return child(o);
   const BlasKernels in_use = blas_kernels();
   if (in_use.library != "OpenBLAS")
@@ -190,11 +202,25 @@ int bench_blas(const BenchBlasOptions& o, const std::string& self_exe) {
   if (!listed && !in_use.core.empty()) cores.push_back(in_use.core);
   if (cores.empty()) throw Error("dgrl bench blas: this CPU runs none of OpenBLAS's x86-64 sets");
 
+  // each set's fastest of o.rounds passes, the passes in turn forwards and backwards, so that a
+  // load that comes and goes is less likely to favour whichever set ran while it was away
+  std::vector<nlohmann::json> timed(cores.size());
+  for (int r = 0; r < o.rounds; ++r)
+    for (size_t n = 0; n < cores.size(); ++n) {
+      const size_t i = r % 2 ? cores.size() - 1 - n : n;
+      nlohmann::json j = time_core(cores[i], o, self_exe);
+      const bool ran = !j.contains("error");
+      const bool had = !timed[i].is_null() && !timed[i].contains("error");
+      if (timed[i].is_null() || (ran && (!had || j["td3_updates_per_s"].get<double>() >
+                                                     timed[i]["td3_updates_per_s"].get<double>())))
+        timed[i] = j;
+    }
   nlohmann::json sets = nlohmann::json::array();
   double base = 0, best_rate = 0;
   std::string best;
-  for (const std::string& core : cores) {
-    nlohmann::json j = time_core(core, o, self_exe);
+  for (size_t i = 0; i < cores.size(); ++i) {
+    const std::string& core = cores[i];
+    nlohmann::json j = timed[i];
     const bool ok = !j.contains("error");
     // a set whose sums are off is never the one to use, however fast
     const bool accurate = ok && j["max_rel_error"].get<double>() < 1e-4;
@@ -221,9 +247,11 @@ int bench_blas(const BenchBlasOptions& o, const std::string& self_exe) {
     std::cout << out.dump(2) << "\n";
     return 0;
   }
-  std::printf("%s; one thread per kernel set, each in its own process\n",
-              in_use.describe().c_str());
-  std::printf("sgemm GFLOP/s on a 300-300 layer's products; TD3 updates/s at batch 128 (DGRL)\n");
+  std::printf("%s; one thread per kernel set, each in its own process; best of %d passes\n",
+              in_use.describe().c_str(), o.rounds);
+  std::printf(
+      "sgemm GFLOP/s on a 300-300 layer's products and TD3 updates/s at batch 128 (DGRL), per "
+      "second of CPU time\n");
   std::printf("%-12s %9s %9s %10s %11s %12s %10s %9s\n", "set", "fwd 128", "fwd 1024", "bwd input",
               "bwd weight", "max rel err", "TD3 upd/s", "x in use");
   for (const auto& j : sets) {

@@ -115,16 +115,20 @@ struct UpdateShape {
   bool bottleneck = true;  // with the VQ bottleneck and its losses, as DGRL trains it
 };
 // Seconds that `iters` updates of a fresh TD3 agent on one random batch take (after up to 20
-// untimed ones).
-double td3_update_seconds(const UpdateShape& shape, int iters);
+// untimed ones): wall time, or this thread's CPU time with `cpu_time` (less moved by other
+// processes on the same cores).
+double td3_update_seconds(const UpdateShape& shape, int iters, bool cpu_time = false);
 
 // dgrl bench blas: each OpenBLAS kernel set this CPU can run (runnable_cores(), and the set in
 // use), timed in a child process of its own, since OpenBLAS picks its kernels when it is loaded:
 // sgemm GFLOP/s on the products of a 300-300 layer (forward at batch 128 and 1024, both backward
-// ones), their largest error against a double-precision sum, and TD3 updates per second.
+// ones), their largest error against a double-precision sum, and TD3 updates per second, all in
+// the child's CPU time, so that a training run on the same cores moves the ranking less (wall time
+// picked Prescott once beside two runs).
 struct BenchBlasOptions {
   double seconds = 0.3;   // timing per product and kernel set
   int update_iters = 30;  // timed TD3 updates per kernel set
+  int rounds = 2;  // passes over the sets (in turn forwards and backwards); each set's best counts
   bool json = false;
   bool best = false;   // print only the fastest set's name (for OPENBLAS_CORETYPE=$(...))
   bool child = false;  // internal: time the kernels this process runs and print one JSON line

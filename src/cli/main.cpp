@@ -506,6 +506,7 @@ int main(int argc, char** argv) {
   cli::BenchBlasOptions bblas_opts;
   bblas->add_option("--seconds", bblas_opts.seconds, "timing per product and kernel set");
   bblas->add_option("--update-iters", bblas_opts.update_iters, "timed TD3 updates per set");
+  bblas->add_option("--rounds", bblas_opts.rounds, "passes over the sets; each set's best counts");
   bblas->add_flag("--json", bblas_opts.json, "print JSON");
   bblas->add_flag("--best", bblas_opts.best,
                   "print only the fastest set's name, e.g. OPENBLAS_CORETYPE=$(dgrl bench blas "

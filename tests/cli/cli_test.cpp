@@ -332,7 +332,7 @@ namespace {
 // it names is one of them (which one depends on the CPU: SandyBridge on one AMD VM, SkylakeX on an
 // AVX-512 one).
 TEST(Cli, BenchBlasTimesEachKernelSetThisCpuRuns) {
-  Result r = run("bench blas --json --seconds 0.01 --update-iters 2");
+  Result r = run("bench blas --json --seconds 0.01 --update-iters 2 --rounds 1");
   ASSERT_EQ(r.code, 0) << r.out;
   auto j = nlohmann::json::parse(r.out.substr(r.out.find('{')));
   std::set<std::string> ran;
@@ -349,7 +349,8 @@ TEST(Cli, BenchBlasTimesEachKernelSetThisCpuRuns) {
   EXPECT_EQ(in_use, 1) << r.out;
   EXPECT_TRUE(ran.count("Prescott")) << r.out;  // SSE3: every x86-64 CPU dgrl runs on
   EXPECT_TRUE(ran.count(j["best"].get<std::string>())) << r.out;
-  Result best = run_shell(dgrl_exe() + " bench blas --best --seconds 0.01 --update-iters 2");
+  Result best =
+      run_shell(dgrl_exe() + " bench blas --best --seconds 0.01 --update-iters 2 --rounds 1");
   ASSERT_EQ(best.code, 0) << best.out;
   ASSERT_FALSE(best.out.empty());
   EXPECT_TRUE(ran.count(best.out.substr(0, best.out.size() - 1))) << best.out;  // one line
