@@ -150,11 +150,6 @@ int child(const BenchBlasOptions& o) {
   return 0;
 }
 
-std::string lower(std::string s) {
-  for (auto& ch : s) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-  return s;
-}
-
 // One kernel set timed in a child process; its JSON, or {"core", "error"} when it failed.
 nlohmann::json time_core(const std::string& core, const BenchBlasOptions& o,
                          const std::string& exe) {
@@ -180,7 +175,7 @@ nlohmann::json time_core(const std::string& core, const BenchBlasOptions& o,
     return {{"core", core}, {"error", why}};
   }
   nlohmann::json j = nlohmann::json::parse(last);
-  if (lower(j.value("core", "")) != lower(core))
+  if (!same_core(j.value("core", ""), core))
     return {{"core", core}, {"error", "OpenBLAS ran " + j.value("core", "?") + " instead"}};
   j["core"] = core;
   return j;
@@ -196,9 +191,8 @@ int bench_blas(const BenchBlasOptions& o, const std::string& self_exe) {
   if (in_use.library != "OpenBLAS")
     throw Error("dgrl bench blas: libtorch's BLAS is not OpenBLAS, whose kernel sets it times");
   std::vector<std::string> cores = runnable_cores();
-  const bool listed = std::any_of(cores.begin(), cores.end(), [&](const std::string& c) {
-    return lower(c) == lower(in_use.core);
-  });
+  const bool listed = std::any_of(cores.begin(), cores.end(),
+                                  [&](const std::string& c) { return same_core(c, in_use.core); });
   if (!listed && !in_use.core.empty()) cores.push_back(in_use.core);
   if (cores.empty()) throw Error("dgrl bench blas: this CPU runs none of OpenBLAS's x86-64 sets");
 
@@ -225,7 +219,7 @@ int bench_blas(const BenchBlasOptions& o, const std::string& self_exe) {
     // a set whose sums are off is never the one to use, however fast
     const bool accurate = ok && j["max_rel_error"].get<double>() < 1e-4;
     if (ok && !accurate) j["error"] = "sgemm results off by more than 1e-4";
-    j["in_use"] = lower(core) == lower(in_use.core);
+    j["in_use"] = same_core(core, in_use.core);
     if (ok && j["in_use"].get<bool>()) base = j["td3_updates_per_s"].get<double>();
     if (accurate && j["td3_updates_per_s"].get<double>() > best_rate) {
       best_rate = j["td3_updates_per_s"].get<double>();
@@ -270,7 +264,7 @@ int bench_blas(const BenchBlasOptions& o, const std::string& self_exe) {
                 j.contains("error") ? ("  " + j["error"].get<std::string>()).c_str() : "");
   }
   std::printf("* in use. Fastest: %s", best.c_str());
-  if (base > 0 && lower(best) != lower(in_use.core))
+  if (base > 0 && !same_core(best, in_use.core))
     std::printf(", %.2fx the TD3 updates of %s: OPENBLAS_CORETYPE=%s", best_rate / base,
                 in_use.core.c_str(), best.c_str());
   std::printf("\n");

@@ -59,6 +59,8 @@ std::string best_core_for_cpu() {
 
 }  // namespace
 
+bool same_core(const std::string& a, const std::string& b) { return lower(a) == lower(b); }
+
 std::vector<std::string> runnable_cores() {
   __builtin_cpu_init();
   std::vector<std::string> cores;

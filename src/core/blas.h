@@ -42,4 +42,8 @@ std::string faster_core(const std::string& core, const std::string& cpu_best);
 // TD3 update 1.5x faster than the Zen set OpenBLAS chose. `dgrl bench blas` times each.
 std::vector<std::string> runnable_cores();
 
+// Whether two OpenBLAS core names are the same set: OpenBLAS's own names vary in case
+// ("Sandybridge" for OPENBLAS_CORETYPE=SandyBridge).
+bool same_core(const std::string& a, const std::string& b);
+
 }  // namespace dgrl
