@@ -14,6 +14,7 @@ option(DGRL_WERROR "Treat warnings in the project's own targets as errors" ON)
 option(DGRL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DGRL_BUILD_BENCH "Build benchmarks under bench/" ON)
 option(DGRL_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(DGRL_PYTHON "Build the Python module (src/python) when pybind11 is found" ON)
 option(DGRL_FUZZ "Build the libFuzzer harnesses in bench/fuzz (needs clang; see scripts/fuzz.sh)"
        OFF)
 
@@ -45,6 +46,9 @@ add_subdirectory(planning)
 add_subdirectory(viz)
 add_subdirectory(src/agent)
 add_subdirectory(src/cli)
+if(DGRL_PYTHON)
+  add_subdirectory(src/python)
+endif()
 
 if(DGRL_BUILD_TESTS)
   enable_testing()

@@ -17,6 +17,7 @@ pkgs=(
   libfcl-dev libccd-dev liboctomap-dev
   libpng-dev libegl-dev libgl-dev libopengl-dev libgl1-mesa-dri libegl-mesa0 libosmesa6-dev
   graphviz librsvg2-bin ffmpeg chromium
+  python3-dev pybind11-dev python3-numpy
 )
 for opt in "$@"; do
   case "$opt" in

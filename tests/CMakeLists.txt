@@ -46,3 +46,11 @@ dgrl_test_folder(cli dgrl::core nlohmann_json::nlohmann_json PNG::PNG)
 if(TARGET cli_tests AND TARGET dgrl)
   add_dependencies(cli_tests dgrl)
 endif()
+
+# The Python module's tests (tests/python, unittest) with the interpreter it was built for
+if(TARGET dgrl_python)
+  add_test(NAME Python.Module
+           COMMAND ${DGRL_PYTHON_EXECUTABLE} -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/python -v)
+  set_tests_properties(Python.Module PROPERTIES ENVIRONMENT
+                       "PYTHONPATH=${PROJECT_BINARY_DIR}/python;OPENBLAS_NUM_THREADS=1")
+endif()

@@ -1,0 +1,176 @@
+"""dgrl's goal-conditioned tasks from Python, in Gymnasium's goal-env conventions.
+
+    import dgrl
+    env = dgrl.make("antmaze", protocol="hrac")          # real MuJoCo, stepped in C++
+    obs, info = env.reset(seed=0, options={"mode": "eval"})
+    obs, reward, terminated, truncated, info = env.step(env.action_space.sample())
+    info["is_success"], env.compute_reward(obs["achieved_goal"], obs["desired_goal"], info)
+
+    vec = dgrl.VecEnv("pointmaze-u", num_envs=8, num_threads=2)   # C++ threads, GIL released
+
+Observations are dicts of float64 arrays: ``observation``, ``achieved_goal`` and
+``desired_goal``. ``terminated`` means the goal was reached (the task's success threshold, also
+``info["is_success"]``); ``truncated`` means the time limit (``spec["max_episode_steps"]``).
+``options["mode"]`` picks the start and goal distributions: ``"train"`` (the default of
+``make``) or ``"eval"`` (the protocol's fixed evaluation start and goal, as ``dgrl eval`` uses).
+
+With gymnasium installed, ``GoalEnv`` is a ``gymnasium.Env`` with ``gymnasium.spaces`` and
+``register()`` adds every task as ``dgrl/<name>-v0``; without it the same classes work with the
+small ``Box``/``Dict`` spaces of dgrl.spaces. Build: the CMake target ``dgrl_python``
+(src/python, needs pybind11-dev); import with the Python it was built for, with
+``PYTHONPATH=build/python``.
+"""
+
+from . import _dgrl
+from ._dgrl import Error, env_names, env_protocols
+
+try:  # gymnasium is optional: Debian does not package it
+    import gymnasium as _gym
+    from gymnasium import spaces as _spaces
+
+    _Base = _gym.Env
+except ImportError:  # pragma: no cover - depends on the machine
+    _gym = None
+    from . import spaces as _spaces
+
+    _Base = object
+
+import numpy as _np
+
+__version__ = _dgrl.__version__
+__all__ = ["Error", "GoalEnv", "VecEnv", "env_names", "env_protocols", "make", "register"]
+
+_MODES = ("train", "eval")
+
+
+def _mode(options, default):
+    mode = (options or {}).get("mode", default)
+    if mode not in _MODES:
+        raise Error(f"reset: options['mode'] is {mode!r}; use 'train' or 'eval'")
+    return mode
+
+
+def _observation_space(spec):
+    inf = _np.inf
+    box = lambda n: _spaces.Box(-inf, inf, shape=(n,), dtype=_np.float64)  # noqa: E731
+    return _spaces.Dict(
+        {
+            "observation": box(spec["obs_dim"]),
+            "achieved_goal": box(spec["goal_dim"]),
+            "desired_goal": box(spec["goal_dim"]),
+        }
+    )
+
+
+def _reward(core, achieved_goal, desired_goal):
+    achieved = _np.asarray(achieved_goal, dtype=_np.float64)
+    out = core.compute_reward(achieved, _np.asarray(desired_goal, dtype=_np.float64))
+    return float(out[0]) if achieved.ndim == 1 else out
+
+
+class GoalEnv(_Base):
+    """One task. ``render_mode="rgb_array"`` makes ``render()`` return an (H, W, 3) uint8 frame
+    (EGL, else OSMesa; ``MUJOCO_GL`` picks one), from the ``top`` or ``track`` camera."""
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
+
+    def __init__(self, name, protocol=None, maze_file=None, mode="train", render_mode=None,
+                 width=480, height=480, camera="top"):
+        if render_mode not in (None, "rgb_array"):
+            raise Error(f"GoalEnv: render_mode is {render_mode!r}; use None or 'rgb_array'")
+        self._core = _dgrl._Env(name, protocol or "", maze_file or "")
+        self.spec_dict = self._core.spec()
+        self.mode = _mode({"mode": mode}, "train")
+        self.render_mode = render_mode
+        self._frame = (width, height, camera)
+        self.observation_space = _observation_space(self.spec_dict)
+        self.action_space = _spaces.Box(-1.0, 1.0, shape=(self.spec_dict["act_dim"],),
+                                        dtype=_np.float32)
+
+    @property
+    def protocol(self):
+        return self.spec_dict["protocol"]
+
+    def reset(self, *, seed=None, options=None):
+        if _gym is not None:
+            super().reset(seed=seed)  # seeds self.np_random, as gymnasium.Env expects
+        obs = self._core.reset(seed, _mode(options, self.mode))
+        return obs, {"is_success": False}
+
+    def step(self, action):
+        return self._core.step(_np.asarray(action, dtype=_np.float64))
+
+    def compute_reward(self, achieved_goal, desired_goal, info=None):
+        """Rewards of (n, goal_dim) rows (a float for one row), as the env's step gives them."""
+        return _reward(self._core, achieved_goal, desired_goal)
+
+    def render(self):
+        if self.render_mode != "rgb_array":
+            raise Error("render: the env was made with render_mode=None; "
+                        "pass render_mode='rgb_array' to make()")
+        width, height, camera = self._frame
+        return self._core.render(width, height, camera)
+
+    def get_rng_state(self):
+        """The env's random stream (bytes): with set_rng_state, replays an episode exactly."""
+        return self._core.rng_state()
+
+    def set_rng_state(self, state):
+        self._core.set_rng_state(state)
+
+    def close(self):
+        pass
+
+
+class VecEnv:
+    """``num_envs`` copies stepped on ``num_threads`` C++ threads. Copy i is seeded with
+    ``VecEnv.env_seed(seed, i)``, so its trajectory is the same for any thread count. A copy whose
+    episode ended restarts inside ``step()`` (same-step autoreset, as SB3's VecEnv and Gymnasium
+    0.29): the returned observation is the new episode's first, and
+    ``infos["final_observation"]`` holds the last one where ``infos["_final_observation"]``."""
+
+    env_seed = staticmethod(_dgrl._VecEnv.env_seed)
+
+    def __init__(self, name, num_envs, num_threads=1, protocol=None, maze_file=None,
+                 mode="train"):
+        self._core = _dgrl._VecEnv(name, num_envs, num_threads, protocol or "", maze_file or "")
+        self.spec_dict = self._core.spec()
+        self.mode = _mode({"mode": mode}, "train")
+        self.num_envs = self._core.num_envs
+        self.num_threads = self._core.num_threads
+        self.single_observation_space = _observation_space(self.spec_dict)
+        self.single_action_space = _spaces.Box(-1.0, 1.0, shape=(self.spec_dict["act_dim"],),
+                                               dtype=_np.float32)
+
+    def reset(self, *, seed=None, options=None):
+        obs = self._core.reset(seed, _mode(options, self.mode))
+        return obs, {"is_success": _np.zeros(self.num_envs, dtype=bool)}
+
+    def step(self, actions):
+        return self._core.step(_np.asarray(actions, dtype=_np.float64))
+
+    def compute_reward(self, achieved_goal, desired_goal, info=None):
+        return _reward(self._core, achieved_goal, desired_goal)
+
+    def close(self):
+        pass
+
+
+def make(name, **kwargs):
+    """``GoalEnv(name, **kwargs)``; an unknown name raises ``dgrl.Error`` listing the valid ones."""
+    return GoalEnv(name, **kwargs)
+
+
+def register():
+    """Registers every task with gymnasium as ``dgrl/<name>-v0`` (``gymnasium.make`` then builds
+    it, with the keyword arguments of ``GoalEnv``) and returns the ids."""
+    if _gym is None:
+        raise Error("register: gymnasium is not installed; pip install gymnasium, or use "
+                    "dgrl.make(name) directly")
+    ids = []
+    for name in env_names():
+        env_id = f"dgrl/{name}-v0"
+        if env_id not in _gym.registry:
+            _gym.register(id=env_id, entry_point=GoalEnv, kwargs={"name": name})
+        ids.append(env_id)
+    return ids

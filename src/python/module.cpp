@@ -1,0 +1,323 @@
+// _dgrl: the C++ goal envs (envs/registry.h) and VecEnv as a Python extension module, in
+// Gymnasium's conventions. The Python package around it (src/python/dgrl/__init__.py) adds the
+// spaces and the gymnasium.Env base class; this file only moves data across.
+//
+// Observations cross as dicts of float64 numpy arrays (the envs compute in double, and
+// Gymnasium-Robotics' goal envs use float64 too); actions are taken in any float dtype and
+// converted. Stepping releases the GIL, so Python threads (and VecEnv's own workers) run beside it.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/build_info.h"
+#include "core/error.h"
+#include "core/goal_env.h"
+#include "envs/registry.h"
+#include "envs/render.h"
+#include "envs/vec_env.h"
+
+namespace py = pybind11;
+
+namespace dgrl {
+namespace {
+
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+ResetMode parse_mode(const std::string& mode) {
+  if (mode == "train") return ResetMode::kTrain;
+  if (mode == "eval") return ResetMode::kEval;
+  throw Error("reset: options['mode'] is '" + mode +
+              "'; use 'train' (the training start and goal distributions) or 'eval' (the "
+              "protocol's evaluation start and goal)");
+}
+
+Array to_array(const Vec& v) {
+  Array a(static_cast<py::ssize_t>(v.size()));
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+py::dict to_dict(const GoalObs& o) {
+  py::dict d;
+  d["observation"] = to_array(o.observation);
+  d["achieved_goal"] = to_array(o.achieved_goal);
+  d["desired_goal"] = to_array(o.desired_goal);
+  return d;
+}
+
+py::dict info_dict(const StepInfo& info) {
+  py::dict d;
+  d["is_success"] = info.is_success;
+  d["distance"] = info.distance;
+  return d;
+}
+
+std::string shape_of(const Array& a) {
+  std::string shape = "(";
+  for (py::ssize_t i = 0; i < a.ndim(); ++i) shape += (i ? ", " : "") + std::to_string(a.shape(i));
+  return shape + (a.ndim() == 1 ? ",)" : ")");
+}
+
+// *n rows of `dim` values in a 1-D (one row) or 2-D array; `what` names the argument in errors.
+void rows(const Array& a, int dim, const std::string& what, py::ssize_t* n) {
+  if (a.ndim() == 1 && a.shape(0) == dim) {
+    *n = 1;
+  } else if (a.ndim() == 2 && a.shape(1) == dim) {
+    *n = a.shape(0);
+  } else {
+    throw Error(what + " has shape " + shape_of(a) + "; it needs " + std::to_string(dim) +
+                " values per row: shape (" + std::to_string(dim) + ",) or (n, " +
+                std::to_string(dim) + ")");
+  }
+}
+
+py::dict spec_dict(const EnvSpec& s) {
+  py::dict d;
+  d["name"] = s.name;
+  d["obs_dim"] = s.obs_dim;
+  d["goal_dim"] = s.goal_dim;
+  d["act_dim"] = s.act_dim;
+  d["goal_low"] = to_array(s.goal_low);
+  d["goal_high"] = to_array(s.goal_high);
+  d["max_episode_steps"] = s.max_episode_steps;
+  d["success_threshold"] = s.success_threshold;
+  d["sparse_reward"] = s.sparse_reward;
+  d["protocol"] = s.protocol;
+  return d;
+}
+
+// Rewards of n (achieved, desired) rows under the env's own definition.
+Array rewards(const GoalEnv& env, const Array& achieved, const Array& desired) {
+  const int gd = env.spec().goal_dim;
+  py::ssize_t na = 0, nd = 0;
+  rows(achieved, gd, "compute_reward: achieved_goal", &na);
+  rows(desired, gd, "compute_reward: desired_goal", &nd);
+  if (na != nd)
+    throw Error("compute_reward: achieved_goal has " + std::to_string(na) +
+                " rows and desired_goal " + std::to_string(nd) + "; pass one desired per achieved");
+  Array out(na);
+  env.compute_reward(achieved.data(), desired.data(), static_cast<int>(na), out.mutable_data());
+  return out;
+}
+
+// One env plus the renderer its frames come from (made on the first render call: a GL context
+// costs ~0.1 s and most training never renders).
+class PyEnv {
+ public:
+  PyEnv(const std::string& name, const std::string& protocol, const std::string& maze_file) {
+    EnvOptions o;
+    o.protocol = protocol;
+    o.maze_file = maze_file;
+    env_ = make_env(name, o);
+  }
+
+  py::dict reset(std::optional<uint64_t> seed, const std::string& mode) {
+    const ResetMode m = parse_mode(mode);
+    GoalObs obs;
+    {
+      py::gil_scoped_release release;
+      obs = seed ? env_->reset(*seed, m) : env_->reset(m);
+    }
+    return to_dict(obs);
+  }
+
+  py::tuple step(const Array& action) {
+    const int ad = env_->spec().act_dim;
+    if (action.ndim() != 1 || action.shape(0) != ad)
+      throw Error("step: the action has shape " + shape_of(action) + "; it needs shape (" +
+                  std::to_string(ad) + ",), each value in [-1, 1]");
+    Vec a(action.data(), action.data() + ad);
+    StepResult r;
+    {
+      py::gil_scoped_release release;
+      r = env_->step(a);
+    }
+    return py::make_tuple(to_dict(r.obs), r.reward, r.terminated, r.truncated, info_dict(r.info));
+  }
+
+  py::array_t<uint8_t> render(int width, int height, const std::string& camera) {
+    RenderSettings s;
+    s.width = width;
+    s.height = height;
+    s.camera = camera;
+    if (!renderer_ || renderer_->width() != width || renderer_->height() != height ||
+        renderer_->settings().camera != camera)
+      renderer_ = std::make_unique<Renderer>(s);
+    std::vector<uint8_t> rgb;
+    {
+      py::gil_scoped_release release;
+      rgb = renderer_->render(*env_);
+    }
+    py::array_t<uint8_t> img({height, width, 3});
+    std::copy(rgb.begin(), rgb.end(), img.mutable_data());
+    return img;
+  }
+
+  const GoalEnv& env() const { return *env_; }
+  GoalEnv& env() { return *env_; }
+
+ private:
+  std::unique_ptr<GoalEnv> env_;
+  std::unique_ptr<Renderer> renderer_;
+};
+
+// Batched observations: n rows of each part.
+py::dict stack(const std::vector<const GoalObs*>& obs, const EnvSpec& s) {
+  const auto n = static_cast<py::ssize_t>(obs.size());
+  Array o({n, static_cast<py::ssize_t>(s.obs_dim)});
+  Array ag({n, static_cast<py::ssize_t>(s.goal_dim)});
+  Array dg({n, static_cast<py::ssize_t>(s.goal_dim)});
+  for (py::ssize_t i = 0; i < n; ++i) {
+    const GoalObs& g = *obs[static_cast<size_t>(i)];
+    std::copy(g.observation.begin(), g.observation.end(), o.mutable_data(i, 0));
+    std::copy(g.achieved_goal.begin(), g.achieved_goal.end(), ag.mutable_data(i, 0));
+    std::copy(g.desired_goal.begin(), g.desired_goal.end(), dg.mutable_data(i, 0));
+  }
+  py::dict d;
+  d["observation"] = o;
+  d["achieved_goal"] = ag;
+  d["desired_goal"] = dg;
+  return d;
+}
+
+py::dict stack(const std::vector<GoalObs>& obs, const EnvSpec& s) {
+  std::vector<const GoalObs*> p;
+  for (const GoalObs& o : obs) p.push_back(&o);
+  return stack(p, s);
+}
+
+class PyVecEnv {
+ public:
+  PyVecEnv(const std::string& name, int num_envs, int num_threads, const std::string& protocol,
+           const std::string& maze_file) {
+    EnvOptions o;
+    o.protocol = protocol;
+    o.maze_file = maze_file;
+    VecEnvSettings s;
+    s.num_envs = num_envs;
+    s.num_threads = num_threads;
+    s.auto_reset = true;
+    vec_ = std::make_unique<VecEnv>(name, o, s);
+  }
+
+  py::dict reset(std::optional<uint64_t> seed, const std::string& mode) {
+    const ResetMode m = parse_mode(mode);
+    std::vector<GoalObs> obs;
+    {
+      py::gil_scoped_release release;
+      obs = seed ? vec_->reset(*seed, m) : vec_->reset(m);
+    }
+    return stack(obs, vec_->spec());
+  }
+
+  // Gymnasium 0.29's same-step autoreset (SB3's VecEnv does the same): a copy whose episode
+  // ended is reset inside this call; the returned observation is the new episode's first, and
+  // infos["final_observation"] holds the ended episode's last (rows where
+  // infos["_final_observation"]).
+  py::tuple step(const Array& actions) {
+    const EnvSpec& s = vec_->spec();
+    const py::ssize_t n = vec_->num_envs();
+    if (actions.ndim() != 2 || actions.shape(0) != n || actions.shape(1) != s.act_dim)
+      throw Error("VecEnv.step: the actions have shape " + shape_of(actions) +
+                  "; they need shape (" + std::to_string(n) + ", " + std::to_string(s.act_dim) +
+                  "), one row per copy");
+    std::vector<double> a(actions.data(), actions.data() + actions.size());
+    const std::vector<VecStep>* steps = nullptr;
+    {
+      py::gil_scoped_release release;
+      steps = &vec_->step(a);
+    }
+    std::vector<const GoalObs*> next, last;
+    Array reward(n);
+    py::array_t<bool> terminated(n), truncated(n), success(n), ended(n);
+    Array distance(n);
+    for (py::ssize_t i = 0; i < n; ++i) {
+      const VecStep& v = (*steps)[static_cast<size_t>(i)];
+      next.push_back(&v.next_obs());
+      last.push_back(&v.result.obs);
+      reward.mutable_at(i) = v.result.reward;
+      terminated.mutable_at(i) = v.result.terminated;
+      truncated.mutable_at(i) = v.result.truncated;
+      success.mutable_at(i) = v.result.info.is_success;
+      distance.mutable_at(i) = v.result.info.distance;
+      ended.mutable_at(i) = v.reset;
+    }
+    py::dict infos;
+    infos["is_success"] = success;
+    infos["distance"] = distance;
+    infos["final_observation"] = stack(last, s);
+    infos["_final_observation"] = ended;
+    return py::make_tuple(stack(next, s), reward, terminated, truncated, infos);
+  }
+
+  int num_envs() const { return vec_->num_envs(); }
+  int num_threads() const { return vec_->num_threads(); }
+  const EnvSpec& spec() const { return vec_->spec(); }
+  const GoalEnv& env(int i) { return vec_->env(i); }
+
+ private:
+  std::unique_ptr<VecEnv> vec_;
+};
+
+}  // namespace
+}  // namespace dgrl
+
+PYBIND11_MODULE(_dgrl, m) {
+  using namespace dgrl;
+  m.doc() = "dgrl's goal envs (MuJoCo point and Ant mazes) in Gymnasium's conventions";
+  m.attr("__version__") = build_version();
+  // dgrl::Error (bad input: its one-line message names the field and the fix) is a ValueError
+  static py::exception<Error> error(m, "Error", PyExc_ValueError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const Error& e) {
+      error(e.what());
+    }
+  });
+
+  m.def("env_names", &env_names, "the registered task names");
+  m.def("env_protocols", &env_protocols, py::arg("name"),
+        "a task's named protocols, its default first (empty for a single unnamed protocol)");
+
+  py::class_<PyEnv>(m, "_Env")
+      .def(py::init<const std::string&, const std::string&, const std::string&>(), py::arg("name"),
+           py::arg("protocol") = "", py::arg("maze_file") = "")
+      .def("reset", &PyEnv::reset, py::arg("seed") = py::none(), py::arg("mode") = "train")
+      .def("step", &PyEnv::step, py::arg("action"))
+      .def(
+          "compute_reward",
+          [](const PyEnv& e, const Array& achieved, const Array& desired) {
+            return rewards(e.env(), achieved, desired);
+          },
+          py::arg("achieved_goal"), py::arg("desired_goal"))
+      .def("render", &PyEnv::render, py::arg("width") = 480, py::arg("height") = 480,
+           py::arg("camera") = "top")
+      .def("spec", [](const PyEnv& e) { return spec_dict(e.env().spec()); })
+      .def("rng_state", [](const PyEnv& e) { return py::bytes(e.env().rng_state()); })
+      .def("set_rng_state",
+           [](PyEnv& e, const py::bytes& s) { e.env().set_rng_state(std::string(s)); });
+
+  py::class_<PyVecEnv>(m, "_VecEnv")
+      .def(py::init<const std::string&, int, int, const std::string&, const std::string&>(),
+           py::arg("name"), py::arg("num_envs"), py::arg("num_threads") = 1,
+           py::arg("protocol") = "", py::arg("maze_file") = "")
+      .def("reset", &PyVecEnv::reset, py::arg("seed") = py::none(), py::arg("mode") = "train")
+      .def("step", &PyVecEnv::step, py::arg("actions"))
+      .def(
+          "compute_reward",
+          [](PyVecEnv& v, const Array& achieved, const Array& desired) {
+            return rewards(v.env(0), achieved, desired);
+          },
+          py::arg("achieved_goal"), py::arg("desired_goal"))
+      .def_property_readonly("num_envs", &PyVecEnv::num_envs)
+      .def_property_readonly("num_threads", &PyVecEnv::num_threads)
+      .def("spec", [](const PyVecEnv& v) { return spec_dict(v.spec()); })
+      .def_static("env_seed", &VecEnv::env_seed, py::arg("seed"), py::arg("index"));
+}
