@@ -15,6 +15,13 @@ option(DGRL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DGRL_BUILD_BENCH "Build benchmarks under bench/" ON)
 option(DGRL_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DGRL_PYTHON "Build the Python module (src/python) when pybind11 is found" ON)
+if(DGRL_PYTHON)
+  # The module is a shared object that links every library (the Agent class trains nothing but
+  # loads runs), so they are compiled position-independent. -fno-semantic-interposition keeps
+  # GCC inlining calls between a library's own global functions as it does without -fPIC.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options($<$<COMPILE_LANG_AND_ID:CXX,GNU>:-fno-semantic-interposition>)
+endif()
 option(DGRL_FUZZ "Build the libFuzzer harnesses in bench/fuzz (needs clang; see scripts/fuzz.sh)"
        OFF)
 

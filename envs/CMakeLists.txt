@@ -1,6 +1,4 @@
 dgrl_library(envs)
-# position-independent: the Python module (src/python, a shared object) links it
-set_target_properties(dgrl_envs PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(dgrl_envs PUBLIC dgrl::core PRIVATE mujoco::mujoco)
 target_compile_definitions(dgrl_envs PRIVATE DGRL_MAZE_DIR="${PROJECT_SOURCE_DIR}/configs/mazes")
 

@@ -52,5 +52,5 @@ if(TARGET dgrl_python)
   add_test(NAME Python.Module
            COMMAND ${DGRL_PYTHON_EXECUTABLE} -m unittest discover -s ${CMAKE_CURRENT_SOURCE_DIR}/python -v)
   set_tests_properties(Python.Module PROPERTIES ENVIRONMENT
-                       "PYTHONPATH=${PROJECT_BINARY_DIR}/python;OPENBLAS_NUM_THREADS=1")
+                       "PYTHONPATH=${PROJECT_BINARY_DIR}/python;OPENBLAS_NUM_THREADS=1;DGRL_EXE=$<TARGET_FILE:dgrl>;DGRL_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()

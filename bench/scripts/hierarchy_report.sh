@@ -15,7 +15,10 @@ kept=bench/results/runs/$task
 dirs=$(for d in $( (find "runs/$task" "$kept" -mindepth 1 -maxdepth 1 -type d 2>/dev/null || true) |
   sort); do
   if [[ $d == "$kept"/* && -d runs/$task/$(basename "$d") ]]; then continue; fi
+  if [[ -n ${EXCLUDE:-} ]] && echo "$(basename "$d")" | grep -Eq -- "$EXCLUDE"; then continue; fi
   if [[ -f $d/metrics.csv && $(wc -l <"$d/metrics.csv") -gt 1 ]]; then echo "$d"; fi; done)
+# EXCLUDE: run names left out (grep -E), e.g. a lost attempt kept for its curve that would pool
+# with its rerun as a second seed: EXCLUDE='_session20$' bench/scripts/hierarchy_report.sh antmaze_groups
 # EXTRA: more run directories to report beside them (the G ablation's G = 2 point is
 # antmaze/dgrl_hrac_s0: EXTRA=runs/antmaze/dgrl_hrac_s0 bench/scripts/hierarchy_report.sh antmaze_groups)
 for d in ${EXTRA:-}; do

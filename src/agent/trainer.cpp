@@ -704,6 +704,10 @@ void Trainer::override_planner(const std::vector<std::string>& overrides) {
     bridge_components(graph_, *geometry_, cfg_.planner.bridge_distance, cfg_.graph.window);
 }
 
+std::unique_ptr<HighLevelController> Trainer::make_controller(const std::string& name) {
+  return make_high_level(name, graph_, *agent_, cfg_.planner, geometry_.get(), manager_.get());
+}
+
 EvalResult Trainer::evaluate(const std::string& high_level, int episodes,
                              std::vector<EpisodeTrace>* traces, const StepHook& on_step,
                              const std::string& protocol) {
@@ -713,8 +717,7 @@ EvalResult Trainer::evaluate(const std::string& high_level, int episodes,
   if (env->spec().obs_dim != env_->spec().obs_dim || env->spec().goal_dim != env_->spec().goal_dim)
     throw Error("protocol " + protocol + " of " + cfg_.env +
                 " has other observation or goal sizes than the run's; choose another");
-  auto hl =
-      make_high_level(high_level, graph_, *agent_, cfg_.planner, geometry_.get(), manager_.get());
+  auto hl = make_controller(high_level);
   EvalResult r;
   r.env = cfg_.env;
   r.high_level = high_level;

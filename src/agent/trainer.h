@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "agent/high_level.h"
 #include "agent/settings.h"
 #include "core/goal_env.h"
 #include "graph/goal_graph.h"
@@ -136,6 +137,11 @@ class Trainer {
   void override_planner(const std::vector<std::string>& overrides);
   // the learned high level, or null when the run was trained with another high level
   const HRACManager* manager() const { return manager_.get(); }
+  // The high level `name` (graph | learned | none) over this run's graph, low level, geometry,
+  // manager and planner settings, as evaluate() runs it: for callers that step an env
+  // themselves (the Python module's Agent). It refers to this Trainer's state, so it must not
+  // outlive it; throws dgrl::Error for an unknown name or "learned" without a manager.
+  std::unique_ptr<HighLevelController> make_controller(const std::string& name);
 
  private:
   Trainer(const RunConfig& cfg, const std::string& run_dir, bool fresh);

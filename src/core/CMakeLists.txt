@@ -1,6 +1,4 @@
 dgrl_library(core)
-# position-independent: the Python module (src/python, a shared object) links it
-set_target_properties(dgrl_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(dgrl_core PUBLIC Eigen3::Eigen PRIVATE ${DGRL_YAML} nlohmann_json::nlohmann_json)
 
 # the commit the build comes from (core/build_info.h), refreshed on every build

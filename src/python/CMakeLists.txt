@@ -23,7 +23,7 @@ set(_pkg ${PROJECT_BINARY_DIR}/python/dgrl)
 # NO_EXTRAS: no LTO (it only lengthens the link of a module whose time is in MuJoCo)
 pybind11_add_module(dgrl_python NO_EXTRAS module.cpp)
 set_target_properties(dgrl_python PROPERTIES OUTPUT_NAME _dgrl LIBRARY_OUTPUT_DIRECTORY ${_pkg})
-target_link_libraries(dgrl_python PRIVATE dgrl::envs dgrl::core)
+target_link_libraries(dgrl_python PRIVATE dgrl::agent dgrl::envs dgrl::core)
 dgrl_warnings(dgrl_python)
 # the pure-Python files, copied next to the module on every build
 file(GLOB _py CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dgrl/*.py)

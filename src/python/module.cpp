@@ -15,12 +15,16 @@
 #include <string>
 #include <vector>
 
+#include "agent/high_level.h"
+#include "agent/trainer.h"
 #include "core/build_info.h"
 #include "core/error.h"
 #include "core/goal_env.h"
+#include "core/rng.h"
 #include "envs/registry.h"
 #include "envs/render.h"
 #include "envs/vec_env.h"
+#include "learning/threads.h"
 
 namespace py = pybind11;
 
@@ -265,6 +269,161 @@ class PyVecEnv {
   std::unique_ptr<VecEnv> vec_;
 };
 
+GoalObs from_dict(const py::dict& d, const EnvSpec& s) {
+  auto part = [&](const char* key, int dim) {
+    if (!d.contains(key))
+      throw Error(std::string("Agent: the observation has no '") + key +
+                  "'; pass the dict that reset() and step() return");
+    Array a = d[key].cast<Array>();
+    if (a.ndim() != 1 || a.shape(0) != dim)
+      throw Error(std::string("Agent: observation['") + key + "'] has shape " + shape_of(a) +
+                  "; this run's task needs (" + std::to_string(dim) + ",)");
+    return Vec(a.data(), a.data() + dim);
+  };
+  return {part("observation", s.obs_dim), part("achieved_goal", s.goal_dim),
+          part("desired_goal", s.goal_dim)};
+}
+
+// A trained run (or `dgrl export` model) opened for acting, the way `dgrl eval` runs it: per
+// step the high level's subgoal, then the low level's deterministic action (or the planner's
+// seeded random recovery action).
+class PyAgent {
+ public:
+  PyAgent(const std::string& run_dir, const std::string& high_level, const std::string& checkpoint,
+          const std::vector<std::string>& planner) {
+    pin_compute_threads();  // one libtorch / OpenBLAS thread: run several envs, not threads
+    tr_ = Trainer::open(run_dir, checkpoint);
+    std::vector<std::string> overrides;
+    for (const std::string& kv : planner) overrides.push_back("planner." + kv);
+    tr_->override_planner(overrides);
+    name_ = high_level.empty() ? tr_->config().high_level : high_level;
+    hl_ = tr_->make_controller(name_);
+    recover_ = Rng(derive_seed(static_cast<uint64_t>(tr_->config().seed), "eval-recover"));
+  }
+
+  void reset(const py::dict& obs) {
+    hl_->reset(from_dict(obs, tr_->env().spec()));
+    subgoal_ = {};
+  }
+
+  Array act(const py::dict& obs) {
+    const GoalObs o = from_dict(obs, tr_->env().spec());
+    Vec action(static_cast<size_t>(tr_->env().spec().act_dim));
+    {
+      py::gil_scoped_release release;
+      subgoal_ = hl_->subgoal(o);
+      if (hl_->act_at_random()) {
+        for (double& a : action) a = recover_.uniform(-1.0, 1.0);
+      } else {
+        tr_->agent().act(o.observation.data(), subgoal_, action.data());
+      }
+    }
+    return to_array(action);
+  }
+
+  py::dict subgoal() const {
+    py::dict d;
+    d["goal"] = to_array(subgoal_.goal);
+    if (subgoal_.is_code)
+      d["code"] = py::array_t<int32_t>(static_cast<py::ssize_t>(subgoal_.code.size()),
+                                       subgoal_.code.data());
+    else
+      d["code"] = py::none();
+    return d;
+  }
+
+  std::vector<int> plan() const {
+    const std::vector<int>* p = hl_->plan();
+    return p ? *p : std::vector<int>{};
+  }
+
+  py::dict stats() const {
+    py::dict d;
+    if (const PlannerStats* s = hl_->stats()) {
+      d["searches"] = s->searches;
+      d["replans"] = s->replans;
+      d["failures"] = s->failures;
+      d["limited"] = s->limited;
+      d["edges_blocked"] = s->edges_blocked;
+      d["edges_pruned"] = s->edges_pruned;
+      d["recoveries"] = s->recoveries;
+    }
+    return d;
+  }
+
+  // The goal graph as arrays: nodes (code tuples, the mean achieved goal of each, visits) and
+  // edges (from, to, search cost, observations, mean steps, pruned).
+  py::dict graph() const {
+    const GoalGraph& g = tr_->graph();
+    const auto n = static_cast<py::ssize_t>(g.num_nodes());
+    const auto e = static_cast<py::ssize_t>(g.num_edges());
+    const py::ssize_t groups = n ? static_cast<py::ssize_t>(g.node(0).code.size()) : 0;
+    py::array_t<int32_t> codes({n, groups});
+    Array proto({n, static_cast<py::ssize_t>(g.goal_dim())});
+    py::array_t<long long> visits(n), count(e);
+    py::array_t<int32_t> edges({e, py::ssize_t{2}});
+    Array cost(e), mean_steps(e);
+    py::array_t<bool> pruned(e);
+    for (py::ssize_t i = 0; i < n; ++i) {
+      const GraphNode& node = g.node(static_cast<int>(i));
+      std::copy(node.code.begin(), node.code.end(), codes.mutable_data(i, 0));
+      std::copy(node.mean_goal.begin(), node.mean_goal.end(), proto.mutable_data(i, 0));
+      visits.mutable_at(i) = node.visits;
+    }
+    for (py::ssize_t k = 0; k < e; ++k) {
+      const GraphEdge& ed = g.edge(static_cast<int>(k));
+      edges.mutable_at(k, 0) = ed.from;
+      edges.mutable_at(k, 1) = ed.to;
+      cost.mutable_at(k) = ed.cost;
+      count.mutable_at(k) = ed.count;
+      mean_steps.mutable_at(k) = ed.mean_steps;
+      pruned.mutable_at(k) = ed.pruned;
+    }
+    py::dict d;
+    d["codes"] = codes;
+    d["prototypes"] = proto;
+    d["visits"] = visits;
+    d["edges"] = edges;
+    d["cost"] = cost;
+    d["count"] = count;
+    d["mean_steps"] = mean_steps;
+    d["pruned"] = pruned;
+    return d;
+  }
+
+  std::string evaluate(const std::string& high_level, int episodes, const std::string& protocol) {
+    if (episodes < 1)
+      throw Error("Agent.evaluate: episodes is " + std::to_string(episodes) + "; use >= 1");
+    py::gil_scoped_release release;
+    return tr_->evaluate(high_level.empty() ? name_ : high_level, episodes, nullptr, {}, protocol)
+        .to_json();
+  }
+
+  py::dict config() const {
+    const RunConfig& c = tr_->config();
+    py::dict d;
+    d["env"] = c.env;
+    d["env_protocol"] = c.env_protocol;
+    d["maze_file"] = c.maze_file;
+    d["seed"] = c.seed;
+    // the seed of `dgrl eval`'s first reset (later episodes continue the env's stream)
+    d["eval_seed"] = derive_seed(static_cast<uint64_t>(c.seed), "eval");
+    d["trained_high_level"] = c.high_level;
+    d["high_level"] = name_;
+    d["steps"] = tr_->steps();
+    d["exported"] = tr_->exported();
+    d["spec"] = spec_dict(tr_->env().spec());
+    return d;
+  }
+
+ private:
+  std::unique_ptr<Trainer> tr_;
+  std::unique_ptr<HighLevelController> hl_;
+  std::string name_;
+  Subgoal subgoal_;
+  Rng recover_;
+};
+
 }  // namespace
 }  // namespace dgrl
 
@@ -320,4 +479,19 @@ PYBIND11_MODULE(_dgrl, m) {
       .def_property_readonly("num_threads", &PyVecEnv::num_threads)
       .def("spec", [](const PyVecEnv& v) { return spec_dict(v.spec()); })
       .def_static("env_seed", &VecEnv::env_seed, py::arg("seed"), py::arg("index"));
+
+  py::class_<PyAgent>(m, "_Agent")
+      .def(py::init<const std::string&, const std::string&, const std::string&,
+                    const std::vector<std::string>&>(),
+           py::arg("run_dir"), py::arg("high_level") = "", py::arg("checkpoint") = "",
+           py::arg("planner") = std::vector<std::string>{})
+      .def("reset", &PyAgent::reset, py::arg("obs"))
+      .def("act", &PyAgent::act, py::arg("obs"))
+      .def("subgoal", &PyAgent::subgoal)
+      .def("plan", &PyAgent::plan)
+      .def("stats", &PyAgent::stats)
+      .def("graph", &PyAgent::graph)
+      .def("evaluate", &PyAgent::evaluate, py::arg("high_level") = "", py::arg("episodes") = 10,
+           py::arg("protocol") = "")
+      .def("config", &PyAgent::config);
 }

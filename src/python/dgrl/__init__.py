@@ -38,7 +38,8 @@ except ImportError:  # pragma: no cover - depends on the machine
 import numpy as _np
 
 __version__ = _dgrl.__version__
-__all__ = ["Error", "GoalEnv", "VecEnv", "env_names", "env_protocols", "make", "register"]
+__all__ = ["Agent", "Error", "GoalEnv", "VecEnv", "env_names", "env_protocols", "load", "make",
+           "register"]
 
 _MODES = ("train", "eval")
 
@@ -154,6 +155,81 @@ class VecEnv:
 
     def close(self):
         pass
+
+
+class Agent:
+    """A trained run directory (or a ``dgrl export`` model) acting as ``dgrl eval`` runs it: each
+    ``act(obs)`` asks the high level for a subgoal (the goal-graph planner, HRAC's manager, or
+    the episode goal for ``"none"``), then the low level for its deterministic action.
+
+        agent = dgrl.load("runs/antmaze/graph_s0", planner={"prune_after": 1})
+        env = agent.make_env()
+        obs, _ = env.reset(seed=agent.config["eval_seed"], options={"mode": "eval"})
+        agent.reset(obs)
+        while True:
+            obs, reward, terminated, truncated, info = env.step(agent.act(obs))
+            agent.subgoal, agent.plan          # what it chased, and the planned graph nodes
+            if terminated or truncated:
+                break
+
+    ``high_level`` defaults to the one the run trained with; ``planner`` overrides planner
+    settings for acting (``dgrl eval RUN planner.KEY=VALUE``); ``checkpoint`` names a file in
+    the run's checkpoints/. libtorch and OpenBLAS are pinned to one thread each."""
+
+    def __init__(self, run_dir, high_level=None, checkpoint=None, planner=None):
+        overrides = [f"{k}={_setting(v)}" for k, v in (planner or {}).items()]
+        self._core = _dgrl._Agent(str(run_dir), high_level or "", checkpoint or "", overrides)
+        self.config = self._core.config()
+        self.spec_dict = self.config["spec"]
+
+    def make_env(self, protocol=None, **kwargs):
+        """A ``GoalEnv`` of the run's task, protocol and maze (or the named ``protocol``)."""
+        return GoalEnv(self.config["env"], protocol=protocol or self.config["env_protocol"],
+                       maze_file=self.config["maze_file"], **kwargs)
+
+    def reset(self, obs):
+        """Call with each episode's first observation: the high level starts a new episode."""
+        self._core.reset(obs)
+
+    def act(self, obs):
+        return self._core.act(obs)
+
+    @property
+    def subgoal(self):
+        """The latest act()'s subgoal: ``goal`` (world units) and ``code`` (its code tuple, or
+        None when the low level chases a raw goal)."""
+        return self._core.subgoal()
+
+    @property
+    def plan(self):
+        """The current plan as graph-node indices (rows of ``graph()``); empty without one."""
+        return self._core.plan()
+
+    def stats(self):
+        """Planner counters since the agent was made (searches, replans, failures, ...)."""
+        return self._core.stats()
+
+    def graph(self):
+        """The goal graph as arrays: ``codes`` (N, G), ``prototypes`` (N, goal_dim), ``visits``
+        (N,), ``edges`` (E, 2) node indices, ``cost``, ``count``, ``mean_steps``, ``pruned``."""
+        return self._core.graph()
+
+    def evaluate(self, episodes=10, high_level=None, protocol=None):
+        """``dgrl eval``'s protocol in C++ (its own env and seeds): the result as a dict."""
+        import json
+
+        return json.loads(self._core.evaluate(high_level or "", episodes, protocol or ""))
+
+
+def _setting(v):
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    return str(v)
+
+
+def load(run_dir, **kwargs):
+    """``Agent(run_dir, **kwargs)``."""
+    return Agent(run_dir, **kwargs)
 
 
 def make(name, **kwargs):
