@@ -15,6 +15,10 @@ option(DGRL_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DGRL_BUILD_BENCH "Build benchmarks under bench/" ON)
 option(DGRL_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DGRL_PYTHON "Build the Python module (src/python) when pybind11 is found" ON)
+if(DGRL_SANITIZE OR DGRL_FUZZ)
+  # a sanitized module imports only with the sanitizer runtime preloaded into python itself
+  set(DGRL_PYTHON OFF)
+endif()
 if(DGRL_PYTHON)
   # The module is a shared object that links every library (the Agent class trains nothing but
   # loads runs), so they are compiled position-independent. -fno-semantic-interposition keeps
