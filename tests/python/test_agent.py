@@ -14,6 +14,11 @@ TINY = ("total_steps=900 train.warmup_steps=300 train.eval_interval=300 train.ev
         "train.final_eval_episodes=2 train.checkpoint_interval=300 train.graph_interval=300 "
         "low.td3.hidden=32,32 low.td3.batch_size=32 low.vq.hidden=16 low.vq.codes=8 "
         "planner.min_nodes=2 replay.capacity=20000").split()
+# HRAC's manager as the high level (tests/agent/trainer_test.cpp's tiny_learned_config)
+LEARNED = ("high_level=learned hrac.k=5 hrac.scale=4 hrac.hidden=32,32 hrac.batch_size=16 "
+           "hrac.adj_hidden=16 hrac.adj_epochs=2 hrac.adj_pairs_per_epoch=256 "
+           "hrac.adj_interval=500 hrac.correction_samples=4 replay.goal_source=subgoal "
+           "replay.her_strategy=none").split()
 
 
 class AgentApi(unittest.TestCase):
@@ -24,8 +29,11 @@ class AgentApi(unittest.TestCase):
             raise unittest.SkipTest("DGRL_EXE and DGRL_SOURCE_DIR are set by ctest")
         cls.tmp = tempfile.mkdtemp(prefix="dgrl_py_agent_")
         cls.run_dir = os.path.join(cls.tmp, "run")
-        subprocess.run([exe, "train", os.path.join(src, "configs/pointmaze_u.yaml"), *TINY,
-                        "--out", cls.run_dir], check=True, capture_output=True)
+        cls.learned_dir = os.path.join(cls.tmp, "learned")
+        config = os.path.join(src, "configs/pointmaze_u.yaml")
+        for out, extra in ((cls.run_dir, []), (cls.learned_dir, LEARNED)):
+            subprocess.run([exe, "train", config, *TINY, *extra, "--out", out], check=True,
+                           capture_output=True)
 
     @classmethod
     def tearDownClass(cls):
@@ -45,8 +53,9 @@ class AgentApi(unittest.TestCase):
                 return steps, info, subgoals
 
     def test_stepping_from_python_is_what_dgrl_eval_runs(self):
-        for high_level in ("graph", "none"):
-            agent = dgrl.load(self.run_dir, high_level=high_level)
+        for run_dir, high_level in ((self.run_dir, "graph"), (self.run_dir, "none"),
+                                    (self.learned_dir, "learned"), (self.learned_dir, "graph")):
+            agent = dgrl.load(run_dir, high_level=high_level)
             self.assertEqual(agent.config["high_level"], high_level)
             steps, info, subgoals = self.episode(agent, agent.make_env())
             ref = agent.evaluate(episodes=1)
