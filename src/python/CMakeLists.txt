@@ -25,9 +25,12 @@ pybind11_add_module(dgrl_python NO_EXTRAS module.cpp)
 set_target_properties(dgrl_python PROPERTIES OUTPUT_NAME _dgrl LIBRARY_OUTPUT_DIRECTORY ${_pkg})
 target_link_libraries(dgrl_python PRIVATE dgrl::agent dgrl::envs dgrl::core)
 dgrl_warnings(dgrl_python)
-# the pure-Python files, copied next to the module on every build
+# the pure-Python files next to the module; configure_file tracks each one, so an edit
+# re-runs the configure step on the next build (a copy after linking would miss edits that
+# relink nothing)
 file(GLOB _py CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dgrl/*.py)
-add_custom_command(TARGET dgrl_python POST_BUILD
-  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${_py} ${_pkg}
-  COMMENT "dgrl Python package -> ${_pkg}")
+foreach(_f ${_py})
+  get_filename_component(_name ${_f} NAME)
+  configure_file(${_f} ${_pkg}/${_name} COPYONLY)
+endforeach()
 set(DGRL_PYTHON_EXECUTABLE ${Python_EXECUTABLE} PARENT_SCOPE)

@@ -9,8 +9,10 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -32,6 +34,17 @@ namespace dgrl {
 namespace {
 
 using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// The GIL released and the object's own mutex held: every wrapper touches its C++ state only
+// inside one of these, so two Python threads sharing an object take turns (VecEnv's pool runs
+// one step at a time; a MuJoCo state is not to be stepped twice at once). Members unwind in
+// reverse: the mutex is let go before the GIL is taken back, so a thread waiting on the mutex
+// while holding the GIL cannot deadlock with this one. Nothing in here may touch a Python object.
+struct Released {
+  py::gil_scoped_release gil;
+  std::lock_guard<std::mutex> lock;
+  explicit Released(std::mutex& m) : gil(), lock(m) {}
+};
 
 ResetMode parse_mode(const std::string& mode) {
   if (mode == "train") return ResetMode::kTrain;
@@ -125,8 +138,9 @@ class PyEnv {
     const ResetMode m = parse_mode(mode);
     GoalObs obs;
     {
-      py::gil_scoped_release release;
+      Released r(mutex_);
       obs = seed ? env_->reset(*seed, m) : env_->reset(m);
+      was_reset_ = true;
     }
     return to_dict(obs);
   }
@@ -139,7 +153,7 @@ class PyEnv {
     Vec a(action.data(), action.data() + ad);
     StepResult r;
     {
-      py::gil_scoped_release release;
+      Released lock(mutex_);
       r = env_->step(a);
     }
     return py::make_tuple(to_dict(r.obs), r.reward, r.terminated, r.truncated, info_dict(r.info));
@@ -150,12 +164,15 @@ class PyEnv {
     s.width = width;
     s.height = height;
     s.camera = camera;
-    if (!renderer_ || renderer_->width() != width || renderer_->height() != height ||
-        renderer_->settings().camera != camera)
-      renderer_ = std::make_unique<Renderer>(s);
     std::vector<uint8_t> rgb;
     {
-      py::gil_scoped_release release;
+      Released r(mutex_);
+      // a frame before the first reset would show an empty scene (positions not computed)
+      if (!was_reset_)
+        throw Error(env_->spec().name + ": render() before reset() (call reset first)");
+      if (!renderer_ || renderer_->width() != width || renderer_->height() != height ||
+          renderer_->settings().camera != camera)
+        renderer_ = std::make_unique<Renderer>(s);
       rgb = renderer_->render(*env_);
     }
     py::array_t<uint8_t> img({height, width, 3});
@@ -163,12 +180,23 @@ class PyEnv {
     return img;
   }
 
+  std::string rng_state() {
+    Released r(mutex_);
+    return env_->rng_state();
+  }
+  void set_rng_state(const std::string& state) {
+    Released r(mutex_);
+    env_->set_rng_state(state);
+  }
+
+  // spec() and compute_reward() read what construction fixed: no lock needed
   const GoalEnv& env() const { return *env_; }
-  GoalEnv& env() { return *env_; }
 
  private:
   std::unique_ptr<GoalEnv> env_;
   std::unique_ptr<Renderer> renderer_;
+  bool was_reset_ = false;
+  std::mutex mutex_;
 };
 
 // Batched observations: n rows of each part.
@@ -214,7 +242,7 @@ class PyVecEnv {
     const ResetMode m = parse_mode(mode);
     std::vector<GoalObs> obs;
     {
-      py::gil_scoped_release release;
+      Released r(mutex_);
       obs = seed ? vec_->reset(*seed, m) : vec_->reset(m);
     }
     return stack(obs, vec_->spec());
@@ -232,17 +260,22 @@ class PyVecEnv {
                   "; they need shape (" + std::to_string(n) + ", " + std::to_string(s.act_dim) +
                   "), one row per copy");
     std::vector<double> a(actions.data(), actions.data() + actions.size());
-    const std::vector<VecStep>* steps = nullptr;
+    // every row checked before any copy steps: a bad row must not cost the others a transition
+    for (size_t k = 0; k < a.size(); ++k)
+      if (!std::isfinite(a[k]))
+        throw Error("VecEnv.step: actions[" + std::to_string(k / s.act_dim) + ", " +
+                    std::to_string(k % s.act_dim) + "] is not finite; no copy was stepped");
+    std::vector<VecStep> steps;
     {
-      py::gil_scoped_release release;
-      steps = &vec_->step(a);
+      Released r(mutex_);
+      steps = vec_->step(a);  // a copy: the pool's own vector is the next call's
     }
     std::vector<const GoalObs*> next, last;
     Array reward(n);
     py::array_t<bool> terminated(n), truncated(n), success(n), ended(n);
     Array distance(n);
     for (py::ssize_t i = 0; i < n; ++i) {
-      const VecStep& v = (*steps)[static_cast<size_t>(i)];
+      const VecStep& v = steps[static_cast<size_t>(i)];
       next.push_back(&v.next_obs());
       last.push_back(&v.result.obs);
       reward.mutable_at(i) = v.result.reward;
@@ -252,21 +285,32 @@ class PyVecEnv {
       distance.mutable_at(i) = v.result.info.distance;
       ended.mutable_at(i) = v.reset;
     }
+    // final_info: the ended episodes' last info dicts (None for the other rows), as Gymnasium
+    // 0.29 gives them
+    py::list fi;
+    for (py::ssize_t i = 0; i < n; ++i) {
+      const VecStep& v = steps[static_cast<size_t>(i)];
+      fi.append(v.reset ? py::object(info_dict(v.result.info)) : py::object(py::none()));
+    }
+    py::object final_info = py::module_::import("numpy").attr("array")(fi, py::arg("dtype") = "O");
     py::dict infos;
     infos["is_success"] = success;
     infos["distance"] = distance;
     infos["final_observation"] = stack(last, s);
     infos["_final_observation"] = ended;
+    infos["final_info"] = final_info;
+    infos["_final_info"] = ended;
     return py::make_tuple(stack(next, s), reward, terminated, truncated, infos);
   }
 
   int num_envs() const { return vec_->num_envs(); }
   int num_threads() const { return vec_->num_threads(); }
   const EnvSpec& spec() const { return vec_->spec(); }
-  const GoalEnv& env(int i) { return vec_->env(i); }
+  const GoalEnv& env(int i) { return vec_->env(i); }  // for compute_reward: fixed at construction
 
  private:
   std::unique_ptr<VecEnv> vec_;
+  std::mutex mutex_;
 };
 
 GoalObs from_dict(const py::dict& d, const EnvSpec& s) {
@@ -302,15 +346,23 @@ class PyAgent {
   }
 
   void reset(const py::dict& obs) {
-    hl_->reset(from_dict(obs, tr_->env().spec()));
+    const GoalObs o = from_dict(obs, tr_->env().spec());
+    Released r(mutex_);
+    hl_->reset(o);
     subgoal_ = {};
+    was_reset_ = true;
   }
 
   Array act(const py::dict& obs) {
     const GoalObs o = from_dict(obs, tr_->env().spec());
     Vec action(static_cast<size_t>(tr_->env().spec().act_dim));
     {
-      py::gil_scoped_release release;
+      Released r(mutex_);
+      // the high level's episode (its plan, a manager's k-step clock) starts at reset
+      if (!was_reset_)
+        throw Error(
+            "Agent.act() before Agent.reset(obs): call reset with each episode's first "
+            "observation");
       subgoal_ = hl_->subgoal(o);
       if (hl_->act_at_random()) {
         for (double& a : action) a = recover_.uniform(-1.0, 1.0);
@@ -321,25 +373,36 @@ class PyAgent {
     return to_array(action);
   }
 
-  py::dict subgoal() const {
+  py::dict subgoal() {
+    Subgoal sg;
+    {
+      Released r(mutex_);
+      sg = subgoal_;
+    }
     py::dict d;
-    d["goal"] = to_array(subgoal_.goal);
-    if (subgoal_.is_code)
-      d["code"] = py::array_t<int32_t>(static_cast<py::ssize_t>(subgoal_.code.size()),
-                                       subgoal_.code.data());
+    d["goal"] = to_array(sg.goal);
+    if (sg.is_code)
+      d["code"] = py::array_t<int32_t>(static_cast<py::ssize_t>(sg.code.size()), sg.code.data());
     else
       d["code"] = py::none();
     return d;
   }
 
-  std::vector<int> plan() const {
+  std::vector<int> plan() {
+    Released r(mutex_);
     const std::vector<int>* p = hl_->plan();
     return p ? *p : std::vector<int>{};
   }
 
-  py::dict stats() const {
+  py::dict stats() {
+    std::optional<PlannerStats> ps;
+    {
+      Released r(mutex_);
+      if (const PlannerStats* p = hl_->stats()) ps = *p;
+    }
     py::dict d;
-    if (const PlannerStats* s = hl_->stats()) {
+    if (ps) {
+      const PlannerStats* s = &*ps;
       d["searches"] = s->searches;
       d["replans"] = s->replans;
       d["failures"] = s->failures;
@@ -394,7 +457,7 @@ class PyAgent {
   std::string evaluate(const std::string& high_level, int episodes, const std::string& protocol) {
     if (episodes < 1)
       throw Error("Agent.evaluate: episodes is " + std::to_string(episodes) + "; use >= 1");
-    py::gil_scoped_release release;
+    Released r(mutex_);
     return tr_->evaluate(high_level.empty() ? name_ : high_level, episodes, nullptr, {}, protocol)
         .to_json();
   }
@@ -422,6 +485,8 @@ class PyAgent {
   std::string name_;
   Subgoal subgoal_;
   Rng recover_;
+  bool was_reset_ = false;
+  std::mutex mutex_;
 };
 
 }  // namespace
@@ -459,9 +524,8 @@ PYBIND11_MODULE(_dgrl, m) {
       .def("render", &PyEnv::render, py::arg("width") = 480, py::arg("height") = 480,
            py::arg("camera") = "top")
       .def("spec", [](const PyEnv& e) { return spec_dict(e.env().spec()); })
-      .def("rng_state", [](const PyEnv& e) { return py::bytes(e.env().rng_state()); })
-      .def("set_rng_state",
-           [](PyEnv& e, const py::bytes& s) { e.env().set_rng_state(std::string(s)); });
+      .def("rng_state", [](PyEnv& e) { return py::bytes(e.rng_state()); })
+      .def("set_rng_state", [](PyEnv& e, const py::bytes& s) { e.set_rng_state(std::string(s)); });
 
   py::class_<PyVecEnv>(m, "_VecEnv")
       .def(py::init<const std::string&, int, int, const std::string&, const std::string&>(),

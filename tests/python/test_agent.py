@@ -95,6 +95,11 @@ class AgentApi(unittest.TestCase):
         self.assertIn("not a run directory", str(e.exception))
         with self.assertRaises(dgrl.Error) as e:
             dgrl.load(self.run_dir, high_level="learned")  # trained without a manager
+        fresh = dgrl.load(self.run_dir)
+        obs, _ = fresh.make_env().reset(seed=0)
+        with self.assertRaises(dgrl.Error) as e:
+            fresh.act(obs)  # the high level's episode starts at reset
+        self.assertIn("reset", str(e.exception))
         obs_dim = agent.spec_dict["obs_dim"]
         with self.assertRaises(dgrl.Error) as e:
             agent.act({"observation": np.zeros(obs_dim + 1)})

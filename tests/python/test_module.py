@@ -1,5 +1,6 @@
 """The Python module (src/python) against the C++ envs it wraps: real MuJoCo, no fakes."""
 
+import threading
 import unittest
 
 import numpy as np
@@ -7,9 +8,9 @@ import numpy as np
 import dgrl
 
 
-def rollout(env, seed, steps, mode="train"):
+def rollout(env, seed, steps, mode="train", action_seed=0):
     obs, _ = env.reset(seed=seed, options={"mode": mode})
-    rng = np.random.default_rng(seed)
+    rng = np.random.default_rng(action_seed)
     out = [obs["observation"].copy()]
     for _ in range(steps):
         obs, *_ = env.step(rng.uniform(-1, 1, env.action_space.shape))
@@ -72,6 +73,14 @@ class GoalEnvApi(unittest.TestCase):
                 break
         self.assertTrue(terminated or (truncated and t == limit))
 
+    def test_compute_terminated_and_truncated_follow_step(self):
+        env = dgrl.make("pointmaze-u")
+        achieved = np.array([[0.0, 0.0], [0.0, 0.0]])
+        desired = np.array([[0.1, 0.0], [5.0, 0.0]])
+        np.testing.assert_array_equal(env.compute_terminated(achieved, desired), [True, False])
+        self.assertIs(env.compute_terminated(achieved[1], desired[1]), False)
+        np.testing.assert_array_equal(env.compute_truncated(achieved, desired), [False, False])
+
     def test_compute_reward_is_vectorized(self):
         env = dgrl.make("pointmaze-u")
         achieved = np.array([[0.0, 0.0], [0.0, 0.0], [3.0, 4.0]])
@@ -82,11 +91,22 @@ class GoalEnvApi(unittest.TestCase):
         self.assertIn("rows", str(e.exception))
 
     def test_the_same_seed_gives_the_same_trajectory(self):
+        # the same actions throughout: only the env's seed differs between a and c
         a = rollout(dgrl.make("antmaze"), 7, 40)
         b = rollout(dgrl.make("antmaze"), 7, 40)
         c = rollout(dgrl.make("antmaze"), 8, 40)
         np.testing.assert_array_equal(a, b)
-        self.assertFalse(np.array_equal(a, c))
+        self.assertFalse(np.array_equal(a[0], c[0]))  # the start's joint noise comes from the seed
+
+    def test_unseeded_envs_differ_as_gymnasium_ones_do(self):
+        goals = [dgrl.make("pointmaze-u").reset()[0]["desired_goal"] for _ in range(3)]
+        self.assertFalse(all(np.array_equal(goals[0], g) for g in goals[1:]))
+        env = dgrl.make("pointmaze-u")
+        env.reset(seed=4)
+        after, _ = env.reset()  # continues the seeded stream
+        env2 = dgrl.make("pointmaze-u")
+        env2.reset(seed=4)
+        np.testing.assert_array_equal(after["desired_goal"], env2.reset()[0]["desired_goal"])
 
     def test_the_rng_state_replays_an_episode(self):
         env = dgrl.make("pointmaze-u")
@@ -108,11 +128,18 @@ class GoalEnvApi(unittest.TestCase):
         self.assertIn("'eval'", str(e.exception))
         with self.assertRaises(dgrl.Error):
             env.render()  # made without render_mode
+        for seed in (-1, 2**64, 1.5, True):
+            with self.assertRaises(dgrl.Error) as e:
+                env.reset(seed=seed)
+            self.assertIn("2**64", str(e.exception))
         with self.assertRaises(dgrl.Error):
             dgrl.make("antmaze", protocol="nope")
 
     def test_render_gives_an_rgb_frame(self):
         env = dgrl.make("pointmaze-u", render_mode="rgb_array", width=64, height=48)
+        with self.assertRaises(dgrl.Error) as e:
+            env.render()  # nothing to show before the first reset
+        self.assertIn("reset", str(e.exception))
         env.reset(seed=0)
         frame = env.render()
         self.assertEqual((frame.shape, frame.dtype), ((48, 64, 3), np.uint8))
@@ -120,7 +147,7 @@ class GoalEnvApi(unittest.TestCase):
 
 
 class VecEnvApi(unittest.TestCase):
-    def run_copies(self, threads, steps=60):
+    def run_copies(self, threads, steps=330):  # PointMaze-U's limit is 300: every copy resets
         vec = dgrl.VecEnv("pointmaze-u", num_envs=3, num_threads=threads)
         obs, _ = vec.reset(seed=5)
         rng = np.random.default_rng(0)
@@ -135,8 +162,9 @@ class VecEnvApi(unittest.TestCase):
         return np.array(trace), vec, ended
 
     def test_copies_are_seeded_by_index_whatever_the_thread_count(self):
-        one, vec, _ = self.run_copies(1)
+        one, vec, ended = self.run_copies(1)
         two, vec2, _ = self.run_copies(2)
+        self.assertGreaterEqual(ended, 3)  # the autoresets are part of what is compared
         self.assertEqual((vec.num_threads, vec2.num_threads), (1, 2))
         np.testing.assert_array_equal(one, two)
         self.assertFalse(np.array_equal(one[:, 0], one[:, 1]))  # copies differ from each other
@@ -152,12 +180,54 @@ class VecEnvApi(unittest.TestCase):
             obs, _, terminated, truncated, infos = vec.step(np.zeros((2, 2)))
             if (terminated | truncated).any():
                 break
-        i = int(np.flatnonzero(terminated | truncated)[0])
-        last = infos["final_observation"]["observation"][i]
-        self.assertFalse(np.array_equal(last, obs["observation"][i]))
+        done = terminated | truncated
+        i = int(np.flatnonzero(done)[0])
+        final = infos["final_observation"]
+        self.assertFalse(np.array_equal(final["observation"][i], obs["observation"][i]))
+        # the ended episode's info belongs to its final observation, not to the new episode's
+        self.assertAlmostEqual(infos["distance"][i],
+                               np.linalg.norm(final["achieved_goal"][i] - final["desired_goal"][i]))
+        self.assertEqual(infos["final_info"][i]["distance"], infos["distance"][i])
+        for j in np.flatnonzero(~done):  # rows that did not end: final = next observation
+            np.testing.assert_array_equal(final["observation"][j], obs["observation"][j])
+            self.assertIsNone(infos["final_info"][j])
         with self.assertRaises(dgrl.Error) as e:
             vec.step(np.zeros((3, 2)))
         self.assertIn("(2, 2)", str(e.exception))
+
+    def test_a_bad_row_steps_no_copy(self):
+        vec = dgrl.VecEnv("pointmaze-u", num_envs=3)
+        before, _ = vec.reset(seed=2)
+        actions = np.full((3, 2), 0.5)
+        actions[1, 0] = np.nan
+        with self.assertRaises(dgrl.Error) as e:
+            vec.step(actions)
+        self.assertIn("actions[1, 0]", str(e.exception))
+        ref = dgrl.VecEnv("pointmaze-u", num_envs=3)
+        ref.reset(seed=2)
+        actions[1, 0] = 0.5
+        np.testing.assert_array_equal(vec.step(actions)[0]["observation"],
+                                      ref.step(actions)[0]["observation"])
+
+    def test_threads_sharing_one_vec_env_take_turns(self):
+        vec = dgrl.VecEnv("pointmaze-u", num_envs=4, num_threads=2)
+        vec.reset(seed=0)
+        errors = []
+
+        def worker():
+            try:
+                for _ in range(300):
+                    vec.step(np.zeros((4, 2)))
+            except Exception as e:  # noqa: BLE001 - reported below
+                errors.append(e)
+
+        threads = [threading.Thread(target=worker) for _ in range(4)]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join(timeout=60)
+        self.assertFalse(any(t.is_alive() for t in threads), "a thread hung")
+        self.assertEqual(errors, [])
 
 
 if __name__ == "__main__":

@@ -51,6 +51,19 @@ def _mode(options, default):
     return mode
 
 
+def _seed(seed, first):
+    """The seed reset() hands to C++: the caller's, checked, or on an unseeded first reset one
+    drawn from OS entropy (Gymnasium's rule: unseeded envs differ). None afterwards: the env
+    continues its own stream."""
+    if seed is None:
+        if not first:
+            return None
+        return int(_np.random.SeedSequence().generate_state(1, _np.uint64)[0])
+    if isinstance(seed, bool) or not isinstance(seed, (int, _np.integer)) or not 0 <= seed < 2**64:
+        raise Error(f"reset: seed is {seed!r}; use an integer in [0, 2**64) or None")
+    return int(seed)
+
+
 def _observation_space(spec):
     inf = _np.inf
     box = lambda n: _spaces.Box(-inf, inf, shape=(n,), dtype=_np.float64)  # noqa: E731
@@ -61,6 +74,13 @@ def _observation_space(spec):
             "desired_goal": box(spec["goal_dim"]),
         }
     )
+
+
+def _within(spec, achieved_goal, desired_goal):
+    d = _np.linalg.norm(_np.asarray(achieved_goal, dtype=_np.float64)
+                        - _np.asarray(desired_goal, dtype=_np.float64), axis=-1)
+    out = d <= spec["success_threshold"]
+    return bool(out) if out.ndim == 0 else out
 
 
 def _reward(core, achieved_goal, desired_goal):
@@ -84,6 +104,7 @@ class GoalEnv(_Base):
         self.mode = _mode({"mode": mode}, "train")
         self.render_mode = render_mode
         self._frame = (width, height, camera)
+        self._seeded = False
         self.observation_space = _observation_space(self.spec_dict)
         self.action_space = _spaces.Box(-1.0, 1.0, shape=(self.spec_dict["act_dim"],),
                                         dtype=_np.float32)
@@ -95,7 +116,8 @@ class GoalEnv(_Base):
     def reset(self, *, seed=None, options=None):
         if _gym is not None:
             super().reset(seed=seed)  # seeds self.np_random, as gymnasium.Env expects
-        obs = self._core.reset(seed, _mode(options, self.mode))
+        obs = self._core.reset(_seed(seed, not self._seeded), _mode(options, self.mode))
+        self._seeded = True
         return obs, {"is_success": False}
 
     def step(self, action):
@@ -104,6 +126,16 @@ class GoalEnv(_Base):
     def compute_reward(self, achieved_goal, desired_goal, info=None):
         """Rewards of (n, goal_dim) rows (a float for one row), as the env's step gives them."""
         return _reward(self._core, achieved_goal, desired_goal)
+
+    def compute_terminated(self, achieved_goal, desired_goal, info=None):
+        """Success, as step()'s ``terminated``: within the task's threshold (gymnasium-robotics'
+        GoalEnv method)."""
+        return _within(self.spec_dict, achieved_goal, desired_goal)
+
+    def compute_truncated(self, achieved_goal, desired_goal, info=None):
+        """False: truncation is the time limit alone, which step() reports."""
+        shape = _np.shape(achieved_goal)[:-1]
+        return False if shape == () else _np.zeros(shape, dtype=bool)
 
     def render(self):
         if self.render_mode != "rgb_array":
@@ -125,10 +157,12 @@ class GoalEnv(_Base):
 
 class VecEnv:
     """``num_envs`` copies stepped on ``num_threads`` C++ threads. Copy i is seeded with
-    ``VecEnv.env_seed(seed, i)``, so its trajectory is the same for any thread count. A copy whose
-    episode ended restarts inside ``step()`` (same-step autoreset, as SB3's VecEnv and Gymnasium
-    0.29): the returned observation is the new episode's first, and
-    ``infos["final_observation"]`` holds the last one where ``infos["_final_observation"]``."""
+    ``VecEnv.env_seed(seed, i)`` (an unseeded first reset draws ``seed`` from OS entropy), so its
+    trajectory is the same for any thread count. A copy whose episode ended restarts inside
+    ``step()`` (Gymnasium 0.29's same-step autoreset): the returned observation is the new
+    episode's first; ``infos["final_observation"]`` and ``infos["final_info"]`` hold the ended
+    episode's last where ``infos["_final_observation"]``. Not a ``gymnasium.vector.VectorEnv``:
+    its spaces are the single ones (``single_observation_space``, ``single_action_space``)."""
 
     env_seed = staticmethod(_dgrl._VecEnv.env_seed)
 
@@ -142,9 +176,11 @@ class VecEnv:
         self.single_observation_space = _observation_space(self.spec_dict)
         self.single_action_space = _spaces.Box(-1.0, 1.0, shape=(self.spec_dict["act_dim"],),
                                                dtype=_np.float32)
+        self._seeded = False
 
     def reset(self, *, seed=None, options=None):
-        obs = self._core.reset(seed, _mode(options, self.mode))
+        obs = self._core.reset(_seed(seed, not self._seeded), _mode(options, self.mode))
+        self._seeded = True
         return obs, {"is_success": _np.zeros(self.num_envs, dtype=bool)}
 
     def step(self, actions):
