@@ -35,6 +35,8 @@ except ImportError:  # pragma: no cover - depends on the machine
 
     _Base = object
 
+import json as _json
+
 import numpy as _np
 
 __version__ = _dgrl.__version__
@@ -252,9 +254,7 @@ class Agent:
 
     def evaluate(self, episodes=10, high_level=None, protocol=None):
         """``dgrl eval``'s protocol in C++ (its own env and seeds): the result as a dict."""
-        import json
-
-        return json.loads(self._core.evaluate(high_level or "", episodes, protocol or ""))
+        return _json.loads(self._core.evaluate(high_level or "", episodes, protocol or ""))
 
 
 def _setting(v):
