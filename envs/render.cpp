@@ -21,6 +21,7 @@
 #include <thread>
 
 #include "core/error.h"
+#include "core/fs.h"
 #include "core/rng.h"
 
 namespace dgrl {
@@ -711,12 +712,21 @@ void write_png(const std::string& path, const std::vector<uint8_t>& rgb, int wid
   img.width = static_cast<png_uint_32>(width);
   img.height = static_cast<png_uint_32>(height);
   img.format = PNG_FORMAT_RGB;
-  if (!png_image_write_to_file(&img, path.c_str(), 0, rgb.data(), width * 3, nullptr)) {
+  // encoded in memory first, then written atomically: an interrupted write leaves no cut PNG
+  png_alloc_size_t bytes = 0;
+  std::string buf;
+  bool ok = png_image_write_to_memory(&img, nullptr, &bytes, 0, rgb.data(), width * 3, nullptr);
+  if (ok) {
+    buf.resize(bytes);
+    ok = png_image_write_to_memory(&img, buf.data(), &bytes, 0, rgb.data(), width * 3, nullptr);
+    buf.resize(bytes);
+  }
+  if (!ok) {
     const std::string msg = img.message;
     png_image_free(&img);
-    throw Error(path + ": cannot write the PNG (" + msg +
-                "; check that the directory exists and is writable)");
+    throw Error(path + ": cannot encode the PNG (" + msg + ")");
   }
+  write_file_atomic(path, buf);
 }
 
 std::vector<uint8_t> read_png(const std::string& path, int* width, int* height) {

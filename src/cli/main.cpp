@@ -25,6 +25,7 @@
 #include "core/fs.h"
 #include "core/heap.h"
 #include "core/maze_spec.h"
+#include "demo_command.h"
 #include "envs/registry.h"
 #include "graph/search.h"
 #include "learning/low_level.h"
@@ -518,6 +519,9 @@ int main(int argc, char** argv) {
   cli::BenchRenderCommand bench_render_cmd;
   auto* brender = cli::add_bench_render_command(*bench, bench_render_cmd);
 
+  cli::DemoFactorizationCommand demo_fact;
+  auto* demo_factc = cli::add_demo_command(app, demo_fact);
+
   auto* envs = app.add_subcommand("envs", "list the registered tasks and their protocols");
   bool envs_json = false;
   envs->add_flag("--json", envs_json, "print JSON");
@@ -547,6 +551,7 @@ int main(int argc, char** argv) {
     if (*gexport) return cli::graph_export(gx);
     if (*plotc) return cli::plot(pc);
     if (*renderc) return cli::render(render_cmd);
+    if (*demo_factc) return cli::demo_factorization(demo_fact);
     if (*brender) return cli::bench_render(bench_render_cmd);
     if (*bblas) return cli::bench_blas(bblas_opts, self_exe(argv[0]));
     if (*bagents)

@@ -144,6 +144,8 @@ TEST(Cli, BadInputGetsOneLineAndExitCode2) {
       {"bench blas --seconds 0", "--seconds must be > 0"},
       {"graph export " + dir + " --format svg --out /tmp/x.svg --max-edges -1",
        "--max-edges must be >= 0"},
+      {"demo factorization --out " + dir + " --colors 9", "--colors"},
+      {"demo factorization --out " + dir + " --group-dim 0", "--group-dim"},
   };
   for (const auto& [args, needle] : cases) {
     Result r = run(args);
@@ -152,6 +154,22 @@ TEST(Cli, BadInputGetsOneLineAndExitCode2) {
     EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << args << "\n" << r.out;
   }
   EXPECT_FALSE(fs::exists(dir + "/metrics.csv"));
+}
+
+TEST(Cli, DemoFactorizationWritesItsJsonFigureAndCurve) {
+  std::string dir = (fs::temp_directory_path() / "dgrl_cli_demo").string();
+  fs::remove_all(dir);
+  Result r =
+      run("demo factorization --out " + dir + " --steps 20 --eval-every 10 --colors 2 --codes 16");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("normalized mutual information"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(dgrl::read_file(dir + "/factorization.json"));
+  EXPECT_EQ(j["settings"]["steps"], 20);
+  EXPECT_EQ(j["curve"].size(), 2u);
+  EXPECT_EQ(j["truth_read"], 1.0);
+  const std::string csv = dgrl::read_file(dir + "/curve.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3) << csv;  // header + 2 points
+  EXPECT_GT(fs::file_size(dir + "/factorization.png"), 100u);
 }
 
 TEST(Cli, FullDiskStopsTheRunCleanlyAndItResumes) {
