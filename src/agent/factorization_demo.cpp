@@ -85,10 +85,10 @@ int image_index(const ColorGlyphs& g, int digit, int color, int dx = 0, int dy =
 
 // Composition pairs: a target (digit, colour) from `targets`; A an image of that digit in a
 // trained colour other than the target's, B an image of that colour with a trained other digit;
-// A's codes with B's code in the colour group. Returns the share read back as the target.
+// A's codes with B's code in group `group`. Returns the share read back as the target.
 double swap_accuracy(const FactorAutoencoder& ae, const ColorGlyphs& glyphs, const Data& d,
-                     const std::vector<int64_t>& codes, const std::vector<int>& targets,
-                     const FactorizationEval& ev, int swaps, Rng& rng) {
+                     const std::vector<int64_t>& codes, const std::vector<int>& targets, int group,
+                     int swaps, Rng& rng) {
   const int G = ae.groups();
   // training images by digit and by colour
   std::vector<std::vector<int>> by_digit(ColorGlyphs::kDigits), by_color(glyphs.settings().colors);
@@ -111,8 +111,8 @@ double swap_accuracy(const FactorAutoencoder& ae, const ColorGlyphs& glyphs, con
     }
     if (a < 0 || b < 0) continue;  // one colour or one digit only: nothing to compose
     for (int g = 0; g < G; ++g)
-      mixed.push_back(g == ev.color_group ? codes[static_cast<size_t>(b) * G + g]
-                                          : codes[static_cast<size_t>(a) * G + g]);
+      mixed.push_back(g == group ? codes[static_cast<size_t>(b) * G + g]
+                                 : codes[static_cast<size_t>(a) * G + g]);
     want.push_back({t.digit, t.color});
   }
   if (want.empty()) return -1;
@@ -166,12 +166,15 @@ FactorizationEval evaluate(const FactorAutoencoder& ae, const ColorGlyphs& glyph
     if (ev.nmi[g][0] > ev.nmi[ev.digit_group][0]) ev.digit_group = g;
     if (ev.nmi[g][1] > ev.nmi[ev.color_group][1]) ev.color_group = g;
   }
-  if (ev.digit_group != ev.color_group) {
-    // its own stream, so that evaluating does not change training's batches
-    Rng rng(s.seed * 1000003ull + static_cast<uint64_t>(step) + 17);
-    ev.swap_train = swap_accuracy(ae, glyphs, d, codes, d.train, ev, s.swaps, rng);
-    if (!d.test.empty())
-      ev.swap_heldout = swap_accuracy(ae, glyphs, d, codes, d.test, ev, s.swaps, rng);
+  // its own stream, so that evaluating does not change training's batches
+  Rng rng(s.seed * 1000003ull + static_cast<uint64_t>(step) + 17);
+  for (int g = 0; g < G; ++g) {
+    ev.swap_train_by_group.push_back(swap_accuracy(ae, glyphs, d, codes, d.train, g, s.swaps, rng));
+    ev.swap_train = std::max(ev.swap_train, ev.swap_train_by_group.back());
+    if (d.test.empty()) continue;
+    ev.swap_heldout_by_group.push_back(
+        swap_accuracy(ae, glyphs, d, codes, d.test, g, s.swaps, rng));
+    ev.swap_heldout = std::max(ev.swap_heldout, ev.swap_heldout_by_group.back());
   }
   return ev;
 }
@@ -211,11 +214,15 @@ void draw_figure(const FactorAutoencoder& ae, const ColorGlyphs& glyphs, const D
     a_idx.push_back(image_index(glyphs, digit, ca));
     b_idx.push_back(image_index(glyphs, db, color));
   }
+  const auto& by_group =
+      ev.swap_heldout_by_group.empty() ? ev.swap_train_by_group : ev.swap_heldout_by_group;
+  const int swap_group =
+      static_cast<int>(std::max_element(by_group.begin(), by_group.end()) - by_group.begin());
   auto code_of = [&](int img) { return ae.encode(d.x.data() + static_cast<size_t>(img) * P, 1); };
   for (size_t c = 0; c < t_idx.size(); ++c) {
     const auto t = code_of(t_idx[c]), a = code_of(a_idx[c]), b = code_of(b_idx[c]);
     std::vector<int64_t> sw = a, ad(G, -1), bc(G, -1);
-    sw[ev.color_group] = b[ev.color_group];
+    sw[swap_group] = b[swap_group];
     ad[ev.digit_group] = a[ev.digit_group];
     bc[ev.color_group] = b[ev.color_group];
     for (const auto& v : {t, sw, ad, bc}) codes.insert(codes.end(), v.begin(), v.end());
@@ -326,6 +333,8 @@ std::string factorization_json(const FactorizationDemoResult& r) {
                 {"recon_read_heldout", e.recon_read_heldout},
                 {"swap_train", opt(e.swap_train)},
                 {"swap_heldout", opt(e.swap_heldout)},
+                {"swap_train_by_group", e.swap_train_by_group},
+                {"swap_heldout_by_group", e.swap_heldout_by_group},
                 {"digit_group", e.digit_group},
                 {"color_group", e.color_group},
                 {"nmi", nmi}};

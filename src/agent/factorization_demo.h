@@ -27,7 +27,7 @@ struct FactorizationDemoSettings {
   // 80 combinations at the defaults, every digit and every colour still seen in others
   int holdout_mod = 5;
   int eval_every = 1000;  // updates between the curve's evaluations (0: only at the end)
-  int swaps = 2000;       // composition pairs drawn per evaluation, per split
+  int swaps = 1000;       // composition pairs drawn per evaluation, per split and group
 };
 
 // I(a; b) / H(b) in [0, 1]: the share of b's entropy that a determines (1: b is a function of
@@ -40,8 +40,10 @@ struct FactorizationEval {
   double recon_mse_train = 0, recon_mse_heldout = 0;  // per float, over every shift
   // reconstructions read back as their own digit and colour (both right)
   double recon_read_train = 0, recon_read_heldout = 0;
-  // composition pairs decoded to the intended (digit, colour); -1 when the digit and colour
-  // are told by the same group (nothing to compose)
+  // Composition: the share of pairs (A: digit d, another colour; B: colour c, another digit)
+  // whose codes, A's with group g's taken from B, decode to (d, c); per group g, and the best
+  // over groups (-1: no held-out pairs). Targets (d, c) are trained-on pairs, or held-out ones.
+  std::vector<double> swap_train_by_group, swap_heldout_by_group;
   double swap_train = -1, swap_heldout = -1;
   std::vector<std::vector<double>> nmi;  // [group][factor]: digit, color, dx, dy
   int digit_group = 0, color_group = 0;  // the group with the most NMI for each
@@ -58,7 +60,8 @@ struct FactorizationDemoResult {
   double seconds = 0;
   // The figure, RGB rows top-down: one column per held-out combination; rows: the unseen
   // image, its reconstruction, digit source A (digit d, another colour), colour source B
-  // (colour c, another digit), A's codes with B's colour-group code, A's digit group alone
+  // (colour c, another digit), A's codes with B's code in the best composing group (held-out
+  // pairs), A's digit group alone
   // (every other group zeroed), B's colour group alone. Cells are 2x, 2 pixels apart.
   std::vector<uint8_t> figure;
   int figure_width = 0, figure_height = 0;

@@ -51,10 +51,12 @@ int demo_factorization(const DemoFactorizationCommand& c) {
   }
   const auto& f = r.curve.back();
   std::printf("\nnormalized mutual information I(group; factor) / H(factor):\n");
-  std::printf("  group   digit  colour    dx      dy\n");
+  std::printf(
+      "  group   digit  colour    dx      dy   composed train / held-out (its code from B)\n");
   for (size_t g = 0; g < f.nmi.size(); ++g)
-    std::printf("  %5zu  %6.3f  %6.3f  %6.3f  %6.3f\n", g, f.nmi[g][0], f.nmi[g][1], f.nmi[g][2],
-                f.nmi[g][3]);
+    std::printf("  %5zu  %6.3f  %6.3f  %6.3f  %6.3f   %.3f / %.3f\n", g, f.nmi[g][0], f.nmi[g][1],
+                f.nmi[g][2], f.nmi[g][3], f.swap_train_by_group[g],
+                f.swap_heldout_by_group.empty() ? -1.0 : f.swap_heldout_by_group[g]);
   std::printf("mean-image baseline mse %.4f; drawn images read back %.3f; %.0f s\n",
               r.mean_image_mse, r.truth_read, r.seconds);
   std::printf("wrote %s/factorization.json, factorization.png, curve.csv\n", c.out.c_str());

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <vector>
 
@@ -68,8 +69,12 @@ TEST(FactorizationDemo, ShortRunHasTheDocumentedShape) {
   EXPECT_GT(r.mean_image_mse, 0);
   EXPECT_GT(f.recon_mse_train, 0);
   EXPECT_GT(f.train_recon, 0);
-  // composition is measured exactly when two different groups tell digit and colour
-  EXPECT_EQ(f.swap_train >= 0, f.digit_group != f.color_group);
+  // composition per group, the headline the best of them
+  ASSERT_EQ(f.swap_train_by_group.size(), 2u);
+  ASSERT_EQ(f.swap_heldout_by_group.size(), 2u);
+  EXPECT_DOUBLE_EQ(f.swap_heldout,
+                   std::max(f.swap_heldout_by_group[0], f.swap_heldout_by_group[1]));
+  for (double v : f.swap_train_by_group) EXPECT_TRUE(v >= 0 && v <= 1) << v;
   EXPECT_EQ(r.figure_width, 2 + static_cast<int>(want.size()) * (28 * 2 + 2));
   EXPECT_EQ(r.figure_height, 2 + FactorizationDemoResult::kFigureRows * (28 * 2 + 2));
   EXPECT_EQ(r.figure.size(), static_cast<size_t>(r.figure_width) * r.figure_height * 3);
