@@ -85,10 +85,11 @@ int image_index(const ColorGlyphs& g, int digit, int color, int dx = 0, int dy =
 
 // Composition pairs: a target (digit, colour) from `targets`; A an image of that digit in a
 // trained colour other than the target's, B an image of that colour with a trained other digit;
-// A's codes with B's code in group `group`. Returns the share read back as the target.
+// A's codes with B's codes in the groups where from_b is set. Returns the share read back as the
+// target.
 double swap_accuracy(const FactorAutoencoder& ae, const ColorGlyphs& glyphs, const Data& d,
-                     const std::vector<int64_t>& codes, const std::vector<int>& targets, int group,
-                     int swaps, Rng& rng) {
+                     const std::vector<int64_t>& codes, const std::vector<int>& targets,
+                     const std::vector<char>& from_b, int swaps, Rng& rng) {
   const int G = ae.groups();
   // training images by digit and by colour
   std::vector<std::vector<int>> by_digit(ColorGlyphs::kDigits), by_color(glyphs.settings().colors);
@@ -111,8 +112,8 @@ double swap_accuracy(const FactorAutoencoder& ae, const ColorGlyphs& glyphs, con
     }
     if (a < 0 || b < 0) continue;  // one colour or one digit only: nothing to compose
     for (int g = 0; g < G; ++g)
-      mixed.push_back(g == group ? codes[static_cast<size_t>(b) * G + g]
-                                 : codes[static_cast<size_t>(a) * G + g]);
+      mixed.push_back(from_b[g] ? codes[static_cast<size_t>(b) * G + g]
+                                : codes[static_cast<size_t>(a) * G + g]);
     want.push_back({t.digit, t.color});
   }
   if (want.empty()) return -1;
@@ -169,12 +170,26 @@ FactorizationEval evaluate(const FactorAutoencoder& ae, const ColorGlyphs& glyph
   // its own stream, so that evaluating does not change training's batches
   Rng rng(s.seed * 1000003ull + static_cast<uint64_t>(step) + 17);
   for (int g = 0; g < G; ++g) {
-    ev.swap_train_by_group.push_back(swap_accuracy(ae, glyphs, d, codes, d.train, g, s.swaps, rng));
+    std::vector<char> one(G, 0);
+    one[g] = 1;
+    ev.swap_train_by_group.push_back(
+        swap_accuracy(ae, glyphs, d, codes, d.train, one, s.swaps, rng));
     ev.swap_train = std::max(ev.swap_train, ev.swap_train_by_group.back());
     if (d.test.empty()) continue;
     ev.swap_heldout_by_group.push_back(
-        swap_accuracy(ae, glyphs, d, codes, d.test, g, s.swaps, rng));
+        swap_accuracy(ae, glyphs, d, codes, d.test, one, s.swaps, rng));
     ev.swap_heldout = std::max(ev.swap_heldout, ev.swap_heldout_by_group.back());
+  }
+  std::vector<char> colour(G, 0);
+  for (int g = 0; g < G; ++g)
+    if (ev.nmi[g][1] > ev.nmi[g][0]) colour[g] = 1, ev.colour_groups.push_back(g);
+  const int nc = static_cast<int>(ev.colour_groups.size());
+  if (nc > 0 && nc < G) {
+    ev.swap_train_colour_groups =
+        swap_accuracy(ae, glyphs, d, codes, d.train, colour, s.swaps, rng);
+    if (!d.test.empty())
+      ev.swap_heldout_colour_groups =
+          swap_accuracy(ae, glyphs, d, codes, d.test, colour, s.swaps, rng);
   }
   return ev;
 }
@@ -335,6 +350,9 @@ std::string factorization_json(const FactorizationDemoResult& r) {
                 {"swap_heldout", opt(e.swap_heldout)},
                 {"swap_train_by_group", e.swap_train_by_group},
                 {"swap_heldout_by_group", e.swap_heldout_by_group},
+                {"colour_groups", e.colour_groups},
+                {"swap_train_colour_groups", opt(e.swap_train_colour_groups)},
+                {"swap_heldout_colour_groups", opt(e.swap_heldout_colour_groups)},
                 {"digit_group", e.digit_group},
                 {"color_group", e.color_group},
                 {"nmi", nmi}};

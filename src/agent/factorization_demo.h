@@ -45,6 +45,10 @@ struct FactorizationEval {
   // over groups (-1: no held-out pairs). Targets (d, c) are trained-on pairs, or held-out ones.
   std::vector<double> swap_train_by_group, swap_heldout_by_group;
   double swap_train = -1, swap_heldout = -1;
+  // The same with every colour group's code taken from B at once: the groups whose NMI with
+  // colour exceeds their NMI with the digit (-1 when none is, or all are).
+  std::vector<int> colour_groups;
+  double swap_train_colour_groups = -1, swap_heldout_colour_groups = -1;
   std::vector<std::vector<double>> nmi;  // [group][factor]: digit, color, dx, dy
   int digit_group = 0, color_group = 0;  // the group with the most NMI for each
 };

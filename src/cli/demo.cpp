@@ -57,6 +57,14 @@ int demo_factorization(const DemoFactorizationCommand& c) {
     std::printf("  %5zu  %6.3f  %6.3f  %6.3f  %6.3f   %.3f / %.3f\n", g, f.nmi[g][0], f.nmi[g][1],
                 f.nmi[g][2], f.nmi[g][3], f.swap_train_by_group[g],
                 f.swap_heldout_by_group.empty() ? -1.0 : f.swap_heldout_by_group[g]);
+  if (f.swap_train_colour_groups >= 0) {
+    std::string groups;
+    for (int g : f.colour_groups) groups += (groups.empty() ? "" : ", ") + std::to_string(g);
+    std::printf(
+        "colour groups (NMI colour > digit): %s; composed with all of them from B: %.3f / "
+        "%.3f\n",
+        groups.c_str(), f.swap_train_colour_groups, f.swap_heldout_colour_groups);
+  }
   std::printf("mean-image baseline mse %.4f; drawn images read back %.3f; %.0f s\n",
               r.mean_image_mse, r.truth_read, r.seconds);
   std::printf("wrote %s/factorization.json, factorization.png, curve.csv\n", c.out.c_str());

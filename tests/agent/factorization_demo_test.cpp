@@ -75,6 +75,11 @@ TEST(FactorizationDemo, ShortRunHasTheDocumentedShape) {
   EXPECT_DOUBLE_EQ(f.swap_heldout,
                    std::max(f.swap_heldout_by_group[0], f.swap_heldout_by_group[1]));
   for (double v : f.swap_train_by_group) EXPECT_TRUE(v >= 0 && v <= 1) << v;
+  // the colour groups are those with more colour than digit, composed only when they are some
+  // but not all of the groups
+  for (int g : f.colour_groups) EXPECT_GT(f.nmi[g][1], f.nmi[g][0]);
+  const bool some = f.colour_groups.size() == 1u;
+  EXPECT_EQ(f.swap_heldout_colour_groups >= 0, some);
   EXPECT_EQ(r.figure_width, 2 + static_cast<int>(want.size()) * (28 * 2 + 2));
   EXPECT_EQ(r.figure_height, 2 + FactorizationDemoResult::kFigureRows * (28 * 2 + 2));
   EXPECT_EQ(r.figure.size(), static_cast<size_t>(r.figure_width) * r.figure_height * 3);
