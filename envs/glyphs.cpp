@@ -64,6 +64,18 @@ ColorGlyphs::ColorGlyphs(GlyphSettings s) : s_(s) {
                     1.0f;
           }
       }
+  for (const auto& m : masks_) {
+    double mean_m = 0;
+    for (float v : m) mean_m += v;
+    mean_m /= m.size();
+    auto& w = centered_.emplace_back(m.size());
+    double mm = 0;
+    for (size_t p = 0; p < m.size(); ++p) {
+      w[p] = m[p] - mean_m;
+      mm += w[p] * w[p];
+    }
+    centered_norm2_.push_back(mm);
+  }
 }
 
 std::vector<GlyphFactors> ColorGlyphs::all() const {
@@ -85,9 +97,13 @@ std::array<float, 3> ColorGlyphs::color_rgb(int color) {
   return {kPalette[color][0], kPalette[color][1], kPalette[color][2]};
 }
 
-const std::vector<float>& ColorGlyphs::mask(int digit, int dx, int dy) const {
+size_t ColorGlyphs::mask_index(int digit, int dx, int dy) const {
   const int n = shifts();
-  return masks_[(static_cast<size_t>(digit) * n + dy + s_.jitter) * n + dx + s_.jitter];
+  return (static_cast<size_t>(digit) * n + dy + s_.jitter) * n + dx + s_.jitter;
+}
+
+const std::vector<float>& ColorGlyphs::mask(int digit, int dx, int dy) const {
+  return masks_[mask_index(digit, dx, dy)];
 }
 
 void ColorGlyphs::render(const GlyphFactors& f, float* out) const {
@@ -135,20 +151,21 @@ GlyphFactors ColorGlyphs::classify(const float* img) const {
   double mean_b = 0;
   for (float v : bright) mean_b += v;
   mean_b /= P;
+  std::vector<double> u(P);
+  double bb = 0;
+  for (size_t p = 0; p < P; ++p) {
+    u[p] = bright[p] - mean_b;
+    bb += u[p] * u[p];
+  }
   double best_score = -2;
   for (int d = 0; d < kDigits; ++d)
     for (int dy = -s_.jitter; dy <= s_.jitter; ++dy)
       for (int dx = -s_.jitter; dx <= s_.jitter; ++dx) {
-        const auto& m = mask(d, dx, dy);
-        double mean_m = 0;
-        for (float v : m) mean_m += v;
-        mean_m /= P;
-        double cross = 0, bb = 0, mm = 0;
-        for (size_t p = 0; p < P; ++p) {
-          const double u = bright[p] - mean_b, w = m[p] - mean_m;
-          cross += u * w, bb += u * u, mm += w * w;
-        }
-        const double score = cross / std::sqrt(bb * mm + 1e-30);
+        const size_t k = mask_index(d, dx, dy);
+        const auto& w = centered_[k];
+        double cross = 0;
+        for (size_t p = 0; p < P; ++p) cross += u[p] * w[p];
+        const double score = cross / std::sqrt(bb * centered_norm2_[k] + 1e-30);
         if (score > best_score) best_score = score, f.digit = d, f.dx = dx, f.dy = dy;
       }
   return f;

@@ -8,6 +8,7 @@
 // colours, shifted by (dx, dy) in [-jitter, jitter] pixels from the centre. Its factors are
 // (digit, color, dx, dy); the demo asks whether the quantizer's code groups split them.
 #include <array>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -61,8 +62,12 @@ class ColorGlyphs {
  private:
   // glyph brightness (0/1) of digit d at shift (dx, dy): size x size
   const std::vector<float>& mask(int digit, int dx, int dy) const;
+  size_t mask_index(int digit, int dx, int dy) const;  // into masks_ and centered_
   GlyphSettings s_;
   std::vector<std::vector<float>> masks_;  // [digit][shift index], each size x size
+  // each mask minus its mean, and its squared norm: classify's correlation, computed once
+  std::vector<std::vector<double>> centered_;
+  std::vector<double> centered_norm2_;
 };
 
 }  // namespace dgrl

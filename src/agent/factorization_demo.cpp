@@ -41,6 +41,8 @@ struct Data {
   std::vector<float> x;         // f.size() x pixels
   std::vector<int> heldout;     // per image: 1 held out of training, 0 trained on
   std::vector<int> train, test;
+  // training images by digit and by colour: where composition draws its sources
+  std::vector<std::vector<int>> train_by_digit, train_by_color;
 };
 
 bool held_out(const FactorizationDemoSettings& s, int digit, int color) {
@@ -91,12 +93,8 @@ double swap_accuracy(const FactorAutoencoder& ae, const ColorGlyphs& glyphs, con
                      const std::vector<int64_t>& codes, const std::vector<int>& targets,
                      const std::vector<char>& from_b, int swaps, Rng& rng) {
   const int G = ae.groups();
-  // training images by digit and by colour
-  std::vector<std::vector<int>> by_digit(ColorGlyphs::kDigits), by_color(glyphs.settings().colors);
-  for (int i : d.train) {
-    by_digit[d.f[i].digit].push_back(i);
-    by_color[d.f[i].color].push_back(i);
-  }
+  const auto& by_digit = d.train_by_digit;
+  const auto& by_color = d.train_by_color;
   std::vector<int64_t> mixed;
   std::vector<std::pair<int, int>> want;
   for (int k = 0; k < swaps; ++k) {
@@ -286,6 +284,12 @@ FactorizationDemoResult run_factorization_demo(
     truth_ok += glyphs.classify(x) == d.f[i];
   }
   r.truth_read = static_cast<double>(truth_ok) / d.f.size();
+  d.train_by_digit.resize(ColorGlyphs::kDigits);
+  d.train_by_color.resize(s.glyphs.colors);
+  for (int i : d.train) {
+    d.train_by_digit[d.f[i].digit].push_back(i);
+    d.train_by_color[d.f[i].color].push_back(i);
+  }
   if (d.train.empty()) throw Error("factorization demo: holdout_mod leaves nothing to train on");
   {  // the mean training image's error: what a model that ignores its input gets
     std::vector<double> mean(P, 0);
