@@ -417,6 +417,7 @@ AntMazeEnv::AntMazeEnv(MazeSpec maze, AntMazeExtras extras, AntMazeProtocol prot
   spec_.obs_dim = kObsDim;
   spec_.goal_dim = p.goal_dim;
   spec_.achieved_in_obs = 0;  // qpos[0:goal_dim]: torso x, y (and z for AntFall)
+  spec_.can_flip = true;
   spec_.act_dim = kActDim;
   const Rect b = maze_.bounds();
   const double cx = 0.5 * (b.x_min + b.x_max), cy = 0.5 * (b.y_min + b.y_max);
@@ -631,6 +632,10 @@ StepResult AntMazeEnv::step(const Vec& action) {
   }
   r.info.distance = std::sqrt(d2);
   r.info.is_success = r.info.distance <= protocol_.success_threshold;
+  // The torso's own z axis in the world frame has z component (w^2 - x^2 - y^2 + z^2) / |q|^2
+  // for its quaternion (w, x, y, z) = qpos[3:7]; below 0 the ant lies on its back.
+  const double* q = d->qpos + 3;
+  r.info.flipped = q[0] * q[0] + q[3] * q[3] < q[1] * q[1] + q[2] * q[2];
   r.reward = goal_reward(spec_, r.obs.achieved_goal.data(), r.obs.desired_goal.data());
   r.terminated = r.info.is_success;
   r.truncated = steps_ >= protocol_.max_episode_steps;

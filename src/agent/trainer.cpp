@@ -56,6 +56,9 @@ const std::vector<std::string> kManagerMetricColumns = {"hl/critic_loss", "hl/ac
 // with planner.explore_random_steps: the share of training steps since the last row (warm-up
 // steps included) that the planner's explore phase took at random
 const std::vector<std::string> kExploreMetricColumns = {"train/random_share"};
+// on envs whose body can flip (EnvSpec::can_flip): the share of training episodes since the last
+// row, and of that row's evaluation episodes, that ended with the body upside down
+const std::vector<std::string> kFlipMetricColumns = {"rollout/flipped_rate", "eval/flipped_rate"};
 
 namespace {
 
@@ -192,6 +195,7 @@ std::string EvalResult::to_json() const {
                       {"geodesic", geodesic},
                       {"geometry", geometry},
                       {"dgrl", build_version()}};
+  if (can_flip) j["flipped_rate"] = flipped_rate;
   return j.dump(2);
 }
 
@@ -224,6 +228,9 @@ Trainer::Trainer(const RunConfig& cfg, const std::string& run_dir, bool fresh)
   if (cfg_.high_level == "graph" && cfg_.planner.explore_random_steps > 0)
     metric_columns_.insert(metric_columns_.end(), kExploreMetricColumns.begin(),
                            kExploreMetricColumns.end());
+  if (spec.can_flip)
+    metric_columns_.insert(metric_columns_.end(), kFlipMetricColumns.begin(),
+                           kFlipMetricColumns.end());
   if (!fresh) return;
   if (file_exists(dir_ + "/checkpoints/latest") || file_exists(dir_ + "/metrics.csv"))
     throw Error(dir_ + ": already holds a run (use `dgrl train --resume " + dir_ +
@@ -457,6 +464,7 @@ void Trainer::load_latest(const std::string& chosen) {
     roll_successes_ = st.at("roll_successes");
     roll_steps_ = st.value("roll_steps", 0LL);
     roll_random_steps_ = st.value("roll_random_steps", 0LL);
+    roll_flipped_ = st.value("roll_flipped", 0LL);
     rollbacks_ = st.value("rollbacks", 0);
     tb_file_ = st.value("tb_file", std::string());
     tb_t0_ = st.value("tb_t0", 0.0);
@@ -501,6 +509,7 @@ std::string Trainer::state_section() const {
       {"roll_successes", roll_successes_},
       {"roll_steps", roll_steps_},
       {"roll_random_steps", roll_random_steps_},
+      {"roll_flipped", roll_flipped_},
       {"rollbacks", rollbacks_},
       {"tb_file", tb_file_},
       {"tb_t0", tb_t0_},
@@ -724,6 +733,7 @@ EvalResult Trainer::evaluate(const std::string& high_level, int episodes,
   r.protocol = env->spec().protocol;
   r.protocol_name = ecfg.env_protocol.empty() ? "default" : ecfg.env_protocol;
   r.episodes = episodes;
+  r.can_flip = env->spec().can_flip;
   r.geometry = uses_map(cfg_.planner.geometry)       ? "map"
                : uses_octomap(cfg_.planner.geometry) ? "octomap"
                                                      : "none";
@@ -737,7 +747,7 @@ EvalResult Trainer::evaluate(const std::string& high_level, int episodes,
   Rng recover_rng(derive_seed(cfg_.seed, "eval-recover"));  // drawn only by recover_steps
   const int ad = env->spec().act_dim;
   Vec action(ad);
-  int successes = 0;
+  int successes = 0, flipped = 0;
   long long total_steps = 0;
   double total_dist = 0;
   for (int ep = 0; ep < episodes; ++ep) {
@@ -810,10 +820,12 @@ EvalResult Trainer::evaluate(const std::string& high_level, int episodes,
       trace->end_observation = obs.observation;
     }
     successes += success;
+    flipped += res.info.flipped;
     total_steps += t;
     total_dist += dist;
   }
   r.success_rate = static_cast<double>(successes) / episodes;
+  r.flipped_rate = static_cast<double>(flipped) / episodes;
   r.mean_steps = static_cast<double>(total_steps) / episodes;
   r.mean_final_distance = total_dist / episodes;
   r.path_ratio = ratio_n ? ratio_sum / ratio_n : 0;
@@ -880,15 +892,21 @@ void Trainer::eval_and_log() {
       out.push_back(hl_values[static_cast<size_t>(h - kManagerMetricColumns.begin())]);
       continue;
     }
-    if (c != kExploreMetricColumns[0])
+    if (c == kFlipMetricColumns[0]) {
+      out.push_back(roll_episodes_ ? static_cast<double>(roll_flipped_) / roll_episodes_ : 0);
+    } else if (c == kFlipMetricColumns[1]) {
+      out.push_back(r.flipped_rate);
+    } else if (c == kExploreMetricColumns[0]) {
+      out.push_back(roll_steps_ ? static_cast<double>(roll_random_steps_) / roll_steps_ : 0);
+    } else {
       throw Error(dir_ + "/metrics.csv: no value for column '" + c + "'");  // header checked
-    out.push_back(roll_steps_ ? static_cast<double>(roll_random_steps_) / roll_steps_ : 0);
+    }
   }
   std::string line;
   for (size_t i = 0; i < out.size(); ++i) line += (i ? "," : "") + fmt(out[i]);
   append_line(dir_ + "/metrics.csv", line);
   if (tb_) tb_->add_scalars(row_scalars(metric_columns_, out), step_, tb_t0_ + t_total_);
-  roll_episodes_ = roll_successes_ = roll_steps_ = roll_random_steps_ = 0;
+  roll_episodes_ = roll_successes_ = roll_steps_ = roll_random_steps_ = roll_flipped_ = 0;
 
   double rate = t_total_ > 0 ? step_ / t_total_ : 0;
   double eta = rate > 0 ? (cfg_.train.total_steps - step_) / rate : 0;
@@ -996,7 +1014,7 @@ RunSummary Trainer::run(long long stop_after_steps) {
       ep.desired = obs.desired_goal;
       ep.obs.insert(ep.obs.end(), obs.observation.begin(), obs.observation.end());
       ep.achieved.insert(ep.achieved.end(), obs.achieved_goal.begin(), obs.achieved_goal.end());
-      bool success = false;
+      bool success = false, flipped = false;  // flipped: where the episode ended
       const bool step_goals = cfg_.replay.goal_source == "subgoal";
       Vec step_goal;  // the goal the low level is asked to reach (stored with goal_source=subgoal)
       while (true) {
@@ -1050,6 +1068,7 @@ RunSummary Trainer::run(long long stop_after_steps) {
         ep.achieved.insert(ep.achieved.end(), obs.achieved_goal.begin(), obs.achieved_goal.end());
         ++ep.steps;
         success = success || res.info.is_success;
+        flipped = res.info.flipped;
 
         if (step_ >= ts.warmup_steps && replay_->transitions() > 0) {
           update_credit_ += ts.updates_per_step;
@@ -1081,6 +1100,7 @@ RunSummary Trainer::run(long long stop_after_steps) {
       ++episodes_;
       ++roll_episodes_;
       roll_successes_ += success;
+      roll_flipped_ += flipped;
       t_total_ = total_at_start + since(run_t0);
 
       // periodic work happens between episodes, so a checkpoint never splits an episode

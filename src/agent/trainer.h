@@ -44,6 +44,8 @@ struct EvalResult {
   std::string geometry;       // the planner's geometry mode (none | map | octomap), for the graph
   int episodes = 0;
   double success_rate = 0;
+  bool can_flip = false;    // the env's EnvSpec::can_flip; flipped_rate is in the JSON only then
+  double flipped_rate = 0;  // share of episodes that ended upside down
   double mean_steps = 0;
   double mean_final_distance = 0;
   double replans_per_episode = 0;
@@ -196,6 +198,7 @@ class Trainer {
   // rollout statistics since the last metrics row
   long long roll_episodes_ = 0, roll_successes_ = 0;
   long long roll_steps_ = 0, roll_random_steps_ = 0;  // since the last metrics row
+  long long roll_flipped_ = 0;  // training episodes since the last row that ended flipped
   UpdateStats last_update_;
   ManagerStats last_manager_;                // the learned high level's latest update (hl/ columns)
   std::vector<std::string> metric_columns_;  // this run's metrics.csv columns, in order
@@ -204,8 +207,9 @@ class Trainer {
 };
 
 // Column names of metrics.csv, in order; runs with a learned high level (HRAC) append
-// kManagerMetricColumns, graph runs with planner.explore_random_steps train/random_share. A
-// resumed run keeps the columns its file's header names.
+// kManagerMetricColumns, graph runs with planner.explore_random_steps train/random_share, and
+// envs whose body can flip (EnvSpec::can_flip, the ants) rollout/flipped_rate and
+// eval/flipped_rate. A resumed run keeps the columns its file's header names.
 extern const std::vector<std::string> kMetricColumns;
 extern const std::vector<std::string> kManagerMetricColumns;
 

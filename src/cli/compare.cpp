@@ -14,7 +14,8 @@
 // env steps at which the evaluation success first reached 0.5 and 0.8 (mean over the seeds that
 // did, "k/n" of them; from metrics.csv, so only for the run's own high level); path length over
 // the OMPL geodesic for successful episodes; high-level wall time per step and per graph search;
-// replans per episode.
+// replans per episode; the share of episodes that ended upside down ("flipped": ant tasks; "-"
+// where the env cannot flip or the evaluation predates the count).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -38,6 +39,7 @@ using json = nlohmann::json;
 
 struct Point {
   double success = 0, path_ratio = 0, decision_ms = 0, search_ms = 0, replans = 0;
+  double flipped = NAN;  // share of episodes ended upside down; NaN: the env cannot flip
   long long step = 0;
   bool partial = false;
   double reach05 = NAN, reach08 = NAN;  // own high level only
@@ -100,6 +102,7 @@ Point from_eval_json(const std::string& path) {
   p.decision_ms = j.value("decision_ms_per_step", 0.0);
   p.search_ms = j.value("search_ms_per_decision", 0.0);
   p.replans = j.value("replans_per_episode", 0.0);
+  if (j.contains("flipped_rate")) p.flipped = j.value("flipped_rate", 0.0);
   p.step = j.value("step", 0LL);
   p.geometry = j.value("geometry", std::string());
   return p;
@@ -150,6 +153,19 @@ double mean_of(const std::vector<Point>& seeds, double Point::*f) {
   double s = 0;
   for (const Point& p : seeds) s += p.*f;
   return seeds.empty() ? 0 : s / seeds.size();
+}
+
+// the mean over the seeds whose evaluation counted flips (written since dgrl counts them); NaN
+// when none did
+double flipped_of(const std::vector<Point>& seeds) {
+  double s = 0;
+  int n = 0;
+  for (const Point& p : seeds)
+    if (std::isfinite(p.flipped)) {
+      s += p.flipped;
+      ++n;
+    }
+  return n ? s / n : NAN;
 }
 
 }  // namespace
@@ -273,6 +289,8 @@ int compare(const std::vector<std::string>& run_dirs, bool as_json) {
                    {"decision_ms_per_step", mean_of(r.seeds, &Point::decision_ms)},
                    {"search_ms_per_decision", mean_of(r.seeds, &Point::search_ms)},
                    {"replans_per_episode", mean_of(r.seeds, &Point::replans)},
+                   {"flipped_rate",
+                    std::isfinite(flipped_of(r.seeds)) ? json(flipped_of(r.seeds)) : json(nullptr)},
                    {"min_step", min_step},
                    {"total_steps", r.budget},
                    {"partial", partial}});
@@ -287,11 +305,11 @@ int compare(const std::vector<std::string>& run_dirs, bool as_json) {
     wa = std::max(wa, static_cast<int>(r.agent.size()));
     wh = std::max(wh, static_cast<int>(r.high_level.size()));
   }
-  std::printf("%-16s %-8s %-*s %-*s %-6s %5s %-20s %-12s %-12s %6s %8s %8s %7s %s\n", "task",
+  std::printf("%-16s %-8s %-*s %-*s %-6s %5s %-20s %-12s %-12s %6s %8s %8s %7s %7s %s\n", "task",
               "protocol", wa, "agent", wh, "eval HL", "geom", "seeds", "success (95% CI)", "to 0.5",
-              "to 0.8", "path/", "HL ms/", "search", "replans", "at step");
-  std::printf("%-16s %-8s %-*s %-*s %-6s %5s %-20s %-12s %-12s %6s %8s %8s %7s\n", "", "", wa, "",
-              wh, "", "", "", "", "", "", "geod.", "step", "ms", "/ep");
+              "to 0.8", "path/", "HL ms/", "search", "replans", "flipped", "at step");
+  std::printf("%-16s %-8s %-*s %-*s %-6s %5s %-20s %-12s %-12s %6s %8s %8s %7s %7s\n", "", "", wa,
+              "", wh, "", "", "", "", "", "", "geod.", "step", "ms", "/ep", "");
   for (const auto& [key, r] : rows) {
     const Pooled pool = pooled(r.seeds);
     const std::vector<double>& succ = pool.success;
@@ -303,12 +321,18 @@ int compare(const std::vector<std::string>& run_dirs, bool as_json) {
       std::snprintf(ratio, sizeof ratio, "%.2f", pr);
     else
       std::snprintf(ratio, sizeof ratio, "-");
-    std::printf("%-16s %-8s %-*s %-*s %-6s %5zu %-20s %-12s %-12s %6s %8.3f %8.3f %7.2f %lld%s\n",
-                r.env.c_str(), r.protocol.c_str(), wa, r.agent.c_str(), wh, r.high_level.c_str(),
-                r.geometry.c_str(), r.seeds.size(), fmt_ci(mean_ci95(succ)).c_str(),
-                fmt_reach(r.seeds, false).c_str(), fmt_reach(r.seeds, true).c_str(), ratio,
-                mean_of(r.seeds, &Point::decision_ms), mean_of(r.seeds, &Point::search_ms),
-                mean_of(r.seeds, &Point::replans), min_step, partial ? " (partial)" : "");
+    char flip[16];
+    if (double f = flipped_of(r.seeds); std::isfinite(f))
+      std::snprintf(flip, sizeof flip, "%.2f", f);
+    else
+      std::snprintf(flip, sizeof flip, "-");
+    std::printf(
+        "%-16s %-8s %-*s %-*s %-6s %5zu %-20s %-12s %-12s %6s %8.3f %8.3f %7.2f %7s %lld%s\n",
+        r.env.c_str(), r.protocol.c_str(), wa, r.agent.c_str(), wh, r.high_level.c_str(),
+        r.geometry.c_str(), r.seeds.size(), fmt_ci(mean_ci95(succ)).c_str(),
+        fmt_reach(r.seeds, false).c_str(), fmt_reach(r.seeds, true).c_str(), ratio,
+        mean_of(r.seeds, &Point::decision_ms), mean_of(r.seeds, &Point::search_ms),
+        mean_of(r.seeds, &Point::replans), flip, min_step, partial ? " (partial)" : "");
   }
   return 0;
 }

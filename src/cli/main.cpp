@@ -112,6 +112,10 @@ int cmd_eval(const std::string& dir, const std::vector<std::string>& planner_ove
         r.env.c_str(), r.high_level.c_str(), r.episodes, r.success_rate, r.mean_steps,
         r.mean_final_distance, r.replans_per_episode, r.path_ratio, r.decision_ms_per_step,
         r.geometry.c_str(), r.protocol.c_str());
+    // an ant on its back is a lost episode whatever the plan: tells such failures from wrong routes
+    if (t->env().spec().can_flip)
+      std::printf("ended upside down %.3f (%d of %d episodes)\n", r.flipped_rate,
+                  static_cast<int>(std::lround(r.flipped_rate * r.episodes)), r.episodes);
   }
   // the numbers above then say more about the search budget than about the planner
   if (r.searches_limited > 0)

@@ -27,6 +27,10 @@ struct EnvSpec {
   // observation[k .. k + goal_dim) is the achieved goal (e.g. the ant's torso x, y at k = 0), or
   // -1 when the observation does not hold it; low.relative_goal needs it.
   int achieved_in_obs = -1;
+  // The body can end up upside down (the HIRO ant), and StepInfo::flipped says when. Such a body
+  // cannot right itself, so the rest of its episode is lost: evaluations and training logs count
+  // these episodes, which tells a flipped ant from a wrong route.
+  bool can_flip = false;
 };
 
 struct GoalObs {
@@ -37,7 +41,8 @@ struct GoalObs {
 
 struct StepInfo {
   bool is_success = false;
-  double distance = 0;  // ||achieved - desired||
+  double distance = 0;   // ||achieved - desired||
+  bool flipped = false;  // upside down after this step (EnvSpec::can_flip envs only)
 };
 
 struct StepResult {

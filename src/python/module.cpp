@@ -72,6 +72,7 @@ py::dict info_dict(const StepInfo& info) {
   py::dict d;
   d["is_success"] = info.is_success;
   d["distance"] = info.distance;
+  d["flipped"] = info.flipped;
   return d;
 }
 
@@ -105,6 +106,7 @@ py::dict spec_dict(const EnvSpec& s) {
   d["max_episode_steps"] = s.max_episode_steps;
   d["success_threshold"] = s.success_threshold;
   d["sparse_reward"] = s.sparse_reward;
+  d["can_flip"] = s.can_flip;
   d["protocol"] = s.protocol;
   return d;
 }
@@ -272,7 +274,7 @@ class PyVecEnv {
     }
     std::vector<const GoalObs*> next, last;
     Array reward(n);
-    py::array_t<bool> terminated(n), truncated(n), success(n), ended(n);
+    py::array_t<bool> terminated(n), truncated(n), success(n), ended(n), flipped(n);
     Array distance(n);
     for (py::ssize_t i = 0; i < n; ++i) {
       const VecStep& v = steps[static_cast<size_t>(i)];
@@ -283,6 +285,7 @@ class PyVecEnv {
       truncated.mutable_at(i) = v.result.truncated;
       success.mutable_at(i) = v.result.info.is_success;
       distance.mutable_at(i) = v.result.info.distance;
+      flipped.mutable_at(i) = v.result.info.flipped;
       ended.mutable_at(i) = v.reset;
     }
     // final_info: the ended episodes' last info dicts (None for the other rows), as Gymnasium
@@ -296,6 +299,7 @@ class PyVecEnv {
     py::dict infos;
     infos["is_success"] = success;
     infos["distance"] = distance;
+    infos["flipped"] = flipped;
     infos["final_observation"] = stack(last, s);
     infos["_final_observation"] = ended;
     infos["final_info"] = final_info;

@@ -605,6 +605,29 @@ TEST(Trainer, EvaluatesUnderAnotherNamedProtocolOfTheTask) {
   EXPECT_NE(loose.protocol.find("<= 5"), std::string::npos) << loose.protocol;
   EXPECT_GT(loose.geodesic, 16.0);  // around the U's inner wall, not through it
   EXPECT_THROW(t.evaluate("none", 1, nullptr, {}, "nope"), Error);
+  // an ant can flip: the evaluation counts the episodes that ended on its back, as their end
+  // observations (qpos[3:7], the torso quaternion) tell, and the metrics log both shares
+  std::vector<EpisodeTrace> traces;
+  EvalResult e = t.evaluate("none", 2, &traces);
+  ASSERT_EQ(traces.size(), 2u);
+  int on_back = 0;
+  for (const EpisodeTrace& tr : traces) {
+    const Vec& o = tr.end_observation;
+    on_back += o[3] * o[3] + o[6] * o[6] < o[4] * o[4] + o[5] * o[5];
+  }
+  EXPECT_TRUE(e.can_flip);
+  EXPECT_DOUBLE_EQ(e.flipped_rate, on_back / 2.0);
+  EXPECT_EQ(nlohmann::json::parse(e.to_json())["flipped_rate"].get<double>(), e.flipped_rate);
+  const std::string header = read_file(dir + "/metrics.csv").substr(0, 4096);
+  EXPECT_NE(header.find("rollout/flipped_rate,eval/flipped_rate"), std::string::npos);
+  // a point mass cannot: neither its evaluation file nor its metrics mention flips
+  const std::string pdir = fresh_dir("point_no_flips");
+  RunConfig pc = tiny_config();
+  pc.train.total_steps = 400;
+  Trainer p(pc, pdir);
+  p.run();
+  EXPECT_FALSE(nlohmann::json::parse(p.evaluate("none", 1).to_json()).contains("flipped_rate"));
+  EXPECT_EQ(read_file(pdir + "/metrics.csv").find("flipped"), std::string::npos);
 }
 
 // The total size of a directory's checkpoint files.

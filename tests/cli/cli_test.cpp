@@ -269,11 +269,13 @@ TEST(Cli, CompareTablesEveryHighLevelOfTheSameLowLevel) {
     EXPECT_TRUE(row.contains("steps_to_0.5") && row.contains("steps_to_0.8") &&
                 row.contains("path_ratio") && row.contains("search_ms_per_decision") &&
                 row.contains("replans_per_episode") && row.contains("success_ci95"));
+    EXPECT_TRUE(row["flipped_rate"].is_null()) << "a point mass cannot flip";
   }
   EXPECT_EQ(hls, (std::set<std::string>{"graph", "none", "graph~horizon=3,geometry=octomap"}));
   Result table = run("compare " + dirs[0] + " " + dirs[1]);
   ASSERT_EQ(table.code, 0) << table.out;
   EXPECT_NE(table.out.find("success (95% CI)"), std::string::npos) << table.out;
+  EXPECT_NE(table.out.find("flipped"), std::string::npos) << table.out;
   EXPECT_NE(table.out.find("DGRL+TD3 [trained: graph]"), std::string::npos) << table.out;
   // a low level trained on nearer HER goals is its own row, not a third seed
   const std::string near = base + "/near_s0";

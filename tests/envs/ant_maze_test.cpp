@@ -421,6 +421,31 @@ TEST(AntMaze, TruncatesAtEpisodeLength) {
   }
 }
 
+TEST(AntMaze, FlippedSaysTheAntLiesOnItsBack) {
+  auto env = ant("antmaze");
+  EXPECT_TRUE(env->spec().can_flip);
+  env->reset(1, ResetMode::kEval);
+  for (int t = 0; t < 20; ++t) ASSERT_FALSE(env->step(Vec(8, 0.0)).info.flipped) << "step " << t;
+  // rolled half a turn about the x axis, lifted clear of the floor: on its back after landing
+  mjData* d = env->data();
+  d->qpos[3] = 0;
+  d->qpos[4] = 1;
+  d->qpos[5] = 0;
+  d->qpos[6] = 0;
+  teleport(*env, d->qpos[0], d->qpos[1], 1.0);
+  StepResult s;
+  for (int t = 0; t < 20; ++t) s = env->step(Vec(8, 0.0));
+  EXPECT_TRUE(s.info.flipped);
+  EXPECT_FALSE(s.terminated) << "HRAC's protocol goes on after a flip; only the logs count it";
+  // a quarter turn about y leaves the torso's z axis level: not yet on its back (the test is a
+  // sign, and |q| need not be 1)
+  d->qpos[3] = 2;
+  d->qpos[4] = 0;
+  d->qpos[5] = 1.9;
+  teleport(*env, d->qpos[0], d->qpos[1], 3.0);
+  EXPECT_FALSE(env->step(Vec(8, 0.0)).info.flipped);
+}
+
 TEST(AntMaze, EvalResetsFollowTheProtocol) {
   {
     auto env = ant("antmaze");

@@ -55,6 +55,9 @@ class GoalEnvApi(unittest.TestCase):
         self.assertFalse(terminated or truncated)
         self.assertAlmostEqual(info["distance"],
                                float(np.linalg.norm(obs["achieved_goal"] - obs["desired_goal"])))
+        # an ant can end up on its back, and info says so; it starts upright
+        self.assertTrue(env.spec_dict["can_flip"])
+        self.assertIs(info["flipped"], False)
         # dense reward on AntMaze: minus the distance, and compute_reward agrees with step
         self.assertAlmostEqual(reward, -info["distance"])
         self.assertAlmostEqual(env.compute_reward(obs["achieved_goal"], obs["desired_goal"], info),
