@@ -15,6 +15,7 @@
 #     with no search time limit
 #   progress near a path node, too       ... planner.prune_after=1 planner.reach_radius=0.5
 #                                        (and time_limit_ms=0 on graphs of over 10^4 nodes)
+#   and with waypoints nearer, too       ... planner.reach_radius=0.5 planner.horizon=10
 #   how the episodes ended (Ant tasks)   bench/scripts/end_pose.py RUN/*plans.jsonl
 #   where the goal's code decodes, and   dgrl graph stats RUN --goal $GOAL --goal-grid S
 #     how far codes decode from goals over the maze's free space (antmaze: S = 1, ant-u: 0.5)
@@ -23,7 +24,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
-(( $# )) || { sed -n '2,20p' "$0"; exit 2; }
+(( $# )) || { sed -n '2,23p' "$0"; exit 2; }
 for run in "$@"; do
   run=${run%/}
   [[ -f $run/config.yaml ]] || { echo "$run: not a run directory (no config.yaml)" >&2; exit 2; }
@@ -85,6 +86,14 @@ for run in "$@"; do
     planner.prune_after=1 planner.reach_radius=0.5 "${nolimit[@]}"
   one "eval_graph@dhrl~prune_after=1,reach_radius=0.5$tag.json" --high-level graph \
     planner.prune_after=1 planner.reach_radius=0.5 "${nolimit[@]}" --protocol dhrl
+  # Waypoints at most 10 steps of path cost ahead rather than the configs' 20: the far ones make
+  # the ant sprint, and a sprinting ant flips (G = 8, seed 0 at 1M: 12 of 50 episodes ended on
+  # its back with 20, 3 with 10, 16 with 40; antmaze_groups_G8_s0_planner_settings.md)
+  one "eval_graph~prune_after=1,reach_radius=0.5,horizon=10$tag.json" --high-level graph \
+    planner.prune_after=1 planner.reach_radius=0.5 planner.horizon=10 "${nolimit[@]}"
+  one "eval_graph@dhrl~prune_after=1,reach_radius=0.5,horizon=10$tag.json" --high-level graph \
+    planner.prune_after=1 planner.reach_radius=0.5 planner.horizon=10 "${nolimit[@]}" \
+    --protocol dhrl
   {
     if [[ $env == ant* ]]; then  # the ant's pose; other bodies cannot flip
       bench/scripts/end_pose.py "$run"/*plans.jsonl

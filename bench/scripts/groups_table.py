@@ -10,7 +10,8 @@ For each run directory (runs/<task>/<name> or its kept record bench/results/runs
   graph planner with SGM pruning   eval_graph~prune_after=1.json, both protocols (and, for graphs
                                    of over 10^4 nodes, without the search's time limit), and
                                    with planner.reach_radius=0.5 (eval_graph~prune_after=1,
-                                   reach_radius=0.5[,time_limit_ms=0].json)
+                                   reach_radius=0.5[,time_limit_ms=0].json), and with waypoints
+                                   at most 10 steps ahead (...,reach_radius=0.5,horizon=10[,...])
   first evaluation at 0.5 / 0.8    metrics.csv eval/success_rate (10 episodes every 10k steps)
   codes used, perplexity           final_evals.txt (`dgrl graph stats`: each group's EMA counts),
                                    else metrics.csv's last vq/used_codes and vq/perplexity (the
@@ -95,13 +96,18 @@ def row(run):
     if any(unl):
         graph += "; no search time limit: %s / %s" % (fmt_rate(unl[0]), fmt_rate(unl[1]))
     # progress near a path node (final_evals.sh; on large graphs also without the time limit)
-    rr = ["-", "-"]
+    # and with nearer waypoints (planner.horizon 10, final_evals.sh)
+    rr, near = ["-", "-"], ["-", "-"]
     for i, p in enumerate(("", "@dhrl")):
         for tag in ("", ",time_limit_ms=0"):
             j = load_json(os.path.join(run, "eval_graph%s~prune_after=1,reach_radius=0.5%s.json"
                                        % (p, tag)))
             if j:
                 rr[i] = fmt_rate(j)
+            j = load_json(os.path.join(
+                run, "eval_graph%s~prune_after=1,reach_radius=0.5,horizon=10%s.json" % (p, tag)))
+            if j:
+                near[i] = fmt_rate(j)
     st = stats_from_text(os.path.join(run, "final_evals.txt"))
     if st and st[0]:
         used = "%d/%d" % (sum(st[0]), len(st[0]) * int(codes)) if codes != "?" else str(sum(st[0]))
@@ -118,6 +124,7 @@ def row(run):
     hours = "%.2f" % (elapsed / 3600.0 * 1e6 / step) if step else "-"
     return groups, [
         str(groups), str(codes), run, high, str(step), own, strict, graph, " / ".join(rr),
+        " / ".join(near),
         "%s / %s" % (first_reach(rows, 0.5), first_reach(rows, 0.8)), used, perp, dist, grid, hours,
     ]
 
@@ -130,10 +137,10 @@ def main():
     out.sort(key=lambda x: (x[0] if isinstance(x[0], int) else 1 << 30, x[1][2]))
     print("| G | codes per group | run | trained with | steps | success, HRAC protocol | strict | "
           "graph + pruning, HRAC / strict | graph + pruning + reach_radius 0.5, HRAC / strict | "
-          "first eval at 0.5 / 0.8 | codes used | perplexity per group | "
+          "... + horizon 10, HRAC / strict | first eval at 0.5 / 0.8 | codes used | perplexity per group | "
           "goal's prototype distance | decoding distance over free space: median / p90 / mean "
           "(distinct codes) | h per 1M |")
-    print("|" + "---|" * 15)
+    print("|" + "---|" * 16)
     for _, cells in out:
         print("| " + " | ".join(cells) + " |")
 
