@@ -192,6 +192,7 @@ std::string EvalResult::to_json() const {
                       {"searches_limited", searches_limited},
                       {"decision_ms_per_step", decision_ms_per_step},
                       {"path_ratio", path_ratio},
+                      {"subgoal_distance", subgoal_distance},
                       {"geodesic", geodesic},
                       {"geometry", geometry},
                       {"dgrl", build_version()}};
@@ -741,7 +742,7 @@ EvalResult Trainer::evaluate(const std::string& high_level, int episodes,
   std::unique_ptr<Geometry> oracle;
   if (env->maze() && env->spec().goal_dim >= 2)
     oracle = maze_geometry(*env->maze(), cfg_.planner.geometry_radius);
-  double ratio_sum = 0, geodesic_sum = 0, decision_s = 0;
+  double ratio_sum = 0, geodesic_sum = 0, decision_s = 0, subgoal_sum = 0;
   int ratio_n = 0, geodesic_n = 0;
   const uint64_t base = derive_seed(cfg_.seed, "eval");
   Rng recover_rng(derive_seed(cfg_.seed, "eval-recover"));  // drawn only by recover_steps
@@ -786,6 +787,10 @@ EvalResult Trainer::evaluate(const std::string& high_level, int episodes,
       auto td = Clock::now();
       Subgoal sg = hl->subgoal(obs);
       decision_s += since(td);
+      double d2 = 0;
+      for (size_t k = 0; k < sg.goal.size() && k < obs.achieved_goal.size(); ++k)
+        d2 += (sg.goal[k] - obs.achieved_goal[k]) * (sg.goal[k] - obs.achieved_goal[k]);
+      subgoal_sum += std::sqrt(d2);
       if (trace && hl->stats() && hl->stats()->searches != searches_seen) {
         searches_seen = hl->stats()->searches;
         if (const std::vector<int>* plan = hl->plan(); plan && !plan->empty())
@@ -831,6 +836,7 @@ EvalResult Trainer::evaluate(const std::string& high_level, int episodes,
   r.path_ratio = ratio_n ? ratio_sum / ratio_n : 0;
   r.geodesic = geodesic_n ? geodesic_sum / geodesic_n : 0;
   r.decision_ms_per_step = total_steps ? 1e3 * decision_s / total_steps : 0;
+  r.subgoal_distance = total_steps ? subgoal_sum / total_steps : 0;
   if (const PlannerStats* ps = hl->stats()) {
     r.replans_per_episode = static_cast<double>(ps->replans) / episodes;
     r.search_ms_per_decision = ps->searches ? 1e3 * ps->search_seconds / ps->searches : 0;

@@ -52,7 +52,10 @@ struct EvalResult {
   double search_ms_per_decision = 0;  // mean wall time of one graph search
   double decision_ms_per_step = 0;    // mean wall time of the high level's subgoal() per step
   double path_ratio = 0;              // see above
-  double geodesic = 0;                // mean OMPL geodesic length over the episodes (0: no maze)
+  // mean over steps of ||subgoal - achieved goal||: how far ahead the high level points the low
+  // level (the goal itself when it hands that out); far waypoints make an ant sprint and flip
+  double subgoal_distance = 0;
+  double geodesic = 0;  // mean OMPL geodesic length over the episodes (0: no maze)
   // graph searches run (first plans and replans)
   long long searches = 0;
   // of those, searches stopped by planner.time_limit_ms / max_expansions without a path: the

@@ -108,10 +108,10 @@ int cmd_eval(const std::string& dir, const std::vector<std::string>& planner_ove
     std::printf(
         "env %s  high level %s  episodes %d\nsuccess_rate %.3f  mean_steps %.1f  "
         "mean_final_distance %.3f  replans/episode %.2f\npath/geodesic %.2f  high-level "
-        "ms/step %.3f  geometry %s\nprotocol: %s\n",
+        "ms/step %.3f  subgoal distance %.2f  geometry %s\nprotocol: %s\n",
         r.env.c_str(), r.high_level.c_str(), r.episodes, r.success_rate, r.mean_steps,
         r.mean_final_distance, r.replans_per_episode, r.path_ratio, r.decision_ms_per_step,
-        r.geometry.c_str(), r.protocol.c_str());
+        r.subgoal_distance, r.geometry.c_str(), r.protocol.c_str());
     // an ant on its back is a lost episode whatever the plan: tells such failures from wrong routes
     if (t->env().spec().can_flip)
       std::printf("ended upside down %.3f (%d of %d episodes)\n", r.flipped_rate,

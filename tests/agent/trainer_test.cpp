@@ -617,6 +617,18 @@ TEST(Trainer, EvaluatesUnderAnotherNamedProtocolOfTheTask) {
   }
   EXPECT_TRUE(e.can_flip);
   EXPECT_DOUBLE_EQ(e.flipped_rate, on_back / 2.0);
+  // with no high level the subgoal is the goal: its distance is the one to the goal before each
+  // step, averaged over every step of both episodes
+  double to_goal = 0;
+  size_t steps = 0;
+  for (const EpisodeTrace& tr : traces) {
+    for (size_t i = 0; i < tr.achieved.size(); ++i) {
+      const Vec& a = i == 0 ? tr.start : tr.achieved[i - 1];
+      to_goal += std::hypot(a[0] - tr.goal[0], a[1] - tr.goal[1]);
+    }
+    steps += tr.achieved.size();
+  }
+  EXPECT_NEAR(e.subgoal_distance, to_goal / steps, 1e-9);
   EXPECT_EQ(nlohmann::json::parse(e.to_json())["flipped_rate"].get<double>(), e.flipped_rate);
   const std::string header = read_file(dir + "/metrics.csv").substr(0, 4096);
   EXPECT_NE(header.find("rollout/flipped_rate,eval/flipped_rate"), std::string::npos);
