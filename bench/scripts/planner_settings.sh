@@ -9,7 +9,8 @@
 #   PROTOCOL=dhrl bench/scripts/...   # under another named protocol of the task (`dgrl eval
 #     --protocol`; files eval_graph@dhrl~...)
 # "on its back": episodes that ended with the ant upside down (evaluations by a dgrl that counts
-# them, flipped_rate; "-" otherwise).
+# them, flipped_rate; "-" otherwise). "subgoal distance": how far ahead of the agent the goal handed
+# to its low level lay, mean over steps (subgoal_distance; "-" from a dgrl without it).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
@@ -72,8 +73,8 @@ done
 } >"$out.tmp"
 python3 - "${rows[@]}" >>"$out.tmp" <<'EOF'
 import json, sys
-print("| planner settings | success | final distance | closest (mean) | replans/ep | ended at the inner corner | on its back |")
-print("|---|---|---|---|---|---|---|")
+print("| planner settings | success | final distance | closest (mean) | replans/ep | ended at the inner corner | on its back | subgoal distance |")
+print("|---|---|---|---|---|---|---|---|")
 for arg in sys.argv[1:]:
     label, stem = arg.split("|", 1)
     r = json.load(open(stem + ".json"))
@@ -81,8 +82,9 @@ for arg in sys.argv[1:]:
     corner = sum(1 for e in eps if abs(e["end"][0] - 12.4) < 0.6 and abs(e["end"][1] - 12.1) < 0.6)
     closest = sum(e["closest_distance"] for e in eps) / len(eps)
     back = f"{round(r['flipped_rate'] * len(eps))}/{len(eps)}" if "flipped_rate" in r else "-"
+    ahead = f"{r['subgoal_distance']:.2f}" if "subgoal_distance" in r else "-"
     print(f"| {label} | {r['success_rate']:.2f} | {r['mean_final_distance']:.2f} | {closest:.2f} | "
-          f"{r['replans_per_episode']:.2f} | {corner}/{len(eps)} | {back} |")
+          f"{r['replans_per_episode']:.2f} | {corner}/{len(eps)} | {back} | {ahead} |")
 EOF
 mv "$out.tmp" "$out"
 echo "wrote $out"
