@@ -80,6 +80,12 @@ std::string agent_label(const RunConfig& c) {
   if (c.high_level == "graph" && c.planner.recover_steps > 0) trained += "+recover";
   if (c.high_level == "graph" && c.planner.reach_goal_node) trained += "+reach-goal-node";
   if (c.high_level == "graph" && c.planner.reach_radius > 0) trained += "+reach-radius";
+  // how far ahead its waypoints lay in training (the Ant configs' 20, say, against the default)
+  if (c.high_level == "graph" && c.planner.horizon != PlannerSettings{}.horizon) {
+    char h[32];
+    std::snprintf(h, sizeof h, "+horizon=%g", c.planner.horizon);
+    trained += h;
+  }
   return name + " [trained: " + trained + "]";
 }
 

@@ -291,7 +291,13 @@ TEST(Cli, CompareTablesEveryHighLevelOfTheSameLowLevel) {
   const std::string g4 = base + "/g4_s0";
   Result rg = run("train " + config() + " " + tiny_overrides() + " low.vq.groups=4 --out " + g4);
   ASSERT_EQ(rg.code, 0) << rg.out;
-  Result both = run("compare " + dirs[0] + " " + near + " " + rel + " " + g4 + " --json");
+  // ... and so is a graph planner trained with waypoints farther ahead
+  const std::string h20 = base + "/h20_s0";
+  Result rh =
+      run("train " + config() + " " + tiny_overrides() + " planner.horizon=20 --out " + h20);
+  ASSERT_EQ(rh.code, 0) << rh.out;
+  Result both =
+      run("compare " + dirs[0] + " " + near + " " + rel + " " + g4 + " " + h20 + " --json");
   ASSERT_EQ(both.code, 0) << both.out;
   std::set<std::string> agents;
   for (const auto& row : nlohmann::json::parse(both.out)) agents.insert(row["agent"]);
@@ -299,6 +305,7 @@ TEST(Cli, CompareTablesEveryHighLevelOfTheSameLowLevel) {
   EXPECT_TRUE(agents.count("DGRL+TD3 (HER future <= 5) [trained: graph]")) << both.out;
   EXPECT_TRUE(agents.count("DGRL+TD3 (relative goal) [trained: graph]")) << both.out;
   EXPECT_TRUE(agents.count("DGRL+TD3 (G=4) [trained: graph]")) << both.out;
+  EXPECT_TRUE(agents.count("DGRL+TD3 [trained: graph+horizon=20]")) << both.out;
   // a run trained for another number of steps is its own row, not a seed of the 900-step one
   const std::string longer = base + "/graph_1200_s0";
   Result lg =
