@@ -53,8 +53,8 @@ def row(run):
     return step, len(g["nodes"]), len(cells), far
 
 
-def replay_achieved(run):
-    """(episode lengths, achieved goals per episode) from the latest checkpoint's replay."""
+def replay_section(run):
+    """(replay section bytes, T, filled, added, config text) of the latest checkpoint."""
     name = open(run + "/checkpoints/latest").read().strip()
     with open(run + "/checkpoints/" + name, "rb") as f:
         data = f.read()
@@ -69,9 +69,17 @@ def replay_achieved(run):
         pos += s["size"]
     cfg = open(run + "/config.yaml").read()
     slots, T, filled, added, transitions = struct.unpack_from("<QQQqq", sec, 0)
+    return sec, T, filled, added, cfg
+
+
+OBS_DIM = 30  # the ant's observation: qpos[0:15] (torso x, y, z, quaternion w, x, y, z, joints), qvel
+
+
+def replay_achieved(run):
+    """(episode lengths, achieved goals per episode) from the latest checkpoint's replay."""
+    sec, T, filled, added, cfg = replay_section(run)
     off = 40
-    obs_dim = 30  # the ant's observation
-    off += 8 * filled * (T + 1) * obs_dim
+    off += 8 * filled * (T + 1) * OBS_DIM
     ag = array.array("d")
     ag.frombytes(sec[off:off + 8 * filled * (T + 1) * 2])
     assert added == filled, "the replay ring has wrapped: history is incomplete"
@@ -83,6 +91,19 @@ def replay_achieved(run):
     lengths = array.array("i")
     lengths.frombytes(sec[off:off + 4 * filled])
     return T, lengths, ag
+
+
+def replay_end_quaternions(run):
+    """(episode lengths, the torso quaternion (w, x, y, z) where each episode ended)."""
+    sec, T, filled, added, cfg = replay_section(run)
+    assert added == filled, "the replay ring has wrapped: history is incomplete"
+    off = 40 + 8 * filled * (T + 1) * (OBS_DIM + 2) + 8 * filled * T * 8
+    off += 8 * filled * (1 if "goal_source: subgoal" not in cfg else T) * 2
+    lengths = array.array("i")
+    lengths.frombytes(sec[off:off + 4 * filled])
+    quats = [struct.unpack_from("<4d", sec, 40 + 8 * ((e * (T + 1) + n) * OBS_DIM + 3))
+             for e, n in enumerate(lengths)]
+    return lengths, quats
 
 
 def history(run):
