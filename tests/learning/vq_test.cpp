@@ -61,14 +61,16 @@ TEST(FactorizedVQ, LaplaceSmoothingKeepsUnusedCodesFinite) {
 }
 
 TEST(FactorizedVQ, StraightThroughGradientIsIdentity) {
+  torch::manual_seed(3);  // the same inputs every run
   FactorizedVQ vq(one_group(4, 2, 0.99));
   auto z = torch::randn({5, 2}, torch::requires_grad());
   VQOutput out = vq->forward(z, false);
   auto w = torch::randn({5, 2});
   (out.z_q * w).sum().backward();
   EXPECT_TRUE(torch::allclose(z.grad(), w));
-  // and the forward value is the codeword itself
-  EXPECT_TRUE(torch::allclose(out.z_q, vq->embed(out.indices)));
+  // and the forward value is the codeword itself, up to the rounding of z + (q - z): an absolute
+  // error of a few float ulps of |z| (the default atol, 1e-8, fails near a zero codeword entry)
+  EXPECT_TRUE(torch::allclose(out.z_q, vq->embed(out.indices), 1e-5, 1e-6));
 }
 
 TEST(FactorizedVQ, CommitmentGradientPullsTowardsCodeword) {
