@@ -268,6 +268,7 @@ int compare(const std::vector<std::string>& run_dirs, bool as_json) {
     const long long min_step = pool.min_step;
     const bool partial = pool.partial;
     MeanCI m = mean_ci95(succ);
+    const double flip = flipped_of(r.seeds);
     auto reach = [&](bool use08) {
       json a = json::array();
       for (const Point& p : r.seeds) {
@@ -295,8 +296,7 @@ int compare(const std::vector<std::string>& run_dirs, bool as_json) {
                    {"decision_ms_per_step", mean_of(r.seeds, &Point::decision_ms)},
                    {"search_ms_per_decision", mean_of(r.seeds, &Point::search_ms)},
                    {"replans_per_episode", mean_of(r.seeds, &Point::replans)},
-                   {"flipped_rate",
-                    std::isfinite(flipped_of(r.seeds)) ? json(flipped_of(r.seeds)) : json(nullptr)},
+                   {"flipped_rate", std::isfinite(flip) ? json(flip) : json(nullptr)},
                    {"min_step", min_step},
                    {"total_steps", r.budget},
                    {"partial", partial}});
