@@ -6,7 +6,9 @@ For each run directory (runs/<task>/<name> or its kept record bench/results/runs
   high level it trained with       config.yaml high_level (learned: DGRL+HRAC; graph: the planner)
   success, HRAC protocol           final_eval.json (the run's own high level, 50 episodes)
   success, strict protocol         eval_learned@dhrl.json (learned managers; final_evals.sh), or
-                                   eval_graph@dhrl.json (graph-trained runs)
+                                   eval_graph@dhrl.json (graph-trained runs; for runs trained
+                                   with planner.prune_after 1, eval_graph@dhrl~prune_after=1.json
+                                   where that is missing: the same settings)
   graph planner with SGM pruning   eval_graph~prune_after=1.json, both protocols (and, for graphs
                                    of over 10^4 nodes, without the search's time limit), and
                                    with planner.reach_radius=0.5 (eval_graph~prune_after=1,
@@ -84,8 +86,13 @@ def row(run):
     final = load_json(os.path.join(run, "final_eval.json"))
     own = fmt_rate(final) if final else "%s (last eval, partial)" % last.get("eval/success_rate", "-")
     high = cfg.get("high_level", "?")
-    strict = fmt_rate(load_json(os.path.join(
-        run, "eval_graph@dhrl.json" if high == "graph" else "eval_learned@dhrl.json")))
+    strict_json = load_json(os.path.join(
+        run, "eval_graph@dhrl.json" if high == "graph" else "eval_learned@dhrl.json"))
+    # a graph run trained with pruning (prune_after 1) is evaluated as trained by the pruning
+    # evaluation final_evals.sh runs, which writes no eval_graph@dhrl.json of its own
+    if not strict_json and high == "graph" and cfg.get("planner", {}).get("prune_after") == 1:
+        strict_json = load_json(os.path.join(run, "eval_graph@dhrl~prune_after=1.json"))
+    strict = fmt_rate(strict_json)
     graph = "%s / %s" % (
         fmt_rate(load_json(os.path.join(run, "eval_graph~prune_after=1.json"))),
         fmt_rate(load_json(os.path.join(run, "eval_graph@dhrl~prune_after=1.json"))),
