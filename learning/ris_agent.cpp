@@ -6,8 +6,8 @@
 
 #include "core/error.h"
 #include "learning/adam.h"
+#include "learning/goal_autoencoder.h"
 #include "learning/nets.h"
-#include "learning/vq.h"
 
 namespace dgrl {
 
@@ -62,8 +62,7 @@ struct RISAgent::Impl {
   torch::Tensor goal_center, goal_half;  // 1 x gd: goal normalization from the spec's bounds
   torch::Tensor obs_offset, obs_scale;   // 1 x od
   torch::Tensor obs_mask;  // 1 x od: 0 on the achieved goal's x, y (relative_goal), else 1
-  torch::nn::Sequential encoder{nullptr}, decoder{nullptr};
-  FactorizedVQ vq{nullptr};
+  std::unique_ptr<GoalAutoencoder> ae;  // the goal encoder, quantizer and decoder
   // actor: obs + goal features -> mean and log-std of the pre-tanh Gaussian (2 * act_dim)
   torch::nn::Sequential actor{nullptr};
   torch::nn::Sequential actor_t{nullptr};  // ris: the prior policy's network (Polyak target)
@@ -71,7 +70,7 @@ struct RISAgent::Impl {
   // ris: pi_H, normalized obs + normalized goal -> mean and log-scale in normalized goal space
   torch::nn::Sequential high{nullptr};
   torch::Tensor log_alpha;  // sac: log of the entropy temperature, 1 element
-  std::unique_ptr<FusedAdam> actor_opt, critic_opt, ae_opt, alpha_opt, high_opt;
+  std::unique_ptr<FusedAdam> actor_opt, critic_opt, alpha_opt, high_opt;
   long long updates = 0;
   double last_actor_loss = 0;
   RISStats last;
@@ -94,9 +93,7 @@ struct RISAgent::Impl {
     torch::manual_seed(derive_seed(seed, "networks"));
     spec_normalizers(spec, &goal_center, &goal_half, &obs_offset, &obs_scale);
     obs_mask = relative_obs_mask(spec, s.relative_goal);
-    encoder = make_mlp(gd, s.vq.hidden, zdim);
-    decoder = make_mlp(zdim, s.vq.hidden, gd);
-    vq = FactorizedVQ(s.vq);
+    ae = std::make_unique<GoalAutoencoder>(gd, s.vq);
     actor = make_mlp(od + feat, s.td3.hidden, 2 * ad);
     q1 = make_mlp(od + feat + ad, s.td3.hidden, 1);
     q2 = make_mlp(od + feat + ad, s.td3.hidden, 1);
@@ -112,9 +109,6 @@ struct RISAgent::Impl {
     std::vector<torch::Tensor> cp = q1->parameters();
     for (auto& p : q2->parameters()) cp.push_back(p);
     critic_opt = std::make_unique<FusedAdam>(cp, adam_settings(s.td3.critic_lr));
-    std::vector<torch::Tensor> ap = encoder->parameters();
-    for (auto& p : decoder->parameters()) ap.push_back(p);
-    ae_opt = std::make_unique<FusedAdam>(ap, adam_settings(s.vq.lr));
     if (ris) {
       actor_t = make_mlp(od + feat, s.td3.hidden, 2 * ad);
       hard_update(*actor_t, *actor);
@@ -148,7 +142,7 @@ struct RISAgent::Impl {
   torch::Tensor goal_part(const torch::Tensor& gn, const torch::Tensor& zq) {
     if (!s.relative_goal) return s.bottleneck ? zq : gn;
     torch::NoGradGuard no_grad;  // the decoder learns from the reconstruction loss only
-    return (s.bottleneck ? decoder->forward(zq) : gn) * goal_half + goal_center;
+    return (s.bottleneck ? ae->decoder->forward(zq) : gn) * goal_half + goal_center;
   }
   // seen_from: the observation's share (relative_goal: minus the achieved goal, HIRO's goal
   // transition g' = s + g - s' when one target is seen from two states)
@@ -157,7 +151,7 @@ struct RISAgent::Impl {
   }
   // zq of normalized goals (no EMA update); undefined without the bottleneck
   torch::Tensor quantized(const torch::Tensor& gn) {
-    return s.bottleneck ? vq->forward(encoder->forward(gn), false).z_q : torch::Tensor();
+    return s.bottleneck ? ae->quantize(gn) : torch::Tensor();
   }
   // goal inputs of normalized goals gn for raw observations o_raw
   torch::Tensor goal_features(const torch::Tensor& gn, const torch::Tensor& o_raw) {
@@ -170,7 +164,7 @@ struct RISAgent::Impl {
     if (subgoal.is_code && s.bottleneck) {
       auto idx = torch::tensor(std::vector<int64_t>(subgoal.code.begin(), subgoal.code.end()))
                      .view({1, -1});
-      return seen_from(goal_part(torch::Tensor(), vq->embed(idx)), o_raw);
+      return seen_from(goal_part(torch::Tensor(), ae->vq->embed(idx)), o_raw);
     }
     return goal_features(norm_goal(to_tensor(subgoal.goal.data(), 1, gd)), o_raw);
   }
@@ -261,12 +255,12 @@ void RISAgent::distance_batch(const float* obs, const float* goals, int n, float
 
 void RISAgent::encode_batch(const double* goals, int n, std::vector<CodeTuple>* out) const {
   Impl& m = *impl_;
-  encode_goal_codes(m.encoder, m.vq, m.goal_center, m.goal_half, goals, n, out);
+  m.ae->encode(m.goal_center, m.goal_half, goals, n, out);
 }
 
 Vec RISAgent::decode(const CodeTuple& code) const {
   Impl& m = *impl_;
-  return decode_goal_code(m.decoder, m.vq, m.goal_center, m.goal_half, code);
+  return m.ae->decode(m.goal_center, m.goal_half, code);
 }
 
 Vec RISAgent::predict_subgoal(const double* obs, const double* goal) const {
@@ -340,26 +334,22 @@ UpdateStats RISAgent::update(const Batch& batch, Rng& rng) {
 
   // Quantizer: autoencoder on this batch's goals, with the EMA codebook step.
   const bool train_vq = m.s.train_quantizer || m.s.bottleneck;
-  torch::Tensor z, recon, ae_loss, sub_feat;
-  VQOutput q;
+  GoalAutoencoder::Pass ap;  // its EMA step waits until the losses are known finite
+  torch::Tensor ae_loss, sub_feat;
   if (train_vq) {
-    z = m.encoder->forward(gn);
-    if (!all_finite(z)) {
+    if (!m.ae->forward(gn, rng, &ap)) {
       st.nonfinite = "goal encoder output";
       return st;
     }
-    if (!m.vq->initialized()) m.vq->init_from(z, rng);
-    q = m.vq->forward(z, false);  // the EMA step waits until the losses are known finite
-    recon = torch::mse_loss(m.decoder->forward(q.z_q), gn);
-    ae_loss = recon + q.loss;
+    ae_loss = ap.loss;
     if (m.ris && m.s.bottleneck) {
       // DGRL's Algorithm 1 with the RIS low level: rep_loss = vq_loss_state + vq_loss_goal +
       // vq_loss_subgoal on top of the autoencoder loss, i.e. the commitment of every encoding the
       // policy is conditioned on. The states' achieved goals are the candidates' (cand_goal);
       // the goals' commitment is counted again beside the autoencoder's, as in DGRL's rep_loss.
-      auto qc = m.vq->forward(m.encoder->forward(cand_gn), false);
-      auto qs = m.vq->forward(m.encoder->forward(sub), false);
-      auto rep = qc.loss + q.loss + qs.loss;
+      auto qc = m.ae->vq->forward(m.ae->encoder->forward(cand_gn), false);
+      auto qs = m.ae->vq->forward(m.ae->encoder->forward(sub), false);
+      auto rep = qc.loss + ap.q.loss + qs.loss;
       ae_loss = ae_loss + rep;
       sub_feat = m.seen_from(m.goal_part(sub, qs.z_q.detach()), obs_raw.repeat_interleave(K, 0));
       rs.rep_commit = rep.item<double>();
@@ -371,12 +361,12 @@ UpdateStats RISAgent::update(const Batch& batch, Rng& rng) {
   // where one target is seen from each state.
   torch::Tensor feat, feat_next_d;
   if (m.s.relative_goal) {
-    auto target = m.goal_part(gn, m.s.bottleneck ? q.z_q.detach() : torch::Tensor());
+    auto target = m.goal_part(gn, m.s.bottleneck ? ap.q.z_q.detach() : torch::Tensor());
     feat = m.seen_from(target, obs_raw);
     feat_next_d = m.seen_from(target, next_obs_raw);
   } else {
     if (m.s.bottleneck)
-      feat = m.s.vq.critic_grad ? q.z_q : q.z_q.detach();
+      feat = m.s.vq.critic_grad ? ap.q.z_q : ap.q.z_q.detach();
     else
       feat = gn;
     feat_next_d = feat.detach();
@@ -413,23 +403,20 @@ UpdateStats RISAgent::update(const Batch& batch, Rng& rng) {
     st.nonfinite = "quantizer loss (reconstruction + commitment)";
   if (!st.nonfinite.empty()) return st;
   m.critic_opt->zero_grad();
-  m.ae_opt->zero_grad();
+  m.ae->opt->zero_grad();
   if (train_vq)
     (critic_loss + ae_loss).backward();
   else
     critic_loss.backward();
   if (!m.critic_opt->grads_finite()) st.nonfinite = "critic gradient";
-  if (train_vq && st.nonfinite.empty() && !m.ae_opt->grads_finite())
+  if (train_vq && st.nonfinite.empty() && !m.ae->opt->grads_finite())
     st.nonfinite = "quantizer gradient";
   if (!st.nonfinite.empty()) {
     m.critic_opt->zero_grad();
-    m.ae_opt->zero_grad();
+    m.ae->opt->zero_grad();
     return st;
   }
-  if (train_vq) {
-    m.vq->ema_update(z, q.indices);
-    m.ae_opt->step();
-  }
+  if (train_vq) m.ae->step(ap);
   m.critic_opt->step();
   ++m.updates;
 
@@ -533,25 +520,20 @@ UpdateStats RISAgent::update(const Batch& batch, Rng& rng) {
   }
 
   if (train_vq && m.s.vq.restart_interval > 0 && m.updates % m.s.vq.restart_interval == 0)
-    st.restarted_codes = m.vq->restart_dead(z, rng);
+    st.restarted_codes = m.ae->restart_dead(ap, rng);
 
   st.critic_loss = critic_loss.item<double>();
   st.actor_loss = m.last_actor_loss;
   st.q_mean = c1.mean().item<double>();
   if (train_vq) {
-    st.vq_commit = q.loss.item<double>();
-    st.vq_recon = recon.item<double>();
+    st.vq_commit = ap.q.loss.item<double>();
+    st.vq_recon = ap.recon.item<double>();
   }
   m.last = rs;
   return st;
 }
 
-VQStats RISAgent::vq_stats() const {
-  VQStats s;
-  s.used_codes = impl_->vq->used_codes();
-  s.perplexity = impl_->vq->perplexity();
-  return s;
-}
+VQStats RISAgent::vq_stats() const { return impl_->ae->stats(); }
 
 // policy_only: what acting and the planner's distances need (see LowLevelAgent::save_policy)
 std::string RISAgent::archive(bool policy_only) const {
@@ -561,9 +543,7 @@ std::string RISAgent::archive(bool policy_only) const {
   ar.write("ris_algo", torch::tensor(static_cast<int64_t>(m.ris ? 1 : 0)));
   if (policy_only) ar.write("policy_only", torch::tensor(int64_t{1}));
   save_relative_tag(ar, m.s.relative_goal);
-  save_module(ar, "encoder", *m.encoder);
-  save_module(ar, "decoder", *m.decoder);
-  save_module(ar, "vq", *m.vq);
+  m.ae->save(ar);
   save_module(ar, "actor", *m.actor);
   save_module(ar, "q1", *m.q1);
   save_module(ar, "q2", *m.q2);
@@ -572,7 +552,7 @@ std::string RISAgent::archive(bool policy_only) const {
     save_module(ar, "q2_t", *m.q2_t);
     save_opt(ar, "actor_opt", *m.actor_opt);
     save_opt(ar, "critic_opt", *m.critic_opt);
-    save_opt(ar, "ae_opt", *m.ae_opt);
+    save_opt(ar, "ae_opt", *m.ae->opt);
   }
   if (m.ris) {
     save_module(ar, "high", *m.high);
@@ -609,9 +589,7 @@ void RISAgent::load(const std::string& bytes, const std::string& source) {
     torch::Tensor po;
     const bool policy_only = ar.try_read("policy_only", po);
     check_relative_tag(ar, m.s.relative_goal, source);
-    load_module(ar, "encoder", *m.encoder);
-    load_module(ar, "decoder", *m.decoder);
-    load_module(ar, "vq", *m.vq);
+    m.ae->load(ar);
     load_module(ar, "actor", *m.actor);
     load_module(ar, "q1", *m.q1);
     load_module(ar, "q2", *m.q2);
@@ -624,7 +602,7 @@ void RISAgent::load(const std::string& bytes, const std::string& source) {
       load_module(ar, "q2_t", *m.q2_t);
       load_opt(ar, "actor_opt", *m.actor_opt);
       load_opt(ar, "critic_opt", *m.critic_opt);
-      load_opt(ar, "ae_opt", *m.ae_opt);
+      load_opt(ar, "ae_opt", *m.ae->opt);
     }
     if (m.ris) {
       load_module(ar, "high", *m.high);

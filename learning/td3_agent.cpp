@@ -7,8 +7,8 @@
 
 #include "core/error.h"
 #include "learning/adam.h"
+#include "learning/goal_autoencoder.h"
 #include "learning/nets.h"
-#include "learning/vq.h"
 
 namespace dgrl {
 
@@ -19,11 +19,10 @@ struct TD3Agent::Impl {
   torch::Tensor goal_center, goal_half;  // 1 x gd: goal normalization from the spec's bounds
   torch::Tensor obs_offset, obs_scale;   // 1 x od
   torch::Tensor obs_mask;  // 1 x od: 0 on the achieved goal's x, y (relative_goal), else 1
-  torch::nn::Sequential encoder{nullptr}, decoder{nullptr};
-  FactorizedVQ vq{nullptr};
+  std::unique_ptr<GoalAutoencoder> ae;  // the goal encoder, quantizer and decoder
   torch::nn::Sequential actor{nullptr}, actor_t{nullptr};
   torch::nn::Sequential q1{nullptr}, q2{nullptr}, q1_t{nullptr}, q2_t{nullptr};
-  std::unique_ptr<FusedAdam> actor_opt, critic_opt, ae_opt;
+  std::unique_ptr<FusedAdam> actor_opt, critic_opt;
   long long updates = 0;
   double last_actor_loss = 0;
 
@@ -38,9 +37,7 @@ struct TD3Agent::Impl {
     torch::manual_seed(derive_seed(seed, "networks"));
     spec_normalizers(spec, &goal_center, &goal_half, &obs_offset, &obs_scale);
     obs_mask = relative_obs_mask(spec, s.relative_goal);
-    encoder = make_mlp(gd, s.vq.hidden, zdim);
-    decoder = make_mlp(zdim, s.vq.hidden, gd);
-    vq = FactorizedVQ(s.vq);
+    ae = std::make_unique<GoalAutoencoder>(gd, s.vq);
     actor = make_mlp(od + feat, s.td3.hidden, ad);
     actor_t = make_mlp(od + feat, s.td3.hidden, ad);
     q1 = make_mlp(od + feat + ad, s.td3.hidden, 1);
@@ -54,9 +51,6 @@ struct TD3Agent::Impl {
     std::vector<torch::Tensor> cp = q1->parameters();
     for (auto& p : q2->parameters()) cp.push_back(p);
     critic_opt = std::make_unique<FusedAdam>(cp, adam_settings(s.td3.critic_lr));
-    std::vector<torch::Tensor> ap = encoder->parameters();
-    for (auto& p : decoder->parameters()) ap.push_back(p);
-    ae_opt = std::make_unique<FusedAdam>(ap, adam_settings(s.vq.lr));
   }
 
   torch::Tensor norm_goal(const torch::Tensor& g) const { return (g - goal_center) / goal_half; }
@@ -78,7 +72,7 @@ struct TD3Agent::Impl {
   }
   // relative_goal's target in world units: the code's decoded prototype, or the goal itself
   torch::Tensor goal_world(const torch::Tensor& gn, const torch::Tensor& zq) {
-    return (s.bottleneck ? decoder->forward(zq) : gn) * goal_half + goal_center;
+    return (s.bottleneck ? ae->decoder->forward(zq) : gn) * goal_half + goal_center;
   }
   torch::Tensor achieved(const torch::Tensor& o_raw) const {
     return o_raw.narrow(1, spec.achieved_in_obs, gd);
@@ -93,7 +87,7 @@ struct TD3Agent::Impl {
   torch::Tensor goal_part(const torch::Tensor& g_raw) {
     auto gn = norm_goal(g_raw);
     torch::Tensor zq;
-    if (s.bottleneck) zq = vq->forward(encoder->forward(gn), false).z_q;
+    if (s.bottleneck) zq = ae->quantize(gn);
     if (!s.relative_goal) return s.bottleneck ? zq : gn;
     return goal_world(gn, zq);
   }
@@ -148,8 +142,8 @@ void TD3Agent::act(const double* obs, const Subgoal& subgoal, double* action) co
   if (m.s.bottleneck) {
     zq.resize(static_cast<size_t>(zdim));
     if (code) {
-      const float* emb = m.vq->embedding.data_ptr<float>();
-      const int L = m.vq->codes(), d = m.vq->group_dim();
+      const float* emb = m.ae->vq->embedding.data_ptr<float>();
+      const int L = m.ae->vq->codes(), d = m.ae->vq->group_dim();
       if (static_cast<int>(subgoal.code.size()) != m.s.vq.groups)
         throw Error("TD3Agent::act: a code tuple of " + std::to_string(subgoal.code.size()) +
                     " codes for " + std::to_string(m.s.vq.groups) + " groups");
@@ -164,14 +158,14 @@ void TD3Agent::act(const double* obs, const Subgoal& subgoal, double* action) co
     } else {
       std::vector<float> z;
       std::vector<int64_t> idx(static_cast<size_t>(m.s.vq.groups));
-      mlp_row(m.encoder, gn.data(), &z);
-      m.vq->nearest_row(z.data(), idx.data(), zq.data());
+      mlp_row(m.ae->encoder, gn.data(), &z);
+      m.ae->vq->nearest_row(z.data(), idx.data(), zq.data());
     }
   }
   if (!m.s.relative_goal) {
     std::copy_n(m.s.bottleneck ? zq.data() : gn.data(), m.feat, f);
   } else {
-    if (m.s.bottleneck) mlp_row(m.decoder, zq.data(), &world);
+    if (m.s.bottleneck) mlp_row(m.ae->decoder, zq.data(), &world);
     const float* w = m.s.bottleneck ? world.data() : gn.data();
     const int at = m.spec.achieved_in_obs;
     for (int k = 0; k < gd; ++k) f[k] = (w[k] * gh[k] + gc[k]) - static_cast<float>(obs[at + k]);
@@ -232,12 +226,12 @@ void TD3Agent::distance_batch(const float* obs, const float* goals, int n, float
 
 void TD3Agent::encode_batch(const double* goals, int n, std::vector<CodeTuple>* out) const {
   Impl& m = *impl_;
-  encode_goal_codes(m.encoder, m.vq, m.goal_center, m.goal_half, goals, n, out);
+  m.ae->encode(m.goal_center, m.goal_half, goals, n, out);
 }
 
 Vec TD3Agent::decode(const CodeTuple& code) const {
   Impl& m = *impl_;
-  return decode_goal_code(m.decoder, m.vq, m.goal_center, m.goal_half, code);
+  return m.ae->decode(m.goal_center, m.goal_half, code);
 }
 
 UpdateStats TD3Agent::update(const Batch& batch, Rng& rng) {
@@ -260,19 +254,12 @@ UpdateStats TD3Agent::update(const Batch& batch, Rng& rng) {
 
   // Quantizer: autoencoder on this batch's goals, with the EMA codebook step.
   const bool train_vq = m.s.train_quantizer || m.s.bottleneck;
-  torch::Tensor z, recon, ae_loss;
-  VQOutput q;
-  if (train_vq) {
-    z = m.encoder->forward(gn);
-    if (!all_finite(z)) {
-      st.nonfinite = "goal encoder output";
-      return st;
-    }
-    if (!m.vq->initialized()) m.vq->init_from(z, rng);
-    q = m.vq->forward(z, false);  // the EMA step waits until the losses are known finite
-    recon = torch::mse_loss(m.decoder->forward(q.z_q), gn);
-    ae_loss = recon + q.loss;
+  GoalAutoencoder::Pass ap;  // its EMA step waits until the losses are known finite
+  if (train_vq && !m.ae->forward(gn, rng, &ap)) {
+    st.nonfinite = "goal encoder output";
+    return st;
   }
+  const VQOutput& q = ap.q;
   // The goal input at obs, and at next_obs for the TD target: they differ with relative_goal,
   // where the goal is seen from each state (HIRO's goal transition g' = s + g - s').
   torch::Tensor feat, feat_next_d;
@@ -320,25 +307,22 @@ UpdateStats TD3Agent::update(const Batch& batch, Rng& rng) {
   // A non-finite loss or gradient skips the optimizer steps, so the networks keep their last
   // finite values and the caller decides (stop or roll back) with the state still usable.
   if (!all_finite(critic_loss)) st.nonfinite = "critic loss";
-  if (train_vq && st.nonfinite.empty() && !all_finite(ae_loss))
+  if (train_vq && st.nonfinite.empty() && !all_finite(ap.loss))
     st.nonfinite = "quantizer loss (reconstruction + commitment)";
   if (!st.nonfinite.empty()) return st;
-  zero_all(*m.critic_opt, *m.ae_opt);
+  zero_all(*m.critic_opt, *m.ae->opt);
   if (train_vq)
-    (critic_loss + ae_loss).backward();
+    (critic_loss + ap.loss).backward();
   else
     critic_loss.backward();
   if (!m.critic_opt->grads_finite()) st.nonfinite = "critic gradient";
-  if (train_vq && st.nonfinite.empty() && !m.ae_opt->grads_finite())
+  if (train_vq && st.nonfinite.empty() && !m.ae->opt->grads_finite())
     st.nonfinite = "quantizer gradient";
   if (!st.nonfinite.empty()) {
-    zero_all(*m.critic_opt, *m.ae_opt);
+    zero_all(*m.critic_opt, *m.ae->opt);
     return st;
   }
-  if (train_vq) {
-    m.vq->ema_update(z, q.indices);
-    m.ae_opt->step();
-  }
+  if (train_vq) m.ae->step(ap);
   m.critic_opt->step();
   ++m.updates;
 
@@ -364,24 +348,19 @@ UpdateStats TD3Agent::update(const Batch& batch, Rng& rng) {
     soft_update(*m.q2_t, *m.q2, t.tau);
   }
   if (train_vq && m.s.vq.restart_interval > 0 && m.updates % m.s.vq.restart_interval == 0)
-    st.restarted_codes = m.vq->restart_dead(z, rng);
+    st.restarted_codes = m.ae->restart_dead(ap, rng);
 
   st.critic_loss = critic_loss.item<double>();
   st.actor_loss = m.last_actor_loss;
   st.q_mean = c1.mean().item<double>();
   if (train_vq) {
     st.vq_commit = q.loss.item<double>();
-    st.vq_recon = recon.item<double>();
+    st.vq_recon = ap.recon.item<double>();
   }
   return st;
 }
 
-VQStats TD3Agent::vq_stats() const {
-  VQStats s;
-  s.used_codes = impl_->vq->used_codes();
-  s.perplexity = impl_->vq->perplexity();
-  return s;
-}
+VQStats TD3Agent::vq_stats() const { return impl_->ae->stats(); }
 
 // policy_only: what acting and the planner's distances need (see LowLevelAgent::save_policy)
 std::string TD3Agent::archive(bool policy_only) const {
@@ -389,9 +368,7 @@ std::string TD3Agent::archive(bool policy_only) const {
   torch::serialize::OutputArchive ar;
   if (policy_only) ar.write("policy_only", torch::tensor(int64_t{1}));
   save_relative_tag(ar, m.s.relative_goal);
-  save_module(ar, "encoder", *m.encoder);
-  save_module(ar, "decoder", *m.decoder);
-  save_module(ar, "vq", *m.vq);
+  m.ae->save(ar);
   save_module(ar, "actor", *m.actor);
   save_module(ar, "q1", *m.q1);
   save_module(ar, "q2", *m.q2);
@@ -401,7 +378,7 @@ std::string TD3Agent::archive(bool policy_only) const {
     save_module(ar, "q2_t", *m.q2_t);
     save_opt(ar, "actor_opt", *m.actor_opt);
     save_opt(ar, "critic_opt", *m.critic_opt);
-    save_opt(ar, "ae_opt", *m.ae_opt);
+    save_opt(ar, "ae_opt", *m.ae->opt);
   }
   ar.write("updates", torch::tensor(static_cast<int64_t>(m.updates)));
   ar.write("last_actor_loss", torch::tensor(m.last_actor_loss, torch::kFloat64));
@@ -422,9 +399,7 @@ void TD3Agent::load(const std::string& bytes, const std::string& source) {
     torch::Tensor tag;
     const bool policy_only = ar.try_read("policy_only", tag);
     check_relative_tag(ar, m.s.relative_goal, source);
-    load_module(ar, "encoder", *m.encoder);
-    load_module(ar, "decoder", *m.decoder);
-    load_module(ar, "vq", *m.vq);
+    m.ae->load(ar);
     load_module(ar, "actor", *m.actor);
     load_module(ar, "q1", *m.q1);
     load_module(ar, "q2", *m.q2);
@@ -439,7 +414,7 @@ void TD3Agent::load(const std::string& bytes, const std::string& source) {
       load_module(ar, "q2_t", *m.q2_t);
       load_opt(ar, "actor_opt", *m.actor_opt);
       load_opt(ar, "critic_opt", *m.critic_opt);
-      load_opt(ar, "ae_opt", *m.ae_opt);
+      load_opt(ar, "ae_opt", *m.ae->opt);
     }
     torch::Tensor u, l;
     ar.read("updates", u);

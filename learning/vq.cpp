@@ -3,7 +3,6 @@
 #include <cmath>
 
 #include "core/error.h"
-#include "learning/nets.h"
 
 namespace dgrl {
 
@@ -79,7 +78,7 @@ void FactorizedVQImpl::nearest_row(const float* z, int64_t* idx, float* zq) cons
         e2 += e[k] * e[k];
       }
       const float dist = (z2 - 2 * dot) + e2;  // forward's ||z||^2 - 2 z.e + ||e||^2
-      if (l == 0 || dist < best_d) {            // the first of equal distances, as argmin
+      if (l == 0 || dist < best_d) {           // the first of equal distances, as argmin
         best = l;
         best_d = dist;
       }
@@ -151,51 +150,6 @@ std::vector<double> FactorizedVQImpl::perplexity() const {
     out[g] = std::exp(h);
   }
   return out;
-}
-
-void encode_goal_codes(torch::nn::Sequential& encoder, FactorizedVQ& vq,
-                       const torch::Tensor& center, const torch::Tensor& half, const double* goals,
-                       int n, std::vector<CodeTuple>* out) {
-  torch::NoGradGuard no_grad;
-  const int gd = static_cast<int>(center.size(1));
-  const int G = vq->groups();
-  out->resize(n);
-  if (n == 1) {
-    // the planner's every-step lookup of the agent's achieved goal: loops, not ~30 torch ops
-    const float* c = center.data_ptr<float>();
-    const float* h = half.data_ptr<float>();
-    std::vector<float> g(static_cast<size_t>(gd)), z, zq(static_cast<size_t>(G) * vq->group_dim());
-    for (int k = 0; k < gd; ++k) g[k] = (static_cast<float>(goals[k]) - c[k]) / h[k];
-    mlp_row(encoder, g.data(), &z);
-    std::vector<int64_t> idx(static_cast<size_t>(G));
-    vq->nearest_row(z.data(), idx.data(), zq.data());
-    CodeTuple& code = (*out)[0];
-    code.resize(G);
-    for (int k = 0; k < G; ++k) code[k] = static_cast<int32_t>(idx[k]);
-    return;
-  }
-  const int chunk = 4096;
-  for (int start = 0; start < n; start += chunk) {
-    const int b = std::min(chunk, n - start);
-    auto g = (to_tensor(goals + static_cast<size_t>(start) * gd, b, gd) - center) / half;
-    auto idx = vq->forward(encoder->forward(g), false).indices.contiguous();
-    const int64_t* p = idx.data_ptr<int64_t>();
-    for (int i = 0; i < b; ++i) {
-      CodeTuple& c = (*out)[start + i];
-      c.resize(G);
-      for (int k = 0; k < G; ++k) c[k] = static_cast<int32_t>(p[i * G + k]);
-    }
-  }
-}
-
-std::vector<double> decode_goal_code(torch::nn::Sequential& decoder, const FactorizedVQ& vq,
-                                     const torch::Tensor& center, const torch::Tensor& half,
-                                     const CodeTuple& code) {
-  torch::NoGradGuard no_grad;
-  auto idx = torch::tensor(std::vector<int64_t>(code.begin(), code.end())).view({1, -1});
-  auto g = (decoder->forward(vq->embed(idx)) * half + center).contiguous();
-  const float* p = g.data_ptr<float>();
-  return std::vector<double>(p, p + g.numel());
 }
 
 }  // namespace dgrl

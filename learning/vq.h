@@ -70,14 +70,4 @@ class FactorizedVQImpl : public torch::nn::Module {
 };
 TORCH_MODULE(FactorizedVQ);
 
-// The goal codec every learner shares: goals in world units are normalized to
-// (g - center) / half, encoded, and quantized; a code tuple decodes through its codewords and the
-// decoder back to world units. No EMA step, no gradients.
-void encode_goal_codes(torch::nn::Sequential& encoder, FactorizedVQ& vq,
-                       const torch::Tensor& center, const torch::Tensor& half, const double* goals,
-                       int n, std::vector<CodeTuple>* out);
-std::vector<double> decode_goal_code(torch::nn::Sequential& decoder, const FactorizedVQ& vq,
-                                     const torch::Tensor& center, const torch::Tensor& half,
-                                     const CodeTuple& code);
-
 }  // namespace dgrl
