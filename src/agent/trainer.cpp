@@ -19,6 +19,7 @@
 #include "core/checkpoint.h"
 #include "core/error.h"
 #include "core/fs.h"
+#include "core/machine.h"
 #include "envs/registry.h"
 #include "planning/motion_planner.h"
 #include "viz/tensorboard.h"
@@ -195,7 +196,8 @@ std::string EvalResult::to_json() const {
                       {"subgoal_distance", subgoal_distance},
                       {"geodesic", geodesic},
                       {"geometry", geometry},
-                      {"dgrl", build_version()}};
+                      {"dgrl", build_version()},
+                      {"cpu", cpu_description()}};
   if (can_flip) j["flipped_rate"] = flipped_rate;
   return j.dump(2);
 }
@@ -309,6 +311,7 @@ void Trainer::record_history(const char* event) {
                {"dirty", build_dirty()},
                {"blas", blas_kernels().describe()},
                {"host", host},
+               {"cpu", cpu_description()},
                {"utc", utc}});
   write_file_atomic(path, h.dump(2) + "\n");
 }

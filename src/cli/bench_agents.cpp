@@ -19,6 +19,7 @@
 #include "cli/commands.h"
 #include "core/blas.h"
 #include "core/error.h"
+#include "core/machine.h"
 
 namespace dgrl::cli {
 
@@ -30,9 +31,9 @@ int bench_agents(const std::vector<std::string>& configs, long long warmup, long
   const fs::path scratch =
       fs::temp_directory_path() / ("dgrl_bench_agents_" + std::to_string(::getpid()));
   nlohmann::json out = nlohmann::json::array();
-  const std::string blas = blas_kernels().describe();
+  const std::string blas = blas_kernels().describe(), cpu = cpu_description();
   if (!json) {
-    std::printf("%s\n", blas.c_str());
+    std::printf("%s\n%s\n", cpu.c_str(), blas.c_str());
     std::printf("%-34s %9s %8s %8s %8s %8s %12s\n", "config", "steps/s", "env %", "update %",
                 "plan %", "other %", "h per 1M");
   }
@@ -77,7 +78,8 @@ int bench_agents(const std::vector<std::string>& configs, long long warmup, long
                      {"plan_s", plan},
                      {"other_s", other},
                      {"hours_per_1M_steps", per_step * 1e6 / 3600},
-                     {"blas", blas}});
+                     {"blas", blas},
+                     {"cpu", cpu}});
     } else {
       std::printf("%-34s %9.1f %8.1f %8.1f %8.1f %8.1f %12.2f\n", name.c_str(), 1.0 / per_step,
                   100 * env / total, 100 * upd / total, 100 * plan / total, 100 * other / total,

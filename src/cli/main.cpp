@@ -24,6 +24,7 @@
 #include "core/error.h"
 #include "core/fs.h"
 #include "core/heap.h"
+#include "core/machine.h"
 #include "core/maze_spec.h"
 #include "demo_command.h"
 #include "envs/registry.h"
@@ -271,7 +272,8 @@ int cmd_bench_update(const std::vector<int>& hidden, int batch, int obs_dim, int
                         {"torch_threads", at::get_num_threads()},
                         {"openblas", blas_is_openblas()},
                         {"blas", blas.describe()},
-                        {"blas_core", blas.core}};
+                        {"blas_core", blas.core},
+                        {"cpu", cpu_description()}};
     std::cout << j.dump(2) << "\n";
   } else {
     std::printf(

@@ -15,6 +15,7 @@
 #include "core/build_info.h"
 #include "core/error.h"
 #include "core/fs.h"
+#include "core/machine.h"
 #include "learning/threads.h"
 #include "test_util.h"
 #include "viz/tensorboard.h"
@@ -167,11 +168,13 @@ TEST(Trainer, ResumeAfterInterruptionMatchesAnUninterruptedRun) {
   EXPECT_LT(hb[1]["step"].get<long long>(), 1200);  // where the interrupted part stopped
   EXPECT_EQ(hb[1]["commit"], build_commit());
   EXPECT_EQ(hb[1]["dgrl"], build_version());
+  EXPECT_EQ(hb[1]["cpu"], cpu_description());  // and the machine that trained the stretch
   // a finished run that is asked to go on trains nothing and records nothing
   Trainer::resume(a)->run();
   EXPECT_EQ(nlohmann::json::parse(read_file(a + "/history.json")).size(), 1u);
   // and the evaluation says which build made it
   EXPECT_EQ(nlohmann::json::parse(read_file(a + "/final_eval.json"))["dgrl"], build_version());
+  EXPECT_EQ(nlohmann::json::parse(read_file(a + "/final_eval.json"))["cpu"], cpu_description());
 }
 
 // history.json is informational: a damaged one is set aside and training goes on.
