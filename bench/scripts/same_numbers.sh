@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# Whether two dgrl binaries train the same numbers: each trains the same short runs (same seed,
+# same configs), and their metrics.csv rows are compared with the time/ columns left out, and
+# their final evaluations with the timing and version fields left out. For refactors that must
+# not change what a run learns (session 25's GoalAutoencoder was checked this way against the
+# build before it). Exit 0 when every run matches, 1 when one differs (its diff is printed).
+#   bench/scripts/same_numbers.sh OLD_BINARY [NEW_BINARY]     # NEW: build/bin/dgrl
+#   CONFIGS='configs/pointmaze_u.yaml configs/antmaze_dgrl_hrac.yaml' bench/scripts/same_numbers.sh ...
+#   STEPS=6000 (default): 1000 warmup steps, then updates; evaluations and checkpoints at half
+# Runs go to a temporary directory, removed at the end unless KEEP=1.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+(($# >= 1)) || { sed -n '2,10p' "$0"; exit 2; }
+old=$1 new=${2:-build/bin/dgrl}
+for b in "$old" "$new"; do [[ -x $b ]] || { echo "$b: not an executable" >&2; exit 2; }; done
+configs=${CONFIGS:-configs/pointmaze_u.yaml configs/pointmaze_u_dgrl_ris.yaml}
+steps=${STEPS:-6000}
+half=$((steps / 2))
+export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
+tmp=$(mktemp -d)
+[[ ${KEEP:-0} == 1 ]] && echo "runs in $tmp" || trap 'rm -rf "$tmp"' EXIT
+overrides=(total_steps="$steps" train.warmup_steps=1000 train.eval_interval="$half"
+  train.checkpoint_interval="$half" train.eval_episodes=3 train.final_eval_episodes=3)
+# the metrics without the time/ columns (wall clock differs between any two runs)
+numbers() {
+  python3 - "$1" <<'EOF'
+import csv, sys
+rows = list(csv.reader(open(sys.argv[1])))
+keep = [i for i, name in enumerate(rows[0]) if not name.startswith("time/")]
+for r in rows:
+    print(",".join(r[i] for i in keep if i < len(r)))
+EOF
+}
+# the final evaluation without what depends on the clock or the build
+outcome() {
+  python3 - "$1" <<'EOF'
+import json, sys
+j = json.load(open(sys.argv[1]))
+for k in list(j):
+    if k.endswith("_ms_per_step") or k.endswith("_ms_per_decision") or k in ("dgrl", "cpu"):
+        del j[k]
+print(json.dumps(j, indent=1, sort_keys=True))
+EOF
+}
+status=0
+for c in $configs; do
+  name=$(basename "$c" .yaml)
+  for side in old new; do
+    bin=$old
+    [[ $side == new ]] && bin=$new
+    "$bin" train "$c" --out "$tmp/${name}_$side" "${overrides[@]}" >"$tmp/${name}_$side.log" 2>&1 ||
+      { echo "$name: $bin train failed: $(tail -1 "$tmp/${name}_$side.log")"; exit 2; }
+  done
+  if diff <(numbers "$tmp/${name}_old/metrics.csv") <(numbers "$tmp/${name}_new/metrics.csv") &&
+    diff <(outcome "$tmp/${name}_old/final_eval.json") <(outcome "$tmp/${name}_new/final_eval.json"); then
+    echo "$name: same numbers ($steps steps, $(($(wc -l <"$tmp/${name}_new/metrics.csv") - 1)) metric rows)"
+  else
+    echo "$name: the numbers differ (above)"
+    status=1
+  fi
+done
+exit $status
