@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/goal_env.h"
 
 namespace dgrl {
 
@@ -34,6 +35,23 @@ inline std::vector<std::string> elements(const std::string& xml, const std::stri
     out.push_back(end == std::string::npos ? xml.substr(at) : xml.substr(at, end - at));
   }
   return out;
+}
+
+// The learner tests' toy task: 2-D positions as goals in [-extent, extent]^2, the achieved goal
+// at obs[0:2] (as in every env of the project) beside two velocity-like entries, 2-D actions.
+inline EnvSpec toy_spec2d(double extent = 5) {
+  EnvSpec s;
+  s.name = "toy";
+  s.obs_dim = 4;
+  s.goal_dim = 2;
+  s.act_dim = 2;
+  s.obs_scale = {extent, extent, 3, 3};
+  s.obs_offset = {0, 0, 0, 0};
+  s.goal_low = {-extent, -extent};
+  s.goal_high = {extent, extent};
+  s.max_episode_steps = 50;
+  s.success_threshold = 0.5;
+  return s;
 }
 
 }  // namespace dgrl

@@ -6,7 +6,7 @@
 # build before it). Exit 0 when every run matches, 1 when one differs (its diff is printed).
 #   bench/scripts/same_numbers.sh OLD_BINARY [NEW_BINARY]     # NEW: build/bin/dgrl
 #   CONFIGS='configs/pointmaze_u.yaml configs/antmaze_dgrl_hrac.yaml' bench/scripts/same_numbers.sh ...
-#   STEPS=6000 (default): 1000 warmup steps, then updates; evaluations and checkpoints at half
+#   STEPS=6000 (default): 1000 warmup steps, then updates; a metrics row every sixth
 # Runs go to a temporary directory, removed at the end unless KEEP=1.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -15,12 +15,14 @@ old=$1 new=${2:-build/bin/dgrl}
 for b in "$old" "$new"; do [[ -x $b ]] || { echo "$b: not an executable" >&2; exit 2; }; done
 configs=${CONFIGS:-configs/pointmaze_u.yaml configs/pointmaze_u_dgrl_ris.yaml}
 steps=${STEPS:-6000}
-half=$((steps / 2))
+half=$((steps / 2)) sixth=$((steps / 6))
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
 tmp=$(mktemp -d)
 [[ ${KEEP:-0} == 1 ]] && echo "runs in $tmp" || trap 'rm -rf "$tmp"' EXIT
-overrides=(total_steps="$steps" train.warmup_steps=1000 train.eval_interval="$half"
-  train.checkpoint_interval="$half" train.eval_episodes=3 train.final_eval_episodes=3)
+# a metrics row (losses, codebook use, the graph's size) every sixth of the run; a checkpoint
+# at half, so that the learner's archive is written as in long runs
+overrides=(total_steps="$steps" train.warmup_steps=1000 train.eval_interval="$sixth"
+  train.checkpoint_interval="$half" train.eval_episodes=2 train.final_eval_episodes=3)
 # the metrics without the time/ columns (wall clock differs between any two runs)
 numbers() {
   python3 - "$1" <<'EOF'

@@ -9,22 +9,14 @@
 #include "core/error.h"
 #include "learning/td3_agent.h"
 #include "learning/threads.h"
+#include "test_util.h"
 
 namespace dgrl {
 namespace {
 
+// dense rewards on a larger square: the manager's tests read reward magnitudes
 EnvSpec spec2d() {
-  EnvSpec s;
-  s.name = "toy";
-  s.obs_dim = 4;
-  s.goal_dim = 2;
-  s.act_dim = 2;
-  s.obs_scale = {10, 10, 3, 3};
-  s.obs_offset = {0, 0, 0, 0};
-  s.goal_low = {-10, -10};
-  s.goal_high = {10, 10};
-  s.max_episode_steps = 50;
-  s.success_threshold = 0.5;
+  EnvSpec s = toy_spec2d(10);
   s.sparse_reward = false;
   return s;
 }

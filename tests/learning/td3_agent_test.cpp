@@ -10,24 +10,12 @@
 
 #include "core/error.h"
 #include "learning/threads.h"
+#include "test_util.h"
 
 namespace dgrl {
 namespace {
 
-EnvSpec spec2d() {
-  EnvSpec s;
-  s.name = "toy";
-  s.obs_dim = 4;
-  s.goal_dim = 2;
-  s.act_dim = 2;
-  s.obs_scale = {5, 5, 3, 3};
-  s.obs_offset = {0, 0, 0, 0};
-  s.goal_low = {-5, -5};
-  s.goal_high = {5, 5};
-  s.max_episode_steps = 50;
-  s.success_threshold = 0.5;
-  return s;
-}
+EnvSpec spec2d() { return toy_spec2d(); }
 
 LowLevelSettings tiny(bool bottleneck) {
   LowLevelSettings s;
