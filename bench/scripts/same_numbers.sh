@@ -1,16 +1,17 @@
 #!/usr/bin/env bash
 # Whether two dgrl binaries train the same numbers: each trains the same short runs (same seed,
 # same configs), and their metrics.csv rows are compared with the time/ columns left out, and
-# their final evaluations with the timing and version fields left out. For refactors that must
-# not change what a run learns (session 25's GoalAutoencoder was checked this way against the
-# build before it). Exit 0 when every run matches, 1 when one differs (its diff is printed).
+# their final evaluations with the timing, version and geodesic fields left out. For refactors
+# that must not change what a run learns (session 25's GoalAutoencoder was checked this way
+# against the build before it: bench/results/same_numbers.md). Exit 0 when every run matches, 1
+# when one differs (its diff is printed).
 #   bench/scripts/same_numbers.sh OLD_BINARY [NEW_BINARY]     # NEW: build/bin/dgrl
 #   CONFIGS='configs/pointmaze_u.yaml configs/antmaze_dgrl_hrac.yaml' bench/scripts/same_numbers.sh ...
 #   STEPS=6000 (default): 1000 warmup steps, then updates; a metrics row every sixth
 # Runs go to a temporary directory, removed at the end unless KEEP=1.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-(($# >= 1)) || { sed -n '2,10p' "$0"; exit 2; }
+(($# >= 1)) || { sed -n '2,11p' "$0"; exit 2; }
 old=$1 new=${2:-build/bin/dgrl}
 for b in "$old" "$new"; do [[ -x $b ]] || { echo "$b: not an executable" >&2; exit 2; }; done
 configs=${CONFIGS:-configs/pointmaze_u.yaml configs/pointmaze_u_dgrl_ris.yaml}
@@ -33,13 +34,15 @@ for r in rows:
     print(",".join(r[i] for i in keep if i < len(r)))
 EOF
 }
-# the final evaluation without what depends on the clock or the build
+# the final evaluation without what depends on the clock or the build, and without the OMPL
+# geodesic oracle's length and path/geodesic (a time-limited PRM* on OMPL's process-wide random
+# stream: not bit-reproducible across processes, docs/ARCHITECTURE.md)
 outcome() {
   python3 - "$1" <<'EOF'
 import json, sys
 j = json.load(open(sys.argv[1]))
 for k in list(j):
-    if k.endswith("_ms_per_step") or k.endswith("_ms_per_decision") or k in ("dgrl", "cpu"):
+    if k.endswith("_ms_per_step") or k.endswith("_ms_per_decision") or k in ("dgrl", "cpu", "geodesic", "path_ratio"):
         del j[k]
 print(json.dumps(j, indent=1, sort_keys=True))
 EOF
