@@ -43,20 +43,25 @@ std::string describe_cpuinfo(const std::string& cpuinfo) {
 }
 
 std::string cpu_description() {
-  std::ifstream f("/proc/cpuinfo");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  std::string out = describe_cpuinfo(ss.str());
+  // read once per process: every evaluation file and history entry carries it, and the CPU
+  // does not change under a running process
+  static const std::string description = [] {
+    std::ifstream f("/proc/cpuinfo");
+    std::stringstream ss;
+    ss << f.rdbuf();
+    std::string out = describe_cpuinfo(ss.str());
 #if defined(__x86_64__)
-  __builtin_cpu_init();
-  if (__builtin_cpu_supports("avx512f"))
-    out += ", AVX-512";
-  else if (__builtin_cpu_supports("avx2"))
-    out += ", AVX2";
-  else if (__builtin_cpu_supports("avx"))
-    out += ", AVX";
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("avx512f"))
+      out += ", AVX-512";
+    else if (__builtin_cpu_supports("avx2"))
+      out += ", AVX2";
+    else if (__builtin_cpu_supports("avx"))
+      out += ", AVX";
 #endif
-  return out;
+    return out;
+  }();
+  return description;
 }
 
 }  // namespace dgrl
