@@ -447,9 +447,7 @@ std::string HRACManager::archive(bool policy_only) const {
   Impl& m = *impl_;
   torch::serialize::OutputArchive ar;
   if (policy_only) ar.write("policy_only", i64(1));
-  save_module(ar, "actor", *m.actor);
-  save_module(ar, "q1", *m.q1);
-  save_module(ar, "q2", *m.q2);
+  save_actor_critic(ar, m, policy_only);
   save_module(ar, "psi", *m.psi);
   ar.write("updates", i64(m.updates));
   ar.write("adjacency_trainings", i64(m.adjacency_trainings));
@@ -457,11 +455,6 @@ std::string HRACManager::archive(bool policy_only) const {
                                                        m.last_adjacency_loss},
                                    torch::kFloat64));
   if (!policy_only) {
-    save_module(ar, "actor_t", *m.actor_t);
-    save_module(ar, "q1_t", *m.q1_t);
-    save_module(ar, "q2_t", *m.q2_t);
-    save_opt(ar, "actor_opt", *m.actor_opt);
-    save_opt(ar, "critic_opt", *m.critic_opt);
     save_opt(ar, "psi_opt", *m.psi_opt);
     // the replay, the pending adjacency states and the adjacency cells: what training goes on from
     ar.write("added", i64(m.added));
@@ -492,22 +485,17 @@ std::string HRACManager::archive(bool policy_only) const {
         adj_rows.push_back(m.adj[static_cast<size_t>(i) * m.s.adj_max_cells + j]);
     put_vec(ar, "adj", adj_rows);
   }
-  std::ostringstream os;
-  ar.save_to(os);
-  return os.str();
+  return archive_bytes(ar);
 }
 
 void HRACManager::load(const std::string& bytes, const std::string& source) {
   Impl& m = *impl_;
-  try {
-    torch::serialize::InputArchive ar;
-    std::istringstream is(bytes);
-    ar.load_from(is);
+  read_archive(bytes, source, "HRAC manager state", [&](torch::serialize::InputArchive& ar) {
     torch::Tensor po;
     const bool policy_only = ar.try_read("policy_only", po);
-    load_module(ar, "actor", *m.actor);
-    load_module(ar, "q1", *m.q1);
-    load_module(ar, "q2", *m.q2);
+    // the targets equal the networks after a policy-only archive, and the optimizers start
+    // fresh; the replay stays empty: a manager that proposes subgoals for evaluation
+    load_actor_critic(ar, m, policy_only);
     load_module(ar, "psi", *m.psi);
     auto read_int = [&](const std::string& key) {
       torch::Tensor v;  // a fresh tensor each time: reading into a defined one keeps its dtype
@@ -524,19 +512,7 @@ void HRACManager::load(const std::string& bytes, const std::string& source) {
     m.last_actor_loss = losses.data_ptr<double>()[0];
     m.last_adj_loss = losses.data_ptr<double>()[1];
     m.last_adjacency_loss = losses.data_ptr<double>()[2];
-    if (policy_only) {
-      // targets equal the networks, optimizers start fresh, the replay stays empty: a manager
-      // that proposes subgoals for evaluation
-      hard_update(*m.actor_t, *m.actor);
-      hard_update(*m.q1_t, *m.q1);
-      hard_update(*m.q2_t, *m.q2);
-      return;
-    }
-    load_module(ar, "actor_t", *m.actor_t);
-    load_module(ar, "q1_t", *m.q1_t);
-    load_module(ar, "q2_t", *m.q2_t);
-    load_opt(ar, "actor_opt", *m.actor_opt);
-    load_opt(ar, "critic_opt", *m.critic_opt);
+    if (policy_only) return;
     load_opt(ar, "psi_opt", *m.psi_opt);
     m.added = read_int("added");
     m.pending_states = read_int("pending_states");
@@ -579,11 +555,7 @@ void HRACManager::load(const std::string& bytes, const std::string& source) {
       for (int j = 0; j < cells; ++j)
         m.adj[static_cast<size_t>(i) * m.s.adj_max_cells + j] =
             adj_rows[static_cast<size_t>(i) * cells + j] > 0.5f;
-  } catch (const c10::Error& e) {
-    std::string what = e.what_without_backtrace();
-    throw Error(source + ": HRAC manager state does not match this config (" +
-                what.substr(0, what.find('\n')) + ")");
-  }
+  });
 }
 
 }  // namespace dgrl

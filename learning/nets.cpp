@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "core/error.h"
 
@@ -134,6 +135,26 @@ void load_module(torch::serialize::InputArchive& ar, const std::string& key, tor
   torch::serialize::InputArchive sub;
   ar.read(key, sub);
   m.load(sub);
+}
+
+std::string archive_bytes(torch::serialize::OutputArchive& ar) {
+  std::ostringstream os;
+  ar.save_to(os);
+  return os.str();
+}
+
+void read_archive(const std::string& bytes, const std::string& source, const std::string& what,
+                  const std::function<void(torch::serialize::InputArchive&)>& read) {
+  try {
+    torch::serialize::InputArchive ar;
+    std::istringstream is(bytes);
+    ar.load_from(is);
+    read(ar);
+  } catch (const c10::Error& e) {
+    const std::string msg = e.what_without_backtrace();
+    throw Error(source + ": " + what + " does not match this config (" +
+                msg.substr(0, msg.find('\n')) + ")");
+  }
 }
 
 torch::Tensor relative_obs_mask(const EnvSpec& spec, bool relative_goal) {

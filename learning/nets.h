@@ -3,6 +3,7 @@
 // sees the torch-free facades (low_level.h).
 #include <torch/torch.h>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -76,6 +77,52 @@ void load_opt(torch::serialize::InputArchive& ar, const std::string& key, Opt& o
   torch::serialize::InputArchive sub;
   ar.read(key, sub);
   o.load(sub);
+}
+
+// A learner archive as the bytes a checkpoint stores, and back. read_archive hands `read` the
+// archive made from `bytes`; libtorch's errors on the way (a key missing, a tensor of another
+// shape: a checkpoint of another config) become one Error, "SOURCE: WHAT does not match this
+// config (libtorch's first line)". Errors `read` throws itself pass as they are.
+std::string archive_bytes(torch::serialize::OutputArchive& ar);
+void read_archive(const std::string& bytes, const std::string& source, const std::string& what,
+                  const std::function<void(torch::serialize::InputArchive&)>& read);
+
+// An actor and twin critics with their targets and optimizers, as TD3's, RIS's and HRAC's
+// learners all hold them (members actor, q1, q2, actor_t, q1_t, q2_t, actor_opt, critic_opt):
+// the networks always, the targets and optimizers in a full archive only. A policy-only archive
+// loads with the targets set to the networks and the optimizers left fresh: fit for evaluation.
+// with_actor_target false: the learner has no actor_t in use (SAC), and it is neither written
+// nor read.
+template <typename Parts>
+void save_actor_critic(torch::serialize::OutputArchive& ar, const Parts& m, bool policy_only,
+                       bool with_actor_target = true) {
+  save_module(ar, "actor", *m.actor);
+  save_module(ar, "q1", *m.q1);
+  save_module(ar, "q2", *m.q2);
+  if (policy_only) return;
+  if (with_actor_target) save_module(ar, "actor_t", *m.actor_t);
+  save_module(ar, "q1_t", *m.q1_t);
+  save_module(ar, "q2_t", *m.q2_t);
+  save_opt(ar, "actor_opt", *m.actor_opt);
+  save_opt(ar, "critic_opt", *m.critic_opt);
+}
+template <typename Parts>
+void load_actor_critic(torch::serialize::InputArchive& ar, Parts& m, bool policy_only,
+                       bool with_actor_target = true) {
+  load_module(ar, "actor", *m.actor);
+  load_module(ar, "q1", *m.q1);
+  load_module(ar, "q2", *m.q2);
+  if (policy_only) {
+    if (with_actor_target) hard_update(*m.actor_t, *m.actor);
+    hard_update(*m.q1_t, *m.q1);
+    hard_update(*m.q2_t, *m.q2);
+    return;
+  }
+  if (with_actor_target) load_module(ar, "actor_t", *m.actor_t);
+  load_module(ar, "q1_t", *m.q1_t);
+  load_module(ar, "q2_t", *m.q2_t);
+  load_opt(ar, "actor_opt", *m.actor_opt);
+  load_opt(ar, "critic_opt", *m.critic_opt);
 }
 
 }  // namespace dgrl

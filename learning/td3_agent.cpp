@@ -369,22 +369,11 @@ std::string TD3Agent::archive(bool policy_only) const {
   if (policy_only) ar.write("policy_only", torch::tensor(int64_t{1}));
   save_relative_tag(ar, m.s.relative_goal);
   m.ae->save(ar);
-  save_module(ar, "actor", *m.actor);
-  save_module(ar, "q1", *m.q1);
-  save_module(ar, "q2", *m.q2);
-  if (!policy_only) {
-    save_module(ar, "actor_t", *m.actor_t);
-    save_module(ar, "q1_t", *m.q1_t);
-    save_module(ar, "q2_t", *m.q2_t);
-    save_opt(ar, "actor_opt", *m.actor_opt);
-    save_opt(ar, "critic_opt", *m.critic_opt);
-    save_opt(ar, "ae_opt", *m.ae->opt);
-  }
+  save_actor_critic(ar, m, policy_only);
+  if (!policy_only) save_opt(ar, "ae_opt", *m.ae->opt);
   ar.write("updates", torch::tensor(static_cast<int64_t>(m.updates)));
   ar.write("last_actor_loss", torch::tensor(m.last_actor_loss, torch::kFloat64));
-  std::ostringstream os;
-  ar.save_to(os);
-  return os.str();
+  return archive_bytes(ar);
 }
 
 std::string TD3Agent::save() const { return archive(false); }
@@ -392,40 +381,19 @@ std::string TD3Agent::save_policy() const { return archive(true); }
 
 void TD3Agent::load(const std::string& bytes, const std::string& source) {
   Impl& m = *impl_;
-  try {
-    torch::serialize::InputArchive ar;
-    std::istringstream is(bytes);
-    ar.load_from(is);
+  read_archive(bytes, source, "learner state", [&](torch::serialize::InputArchive& ar) {
     torch::Tensor tag;
     const bool policy_only = ar.try_read("policy_only", tag);
     check_relative_tag(ar, m.s.relative_goal, source);
     m.ae->load(ar);
-    load_module(ar, "actor", *m.actor);
-    load_module(ar, "q1", *m.q1);
-    load_module(ar, "q2", *m.q2);
-    if (policy_only) {
-      // targets equal the networks and the optimizers start fresh: fit for evaluation
-      hard_update(*m.actor_t, *m.actor);
-      hard_update(*m.q1_t, *m.q1);
-      hard_update(*m.q2_t, *m.q2);
-    } else {
-      load_module(ar, "actor_t", *m.actor_t);
-      load_module(ar, "q1_t", *m.q1_t);
-      load_module(ar, "q2_t", *m.q2_t);
-      load_opt(ar, "actor_opt", *m.actor_opt);
-      load_opt(ar, "critic_opt", *m.critic_opt);
-      load_opt(ar, "ae_opt", *m.ae->opt);
-    }
+    load_actor_critic(ar, m, policy_only);
+    if (!policy_only) load_opt(ar, "ae_opt", *m.ae->opt);
     torch::Tensor u, l;
     ar.read("updates", u);
     ar.read("last_actor_loss", l);
     m.updates = u.item<int64_t>();
     m.last_actor_loss = l.item<double>();
-  } catch (const c10::Error& e) {
-    std::string what = e.what_without_backtrace();
-    throw Error(source + ": learner state does not match this config (" +
-                what.substr(0, what.find('\n')) + ")");
-  }
+  });
 }
 
 }  // namespace dgrl
