@@ -131,10 +131,33 @@ void save_module(torch::serialize::OutputArchive& ar, const std::string& key,
   ar.write(key, sub);
 }
 
+namespace {
+std::vector<std::pair<std::string, std::vector<int64_t>>> shapes_of(const torch::nn::Module& m) {
+  std::vector<std::pair<std::string, std::vector<int64_t>>> out;
+  for (const auto& p : m.named_parameters(true)) out.emplace_back(p.key(), p.value().sizes().vec());
+  for (const auto& b : m.named_buffers(true)) out.emplace_back(b.key(), b.value().sizes().vec());
+  return out;
+}
+}  // namespace
+
 void load_module(torch::serialize::InputArchive& ar, const std::string& key, torch::nn::Module& m) {
   torch::serialize::InputArchive sub;
   ar.read(key, sub);
+  // libtorch's Module::load gives a defined parameter whatever shape the archive holds
+  // (Tensor::set_), so networks of another width would load without a word and fail later, or
+  // not at all (a policy-only archive reaches no optimizer moments); the shapes are checked here.
+  // A module that fails the check is left with the archive's shapes: a failed load is final.
+  const auto before = shapes_of(m);
   m.load(sub);
+  const auto after = shapes_of(m);
+  for (size_t i = 0; i < before.size() && i < after.size(); ++i)
+    if (before[i] != after[i]) {
+      std::ostringstream msg;
+      msg << "'" << key << "." << before[i].first << "' has shape "
+          << c10::IntArrayRef(after[i].second) << " in the archive, "
+          << c10::IntArrayRef(before[i].second) << " in this config";
+      throw c10::Error({__func__, __FILE__, static_cast<uint32_t>(__LINE__)}, msg.str());
+    }
 }
 
 std::string archive_bytes(torch::serialize::OutputArchive& ar) {

@@ -1,4 +1,5 @@
-// nets: one row through an MLP without libtorch's ops gives the network's own output.
+// nets: one row through an MLP without libtorch's ops gives the network's own output; learner
+// archives round-trip, and one of another config is one error line naming its source.
 #include "learning/nets.h"
 
 #include <gtest/gtest.h>
@@ -6,6 +7,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/error.h"
+#include "learning/adam.h"
 #include "learning/threads.h"
 
 namespace dgrl {
@@ -45,6 +48,84 @@ TEST(MlpRow, RefusesALayerItDoesNotKnow) {
   const float x[2] = {1, 2};
   std::vector<float> out;
   EXPECT_THROW(mlp_row(net, x, &out), c10::Error);
+}
+
+// The members save_actor_critic reads, as the learners name them.
+struct Parts {
+  torch::nn::Sequential actor, q1, q2, actor_t, q1_t, q2_t;
+  std::unique_ptr<FusedAdam> actor_opt, critic_opt;
+  explicit Parts(int hidden)
+      : actor(make_mlp(3, {hidden}, 2)),
+        q1(make_mlp(5, {hidden}, 1)),
+        q2(make_mlp(5, {hidden}, 1)),
+        actor_t(make_mlp(3, {hidden}, 2)),
+        q1_t(make_mlp(5, {hidden}, 1)),
+        q2_t(make_mlp(5, {hidden}, 1)) {
+    actor_opt = std::make_unique<FusedAdam>(actor->parameters(), AdamSettings{});
+    auto qp = q1->parameters();
+    for (auto& p : q2->parameters()) qp.push_back(p);
+    critic_opt = std::make_unique<FusedAdam>(qp, AdamSettings{});
+  }
+};
+
+bool same(torch::nn::Module& a, torch::nn::Module& b) {
+  auto pa = a.parameters(), pb = b.parameters();
+  for (size_t i = 0; i < pa.size(); ++i)
+    if (!torch::equal(pa[i], pb[i])) return false;
+  return pa.size() == pb.size();
+}
+
+std::string archive_of(const Parts& p, bool policy_only) {
+  torch::serialize::OutputArchive ar;
+  save_actor_critic(ar, p, policy_only);
+  return archive_bytes(ar);
+}
+
+TEST(ActorCriticArchive, AFullArchiveKeepsTheTargetsAndAPolicyOnlyOneResetsThem) {
+  torch::manual_seed(1);
+  Parts a(8), b(8);
+  ASSERT_FALSE(same(*a.q1, *a.q1_t));  // drawn apart, as targets are after training
+  auto load = [](Parts& into, const std::string& bytes, bool policy_only) {
+    read_archive(bytes, "ckpt", "learner state", [&](torch::serialize::InputArchive& ar) {
+      load_actor_critic(ar, into, policy_only);
+    });
+  };
+  load(b, archive_of(a, false), false);
+  EXPECT_TRUE(same(*b.actor, *a.actor) && same(*b.q2, *a.q2));
+  EXPECT_TRUE(same(*b.q1_t, *a.q1_t) && same(*b.actor_t, *a.actor_t));
+  Parts c(8);
+  const std::string policy = archive_of(a, true);
+  EXPECT_LT(policy.size(), archive_of(a, false).size());  // no targets or moments
+  load(c, policy, true);
+  EXPECT_TRUE(same(*c.q1, *a.q1));
+  EXPECT_TRUE(same(*c.q1_t, *c.q1) && same(*c.q2_t, *c.q2) && same(*c.actor_t, *c.actor));
+}
+
+TEST(ActorCriticArchive, AnArchiveOfAnotherConfigIsOneErrorLineNamingItsSource) {
+  Parts small(8), wide(16);
+  const std::string bytes = archive_of(small, false);
+  for (const std::string& input : {bytes, std::string("not an archive")}) {
+    try {
+      read_archive(input, "run/checkpoints/ckpt_10.bin", "learner state",
+                   [&](torch::serialize::InputArchive& ar) { load_actor_critic(ar, wide, false); });
+      FAIL() << "loaded an archive of other shapes";
+    } catch (const Error& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(
+          what.rfind("run/checkpoints/ckpt_10.bin: learner state does not match this config (", 0),
+          0u)
+          << what;
+      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    }
+  }
+  // an Error of the reader's own passes as it is
+  try {
+    read_archive(bytes, "ckpt", "learner state",
+                 [](torch::serialize::InputArchive&) { throw Error("ckpt: is for low.algo=sac"); });
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "ckpt: is for low.algo=sac");
+  }
 }
 
 }  // namespace

@@ -370,5 +370,28 @@ TEST(TD3Agent, ARelativeGoalNeedsTheAchievedGoalInTheObservation) {
   }
 }
 
+TEST(TD3Agent, LoadOfAnotherConfigIsOneErrorLine) {
+  TD3Agent a(spec2d(), tiny(true), 5);
+  LowLevelSettings wide = tiny(true);
+  wide.td3.hidden = {64, 64};
+  // a policy-only archive reaches no optimizer moment, whose shapes would have told
+  for (const std::string& bytes : {a.save(), a.save_policy()}) {
+    TD3Agent b(spec2d(), wide, 5);  // a failed load leaves a learner half-read
+    try {
+      b.load(bytes, "run/ckpt_7.bin");
+      FAIL() << "loaded 32-unit networks into 64-unit ones";
+    } catch (const Error& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind("run/ckpt_7.bin: learner state does not match this config (", 0), 0u)
+          << what;
+      EXPECT_NE(what.find("'actor.0.weight' has shape [32, 12] in the archive, [64, 12] in this "
+                          "config"),
+                std::string::npos)
+          << what;
+      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace dgrl
