@@ -209,16 +209,12 @@ TEST(HRACManager, LoadOfAnotherConfigIsOneErrorLine) {
   wide.hidden = {64, 64};
   for (const std::string& bytes : {a.save(), a.save_policy()}) {
     HRACManager b(spec2d(), wide, 1);  // a failed load leaves a learner half-read
-    try {
-      b.load(bytes, "run/ckpt_7.bin");
-      FAIL() << "loaded 32-unit networks into 64-unit ones";
-    } catch (const Error& e) {
-      const std::string what = e.what();
-      EXPECT_EQ(what.rfind("run/ckpt_7.bin: HRAC manager state does not match this config (", 0),
-                0u)
-          << what;
-      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
-    }
+    const std::string what = error_of([&] { b.load(bytes, "run/ckpt_7.bin"); });
+    EXPECT_EQ(what.rfind("run/ckpt_7.bin: HRAC manager state does not match this config "
+                         "('actor.0.weight' has shape [32, ",
+                         0),
+              0u)
+        << what;
   }
 }
 

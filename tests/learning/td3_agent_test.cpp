@@ -377,19 +377,9 @@ TEST(TD3Agent, LoadOfAnotherConfigIsOneErrorLine) {
   // a policy-only archive reaches no optimizer moment, whose shapes would have told
   for (const std::string& bytes : {a.save(), a.save_policy()}) {
     TD3Agent b(spec2d(), wide, 5);  // a failed load leaves a learner half-read
-    try {
-      b.load(bytes, "run/ckpt_7.bin");
-      FAIL() << "loaded 32-unit networks into 64-unit ones";
-    } catch (const Error& e) {
-      const std::string what = e.what();
-      EXPECT_EQ(what.rfind("run/ckpt_7.bin: learner state does not match this config (", 0), 0u)
-          << what;
-      EXPECT_NE(what.find("'actor.0.weight' has shape [32, 12] in the archive, [64, 12] in this "
-                          "config"),
-                std::string::npos)
-          << what;
-      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
-    }
+    EXPECT_EQ(error_of([&] { b.load(bytes, "run/ckpt_7.bin"); }),
+              "run/ckpt_7.bin: learner state does not match this config ('actor.0.weight' has "
+              "shape [32, 12] in the archive, [64, 12] in this config)");
   }
 }
 
