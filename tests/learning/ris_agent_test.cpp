@@ -11,6 +11,7 @@
 #include "learning/td3_agent.h"
 #include "learning/threads.h"
 #include "test_util.h"
+#include "toy_batch.h"
 
 namespace dgrl {
 namespace {
@@ -31,24 +32,7 @@ LowLevelSettings tiny(const std::string& algo, bool bottleneck) {
   return s;
 }
 
-Batch random_batch(Rng& rng, int n) {
-  Batch b;
-  b.n = n;
-  auto fill = [&](std::vector<float>& v, size_t k, double lo, double hi) {
-    v.resize(k);
-    for (auto& x : v) x = static_cast<float>(rng.uniform(lo, hi));
-  };
-  fill(b.obs, n * 4, -5, 5);
-  fill(b.next_obs, n * 4, -5, 5);
-  fill(b.goal, n * 2, -5, 5);
-  fill(b.action, n * 2, -1, 1);
-  fill(b.reward, n, -1, 0);
-  fill(b.cand_obs, n * 4, -5, 5);
-  b.cand_goal.resize(n * 2);
-  for (int i = 0; i < n; ++i)
-    for (int k = 0; k < 2; ++k) b.cand_goal[i * 2 + k] = b.cand_obs[i * 4 + k];
-  return b;
-}
+Batch random_batch(Rng& rng, int n) { return toy_batch(rng, n, /*with_candidates=*/true); }
 
 const double kObs[4] = {1, 2, 0, 0};
 const double kGoal[2] = {3, -1};

@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "learning/threads.h"
 #include "test_util.h"
+#include "toy_batch.h"
 
 namespace dgrl {
 namespace {
@@ -28,28 +29,13 @@ LowLevelSettings tiny(bool bottleneck) {
   return s;
 }
 
-Batch random_batch(Rng& rng, int n) {
-  Batch b;
-  b.n = n;
-  auto fill = [&](std::vector<float>& v, size_t k, double lo, double hi) {
-    v.resize(k);
-    for (auto& x : v) x = static_cast<float>(rng.uniform(lo, hi));
-  };
-  fill(b.obs, n * 4, -5, 5);
-  fill(b.next_obs, n * 4, -5, 5);
-  fill(b.goal, n * 2, -5, 5);
-  fill(b.action, n * 2, -1, 1);
-  fill(b.reward, n, -1, 0);
-  return b;
-}
-
 TEST(TD3Agent, SameSeedSameUpdates) {
   pin_compute_threads();
   for (bool bottleneck : {true, false}) {
     TD3Agent a(spec2d(), tiny(bottleneck), 11), b(spec2d(), tiny(bottleneck), 11);
     Rng ra(1), rb(1), data(2);
     for (int i = 0; i < 5; ++i) {
-      Batch batch = random_batch(data, 16);
+      Batch batch = toy_batch(data, 16);
       UpdateStats x = a.update(batch, ra), y = b.update(batch, rb);
       EXPECT_EQ(x.critic_loss, y.critic_loss);
       EXPECT_EQ(x.vq_recon, y.vq_recon);
@@ -61,14 +47,14 @@ TEST(TD3Agent, SaveLoadContinuesBitForBit) {
   pin_compute_threads();
   TD3Agent a(spec2d(), tiny(true), 5);
   Rng ra(1), data(2);
-  for (int i = 0; i < 7; ++i) a.update(random_batch(data, 16), ra);
+  for (int i = 0; i < 7; ++i) a.update(toy_batch(data, 16), ra);
   std::string img = a.save();
   TD3Agent b(spec2d(), tiny(true), 999);  // other init, overwritten by load
   b.load(img, "test");
   EXPECT_EQ(b.updates(), a.updates());
   Rng rb = ra;
   for (int i = 0; i < 4; ++i) {
-    Batch batch = random_batch(data, 16);
+    Batch batch = toy_batch(data, 16);
     UpdateStats x = a.update(batch, ra), y = b.update(batch, rb);
     EXPECT_EQ(x.critic_loss, y.critic_loss);
     EXPECT_EQ(x.actor_loss, y.actor_loss);
@@ -87,7 +73,7 @@ TEST(TD3Agent, APolicyOnlyImageActsAndMeasuresAsTheLearner) {
   pin_compute_threads();
   TD3Agent a(spec2d(), tiny(true), 5);
   Rng ra(1), data(2);
-  for (int i = 0; i < 7; ++i) a.update(random_batch(data, 16), ra);
+  for (int i = 0; i < 7; ++i) a.update(toy_batch(data, 16), ra);
   const std::string full = a.save(), policy = a.save_policy();
   EXPECT_LT(policy.size(), full.size() / 2);  // no targets, no Adam moments
   TD3Agent b(spec2d(), tiny(true), 999);
@@ -109,25 +95,25 @@ TEST(TD3Agent, APolicyOnlyImageActsAndMeasuresAsTheLearner) {
   EXPECT_EQ(a.encode(g), b.encode(g));
   // and it goes on learning from there (fresh optimizers), as a loaded learner must
   Rng rb(3);
-  EXPECT_TRUE(b.update(random_batch(data, 16), rb).nonfinite.empty());
+  EXPECT_TRUE(b.update(toy_batch(data, 16), rb).nonfinite.empty());
 }
 
 TEST(TD3Agent, NonFiniteUpdatesAreReportedAndNotApplied) {
   pin_compute_threads();
   TD3Agent a(spec2d(), tiny(true), 5);
   Rng ra(1), data(2);
-  for (int i = 0; i < 3; ++i) EXPECT_EQ(a.update(random_batch(data, 16), ra).nonfinite, "");
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(a.update(toy_batch(data, 16), ra).nonfinite, "");
   const long long updates = a.updates();
   double obs[4] = {1, 2, 0, 0}, before[2], after[2];
   Subgoal sg;
   sg.goal = {3, -1};
   a.act(obs, sg, before);
 
-  Batch nan_input = random_batch(data, 16);
+  Batch nan_input = toy_batch(data, 16);
   nan_input.reward[3] = std::numeric_limits<float>::quiet_NaN();
   EXPECT_NE(a.update(nan_input, ra).nonfinite.find("batch input"), std::string::npos);
   // finite inputs whose activations overflow float: the loss is caught before any step
-  Batch huge = random_batch(data, 16);
+  Batch huge = toy_batch(data, 16);
   for (auto& v : huge.obs) v = 1e30f;
   std::string what = a.update(huge, ra).nonfinite;
   EXPECT_TRUE(what == "critic loss" || what == "critic gradient") << what;
@@ -136,7 +122,7 @@ TEST(TD3Agent, NonFiniteUpdatesAreReportedAndNotApplied) {
   a.act(obs, sg, after);
   EXPECT_EQ(before[0], after[0]);
   EXPECT_EQ(before[1], after[1]);
-  EXPECT_EQ(a.update(random_batch(data, 16), ra).nonfinite, "");  // and it goes on
+  EXPECT_EQ(a.update(toy_batch(data, 16), ra).nonfinite, "");  // and it goes on
 }
 
 TEST(TD3Agent, LoadRejectsAnotherArchitecture) {
@@ -152,7 +138,7 @@ TEST(TD3Agent, CodesAreStableAndPrototypesDecode) {
   pin_compute_threads();
   TD3Agent a(spec2d(), tiny(true), 3);
   Rng r(1), data(2);
-  for (int i = 0; i < 30; ++i) a.update(random_batch(data, 16), r);
+  for (int i = 0; i < 30; ++i) a.update(toy_batch(data, 16), r);
   double g[2] = {1.5, -2.0};
   CodeTuple c = a.encode(g);
   ASSERT_EQ(c.size(), 2u);
@@ -189,7 +175,7 @@ TEST(TD3Agent, ARelativeGoalPolicyIsTheSameEverywhere) {
   st.relative_goal = true;
   TD3Agent a(sp, st, 5);
   Rng r(1), data(2);
-  for (int i = 0; i < 20; ++i) a.update(random_batch(data, 16), r);
+  for (int i = 0; i < 20; ++i) a.update(toy_batch(data, 16), r);
   const float obs[8] = {1.0f, -2.0f, 0.3f, -0.1f, 3.0f, 1.5f, 0.3f, -0.1f};  // same velocity
   const float goals[4] = {2.0f, -1.0f, 4.0f, 2.5f};  // the same offset (1, 1) from each
   float act[4], dist[2];
@@ -209,7 +195,7 @@ TEST(TD3Agent, ARelativeGoalPolicyIsTheSameEverywhere) {
   LowLevelSettings sb = tiny(true);
   sb.relative_goal = true;
   TD3Agent b(sp, sb, 5);
-  for (int i = 0; i < 20; ++i) b.update(random_batch(data, 16), r);
+  for (int i = 0; i < 20; ++i) b.update(toy_batch(data, 16), r);
   const double o[4] = {1.0, -2.0, 0.3, -0.1}, g[2] = {2.0, -1.0};
   Subgoal raw, code;
   raw.goal = {g[0], g[1]};
@@ -231,7 +217,7 @@ std::unique_ptr<TD3Agent> trained(bool bottleneck, bool relative, uint64_t seed,
   st.relative_goal = relative;
   auto a = std::make_unique<TD3Agent>(sp, st, seed);
   Rng r(1);
-  for (int i = 0; i < 10; ++i) a->update(random_batch(data, 16), r);
+  for (int i = 0; i < 10; ++i) a->update(toy_batch(data, 16), r);
   return a;
 }
 
