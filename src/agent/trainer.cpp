@@ -690,17 +690,22 @@ void Trainer::refresh_geometry() {
   }
 }
 
-void Trainer::override_planner(const std::vector<std::string>& overrides) {
-  if (overrides.empty()) return;
+std::vector<std::string> Trainer::override_planner(const std::vector<std::string>& overrides) {
+  if (overrides.empty()) return {};
   RunConfig c = cfg_;
   ConfigSchema schema = make_schema(&c);
+  std::vector<std::string> unchanged;
   for (const std::string& o : overrides) {
     const size_t eq = o.find('=');
     if (o.rfind("planner.", 0) != 0 || eq == std::string::npos)
       throw Error("command line: '" + o +
                   "': only planner.KEY=VALUE may be changed for an evaluation (the rest shaped "
                   "the learned state; train a new run to change it)");
-    schema.set(o.substr(0, eq), o.substr(eq + 1), "command line");
+    const std::string key = o.substr(0, eq);
+    // compared in the schema's own text form, so "1", "1.0" and "true" read alike
+    const std::string before = schema.has(key) ? schema.get(key) : "";
+    schema.set(key, o.substr(eq + 1), "command line");
+    if (schema.get(key) == before) unchanged.push_back(o);
   }
   GraphPlanner{graph_, c.planner};  // validates the new settings
   const bool learn_map = uses_octomap(c.planner.geometry) && occupancy_.nx == 0;
@@ -715,6 +720,7 @@ void Trainer::override_planner(const std::vector<std::string>& overrides) {
   refresh_geometry();
   if (geometry_ && cfg_.planner.bridge_distance > 0)
     bridge_components(graph_, *geometry_, cfg_.planner.bridge_distance, cfg_.graph.window);
+  return unchanged;
 }
 
 std::unique_ptr<HighLevelController> Trainer::make_controller(const std::string& name) {

@@ -139,7 +139,8 @@ class Trainer {
   // Changes planner.KEY=VALUE settings of an opened run for evaluation (horizon, geometry, ...):
   // they shape no learned state. Anything else is a one-line dgrl::Error. A geometry=octomap
   // asked for here by a run trained without it is learned from the checkpoint's replay.
-  void override_planner(const std::vector<std::string>& overrides);
+  // Returns the overrides that changed nothing (the run's own value already), for a note.
+  std::vector<std::string> override_planner(const std::vector<std::string>& overrides);
   // the learned high level, or null when the run was trained with another high level
   const HRACManager* manager() const { return manager_.get(); }
   // The high level `name` (graph | learned | none) over this run's graph, low level, geometry,

@@ -86,7 +86,7 @@ int cmd_train(const std::string& config, const std::vector<std::string>& overrid
 int cmd_eval(const std::string& dir, const std::vector<std::string>& planner_overrides,
              int episodes, const std::string& high_level, const std::string& protocol, bool json) {
   auto t = Trainer::open(dir);
-  t->override_planner(planner_overrides);
+  const std::vector<std::string> unchanged = t->override_planner(planner_overrides);
   std::string hl = high_level.empty() ? t->config().high_level : high_level;
   std::vector<EpisodeTrace> traces;
   EvalResult r = t->evaluate(hl, episodes, &traces, {}, protocol);
@@ -98,6 +98,13 @@ int cmd_eval(const std::string& dir, const std::vector<std::string>& planner_ove
   for (char& ch : changes)
     if (ch == '/' || ch == ' ') ch = '_';
   const std::string stem = dir + "/eval_" + hl + (protocol.empty() ? "" : "@" + protocol) + changes;
+  // The name keeps every override given, so that scripts find the file under the name they
+  // asked for; the note says when one of them is the same evaluation as without it.
+  for (const std::string& o : unchanged)
+    std::fprintf(stderr,
+                 "note: %s is this run's own setting and changes nothing, though the file name "
+                 "(%s.json) lists it\n",
+                 o.c_str(), stem.substr(dir.size() + 1).c_str());
   write_file_atomic(stem + "_plans.jsonl", t->plans_jsonl(traces));
   // kept in the run for `dgrl compare` (the same low level under each high level)
   nlohmann::json j = nlohmann::json::parse(r.to_json());

@@ -15,6 +15,7 @@
 
 #include "core/build_info.h"
 #include "core/fs.h"
+#include "test_util.h"
 
 namespace {
 
@@ -247,8 +248,21 @@ TEST(Cli, CompareTablesEveryHighLevelOfTheSameLowLevel) {
     EXPECT_NE(o.out.find("geometry octomap"), std::string::npos) << o.out;
     EXPECT_TRUE(fs::exists(dir + "/eval_graph~horizon=3,geometry=octomap.json"));
     EXPECT_TRUE(fs::exists(dir + "/eval_graph~horizon=3,geometry=octomap_plans.jsonl"));
+    EXPECT_EQ(o.out.find("changes nothing"), std::string::npos) << o.out;
     dirs.push_back(dir);
   }
+  // pointmaze_u.yaml's own horizon: named in the file all the same, with a note that says so
+  Result same =
+      run("eval " + dirs[0] + " planner.horizon=10 planner.geometry=octomap --episodes 1");
+  ASSERT_EQ(same.code, 0) << same.out;
+  EXPECT_NE(same.out.find("note: planner.horizon=10 is this run's own setting and changes nothing, "
+                          "though the file name (eval_graph~horizon=10,geometry=octomap.json) "
+                          "lists it"),
+            std::string::npos)
+      << same.out;
+  EXPECT_EQ(dgrl::count(same.out, "changes nothing"), 1) << same.out;
+  fs::remove(dirs[0] + "/eval_graph~horizon=10,geometry=octomap.json");
+  fs::remove(dirs[0] + "/eval_graph~horizon=10,geometry=octomap_plans.jsonl");
   Result bad_override = run("eval " + dirs[0] + " low.td3.gamma=0.5 --episodes 1");
   EXPECT_EQ(bad_override.code, 2);
   EXPECT_NE(bad_override.out.find("only planner.KEY=VALUE"), std::string::npos) << bad_override.out;
