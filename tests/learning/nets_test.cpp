@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "learning/adam.h"
 #include "learning/threads.h"
+#include "test_util.h"
 
 namespace dgrl {
 namespace {
@@ -70,9 +71,10 @@ struct Parts {
 
 bool same(torch::nn::Module& a, torch::nn::Module& b) {
   auto pa = a.parameters(), pb = b.parameters();
+  if (pa.size() != pb.size()) return false;
   for (size_t i = 0; i < pa.size(); ++i)
     if (!torch::equal(pa[i], pb[i])) return false;
-  return pa.size() == pb.size();
+  return true;
 }
 
 std::string archive_of(const Parts& p, bool policy_only) {
@@ -102,30 +104,26 @@ TEST(ActorCriticArchive, AFullArchiveKeepsTheTargetsAndAPolicyOnlyOneResetsThem)
 }
 
 TEST(ActorCriticArchive, AnArchiveOfAnotherConfigIsOneErrorLineNamingItsSource) {
-  Parts small(8), wide(16);
-  const std::string bytes = archive_of(small, false);
+  const std::string bytes = archive_of(Parts(8), false);
   for (const std::string& input : {bytes, std::string("not an archive")}) {
-    try {
+    Parts wide(16);  // a failed load leaves it half-read
+    const std::string what = error_of([&] {
       read_archive(input, "run/checkpoints/ckpt_10.bin", "learner state",
                    [&](torch::serialize::InputArchive& ar) { load_actor_critic(ar, wide, false); });
-      FAIL() << "loaded an archive of other shapes";
-    } catch (const Error& e) {
-      const std::string what = e.what();
-      EXPECT_EQ(
-          what.rfind("run/checkpoints/ckpt_10.bin: learner state does not match this config (", 0),
-          0u)
-          << what;
-      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
-    }
+    });
+    EXPECT_EQ(
+        what.rfind("run/checkpoints/ckpt_10.bin: learner state does not match this config (", 0),
+        0u)
+        << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
   }
   // an Error of the reader's own passes as it is
-  try {
-    read_archive(bytes, "ckpt", "learner state",
-                 [](torch::serialize::InputArchive&) { throw Error("ckpt: is for low.algo=sac"); });
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "ckpt: is for low.algo=sac");
-  }
+  EXPECT_EQ(error_of([&] {
+              read_archive(bytes, "ckpt", "learner state", [](torch::serialize::InputArchive&) {
+                throw Error("ckpt: is for low.algo=sac");
+              });
+            }),
+            "ckpt: is for low.algo=sac");
 }
 
 }  // namespace
