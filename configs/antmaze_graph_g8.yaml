@@ -4,7 +4,7 @@
 # (cells of ~0.1 m, the goal's code decodes ~0.1 from it against ~1 with 2 groups), so reaching a
 # node's exact code is rare and the reach radius counts the ant as there; nearer waypoints keep
 # the ant upright (it flipped in 0.03 of its training episodes against 0.16 with 20 steps).
-# Trained as the queue lines antmaze_groups/graph_G8_h10_s* (bench/scripts/issue4_queue.txt);
+# Trained as the queue lines antmaze_groups/graph_G8_h10_s* (experiments/scripts/issue4_queue.txt);
 # Seeds 0-2 at 1M: 1.00, 0.94, 0.94 (HRAC protocol), 1.00, 0.94, 0.88 strict; results in
 # bench/results/antmaze_groups.md and antmaze_groups_notes.md (sessions 27-28).
 env: antmaze

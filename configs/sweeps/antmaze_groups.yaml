@@ -6,7 +6,7 @@
 # G = 2, 587 at G = 8, 1623 at G = 32), so G would change the graph's granularity as well.
 # Finished runs are skipped and interrupted ones resumed, so the sweep can span sessions.
 # DGRL+HRAC costs ~1.8-2.8 h per 1M steps here beside another run (bench/results/wall_clock.md):
-# 15 runs are ~30-40 lane-hours; bench/scripts/issue4_queue.txt runs the seed-0 row (G = 4, 8, 16, 32).
+# 15 runs are ~30-40 lane-hours; experiments/scripts/issue4_queue.txt runs the seed-0 row (G = 4, 8, 16, 32).
 config: configs/antmaze_dgrl_hrac.yaml
 out: runs/sweep_antmaze_groups_dgrl_hrac
 seeds: [0, 1, 2]

@@ -4,7 +4,7 @@
 // timed in a child process started with OPENBLAS_CORETYPE naming it. The newest set is not always
 // the fastest (src/core/blas.h), and a wrong guess costs a training run its speed for days, so the
 // sets are measured rather than ranked by generation. Nothing switches by itself: the fastest set
-// is printed for the user (or bench/scripts/lanes.sh) to put in OPENBLAS_CORETYPE, since the
+// is printed for the user (or experiments/scripts/lanes.sh) to put in OPENBLAS_CORETYPE, since the
 // kernels also change a run's numbers in their last bits.
 #include <dlfcn.h>
 #include <sys/wait.h>

@@ -5,8 +5,8 @@
 # that must not change what a run learns (session 25's GoalAutoencoder was checked this way
 # against the build before it: bench/results/same_numbers.md). Exit 0 when every run matches, 1
 # when one differs (its diff is printed).
-#   bench/scripts/same_numbers.sh OLD_BINARY [NEW_BINARY]     # NEW: build/bin/dgrl
-#   CONFIGS='configs/pointmaze_u.yaml configs/antmaze_dgrl_hrac.yaml' bench/scripts/same_numbers.sh ...
+#   experiments/scripts/same_numbers.sh OLD_BINARY [NEW_BINARY]     # NEW: build/bin/dgrl
+#   CONFIGS='configs/pointmaze_u.yaml configs/antmaze_dgrl_hrac.yaml' experiments/scripts/same_numbers.sh ...
 #   STEPS=6000 (default): 1000 warmup steps, then updates; a metrics row every sixth
 # Runs go to a temporary directory, removed at the end unless KEEP=1.
 set -euo pipefail

@@ -2,7 +2,7 @@
 # Environment and rendering throughput for every task (issue 3): env steps/s under random
 # actions against raw mj_step on the same generated model (interleaved, best of 3), VecEnv scaling
 # on antmaze, and rendering frames/s at 84x84 and 480x480. Writes bench/results/envs.md.
-#   bench/scripts/env_bench.sh [STEPS=3000]
+#   experiments/scripts/env_bench.sh [STEPS=3000]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
@@ -14,7 +14,7 @@ trap 'rm -f "$tmp"' EXIT
 {
   echo "# Environment and rendering throughput"
   echo
-  echo "Command: \`bench/scripts/env_bench.sh $steps\`; commit $(git rev-parse --short HEAD)$(git diff --quiet || echo ' (with uncommitted changes)'); machine: $(nproc --all) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs); load average at start: $(cut -d' ' -f1-3 /proc/loadavg); date $(date -u +%F)."
+  echo "Command: \`experiments/scripts/env_bench.sh $steps\`; commit $(git rev-parse --short HEAD)$(git diff --quiet || echo ' (with uncommitted changes)'); machine: $(nproc --all) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs); load average at start: $(cut -d' ' -f1-3 /proc/loadavg); date $(date -u +%F)."
   echo
   echo "## Env steps/s against raw mj_step (one thread)"
   echo

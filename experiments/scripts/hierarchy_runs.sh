@@ -3,13 +3,13 @@
 # runs/<task>/<agent>_s<seed> (a fresh run, or `--resume` from its latest checkpoint when one
 # exists; finished runs, with final_eval.json, are skipped). Jobs run two at a time (one per core,
 # each pinned to one torch/OpenBLAS thread); append ">> runs/<task>/<name>.log".
-#   bench/scripts/hierarchy_runs.sh antmaze|antpush|antfall|ant-u|groups|explore|stay|goexplore|near|sub [seeds, default "0 1 2"]
-#   bench/scripts/hierarchy_runs.sh queue   # the runs issue 4 still needs, in the order of bench/scripts/issue4_queue.txt
-#   DRY=1 bench/scripts/hierarchy_runs.sh queue   # list the jobs and their state, start nothing
-#   JOBS=1 bench/scripts/hierarchy_runs.sh queue  # one run at a time (default 2)
-#   QUEUE=my_queue.txt bench/scripts/hierarchy_runs.sh queue  # another job list, same format
-#   ONLY='antmaze/graph_s[01]' bench/scripts/hierarchy_runs.sh queue  # only the jobs whose run name matches (grep -E)
-# A job also counts as done when its kept record (bench/scripts/keep_runs.sh) has final_eval.json:
+#   experiments/scripts/hierarchy_runs.sh antmaze|antpush|antfall|ant-u|groups|explore|stay|goexplore|near|sub [seeds, default "0 1 2"]
+#   experiments/scripts/hierarchy_runs.sh queue   # the runs issue 4 still needs, in the order of experiments/scripts/issue4_queue.txt
+#   DRY=1 experiments/scripts/hierarchy_runs.sh queue   # list the jobs and their state, start nothing
+#   JOBS=1 experiments/scripts/hierarchy_runs.sh queue  # one run at a time (default 2)
+#   QUEUE=my_queue.txt experiments/scripts/hierarchy_runs.sh queue  # another job list, same format
+#   ONLY='antmaze/graph_s[01]' experiments/scripts/hierarchy_runs.sh queue  # only the jobs whose run name matches (grep -E)
+# A job also counts as done when its kept record (experiments/scripts/keep_runs.sh) has final_eval.json:
 # a new machine has no runs/, and a finished run is not trained again.
 # (explore: the graph planner with frontier exploration, configs/antmaze_graph_explore.yaml;
 #  stay: the same with planner.frontier_stay, configs/antmaze_graph_stay.yaml;
@@ -33,7 +33,7 @@ if [[ $which == queue ]]; then
   while IFS= read -r line; do
     line=${line%%#*}
     [[ -n ${line// /} ]] && jobs+=("$(echo "$line" | sed 's/[[:space:]]*$//')")
-  done <"${QUEUE:-bench/scripts/issue4_queue.txt}"
+  done <"${QUEUE:-experiments/scripts/issue4_queue.txt}"
   seeds=""
 fi
 done_record() { [[ -f runs/$1/final_eval.json || -f bench/results/runs/$1/final_eval.json ]]; }

@@ -7,7 +7,7 @@ ring has not wrapped: replay.capacity 1M holds a 1M-step run), takes the torso q
 points down (w^2 + z^2 < x^2 + y^2), as StepInfo::flipped does. Prints, per window of env steps,
 the share of the window's training episodes that ended flipped. Runs started by a dgrl that logs
 rollout/flipped_rate have the same numbers in metrics.csv; this reads older runs too.
-  bench/scripts/flip_history.py RUN_DIR... [--window 100000]
+  experiments/scripts/flip_history.py RUN_DIR... [--window 100000]
 """
 import os
 import sys

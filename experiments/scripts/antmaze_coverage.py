@@ -5,14 +5,14 @@ For each run directory: the step of its latest metrics row, graph nodes, the 4x4
 [-4, 20]^2 that hold a node prototype, and the furthest progress along the U's centre line
 (0,0) -> (16,0) -> (16,16) -> (0,16), 48 units long, of any prototype within 4 of that line
 (the goal is at 48; success under the hrac protocol needs the ant within 5 of it).
-  bench/scripts/antmaze_coverage.py RUN_DIR... [--csv]
+  experiments/scripts/antmaze_coverage.py RUN_DIR... [--csv]
 With --history, the same progress measured on the ant's achieved positions instead, from the
 replay buffer of the run's latest checkpoint (episodes in the order they were collected): the
 furthest progress reached by each multiple of 20k steps.
-  bench/scripts/antmaze_coverage.py --history RUN_DIR...
+  experiments/scripts/antmaze_coverage.py --history RUN_DIR...
 With --success, each run's evaluation success (metrics.csv) every 50k steps, and the mean of its
 evaluations in its last 100k steps (the periodic evaluations are 10 episodes each).
-  bench/scripts/antmaze_coverage.py --success RUN_DIR...
+  experiments/scripts/antmaze_coverage.py --success RUN_DIR...
 """
 import array
 import csv as csvmod

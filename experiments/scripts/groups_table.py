@@ -23,7 +23,7 @@ For each run directory (runs/<task>/<name> or its kept record bench/results/runs
                                    and mean of |decode(encode(g)) - g| on a grid of free space
   wall clock                       metrics.csv time/elapsed_s, scaled to 1M steps
 A run without final_eval.json is marked partial and shows its last periodic evaluation.
-  bench/scripts/groups_table.py RUN_DIR...
+  experiments/scripts/groups_table.py RUN_DIR...
 """
 import argparse
 import csv

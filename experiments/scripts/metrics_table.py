@@ -4,7 +4,7 @@
 Each row is a window of --every env steps ending at that step; each cell is the mean of the run's
 rows in the window (periodic evaluations and rollout rates are noisy: 10-20 episodes a row).
 Runs without rows in a window show "-".
-  bench/scripts/metrics_table.py RUN_DIR... [--columns eval/final_distance,rollout/success_rate]
+  experiments/scripts/metrics_table.py RUN_DIR... [--columns eval/final_distance,rollout/success_rate]
                                  [--every 50000] [--until STEP]
 """
 import argparse

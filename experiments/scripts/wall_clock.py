@@ -10,7 +10,7 @@ checkpoints). history.json names the builds that trained it, and the machines: i
 the OpenBLAS kernel set the run used ("kernels: SkylakeX"), which tells this project's machines
 apart where the model name does not (all report "AMD EPYC"): SkylakeX on the AVX-512 Zen 5,
 Sandybridge on the AVX2 Zen 1.
-  bench/scripts/wall_clock.py RUN_DIR... [--min-steps 1000000]
+  experiments/scripts/wall_clock.py RUN_DIR... [--min-steps 1000000]
 """
 import argparse
 import csv

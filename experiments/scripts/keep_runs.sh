@@ -7,8 +7,8 @@
 # graphs and TensorBoard files stay in runs/. A kept record is a valid RUN_DIR for compare/plot;
 # hierarchy_report.sh uses it for runs that runs/ no longer has. A record's model/ (the run's
 # `dgrl export`, a few MB: kept only for the runs chosen, with MODEL=) is left in place.
-#   bench/scripts/keep_runs.sh antpush antfall      # or no task: every task under runs/
-#   MODEL='antmaze/graph_s0' bench/scripts/keep_runs.sh antmaze   # also export that finished
+#   experiments/scripts/keep_runs.sh antpush antfall      # or no task: every task under runs/
+#   MODEL='antmaze/graph_s0' experiments/scripts/keep_runs.sh antmaze   # also export that finished
 #                                                   # run's model into its record's model/
 set -euo pipefail
 cd "$(dirname "$0")/../.."

@@ -3,7 +3,7 @@
 # 100k steps) and pointmaze-large (graph vs flat, 3 seeds, 300k steps). Runs two jobs at a time (one per
 # core), each pinned to one torch/OpenBLAS thread, into runs/bench/. Finished runs (with
 # final_eval.json) are skipped, interrupted ones resumed, so the script can be re-run.
-#   bench/scripts/learning_runs.sh [u|large|all]
+#   experiments/scripts/learning_runs.sh [u|large|all]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1

@@ -5,7 +5,7 @@ One line per run directory (runs/<task>/<name> with a config.yaml): its latest m
 against total_steps, the latest checkpoint's step, the last evaluation's success and final
 distance, whether it finished (final_eval.json), and the builds that trained it (history.json,
 older runs have none and show "-"). Reads files only; runs nothing.
-  bench/scripts/runs_status.py [RUNS_ROOT, default runs]
+  experiments/scripts/runs_status.py [RUNS_ROOT, default runs]
 """
 import csv
 import json

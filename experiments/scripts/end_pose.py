@@ -7,7 +7,7 @@ ant's observation starts with qpos, i.e. torso x, y, z and its orientation quate
 (w, x, y, z). A torso whose own z axis points down (1 - 2(qx^2 + qy^2) < 0) has flipped; the HIRO
 ant cannot right itself, so such an episode is lost from that step on.
 
-  bench/scripts/end_pose.py runs/antmaze/graph_s1/eval_graph_plans.jsonl [more ...] [--list]
+  experiments/scripts/end_pose.py runs/antmaze/graph_s1/eval_graph_plans.jsonl [more ...] [--list]
 """
 import json
 import sys

@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
-# Starts issue 4's run queue (bench/scripts/issue4_queue.txt) in the background, two runs at a
+# Starts issue 4's run queue (experiments/scripts/issue4_queue.txt) in the background, two runs at a
 # time, detached from the shell, unless it is running already. A session's end stops its processes;
 # runs/ (checkpoints every 20k steps) stays while the machine does (sessions 12-20), so start it
 # again first thing in a session: every interrupted run resumes from its latest checkpoint with the
 # binary it began with. A new machine starts without runs/ (session 21): keep_runs.sh before a
 # session ends saves each run's curve, not its checkpoints (hundreds of MB with the replay).
-#   bench/scripts/lanes.sh            # new runs with a copy of build/bin/dgrl, runs/bin/dgrl-<commit>
-#   DGRL=runs/bin/dgrl-abc1234 bench/scripts/lanes.sh
-#   JOBS=1 bench/scripts/lanes.sh     # one run at a time
-#   RESTART=1 bench/scripts/lanes.sh  # a running queue's shell and xargs stop (its runs go on) and a
+#   experiments/scripts/lanes.sh            # new runs with a copy of build/bin/dgrl, runs/bin/dgrl-<commit>
+#   DGRL=runs/bin/dgrl-abc1234 experiments/scripts/lanes.sh
+#   JOBS=1 experiments/scripts/lanes.sh     # one run at a time
+#   RESTART=1 experiments/scripts/lanes.sh  # a running queue's shell and xargs stop (its runs go on) and a
 #                                     # new queue starts: e.g. new runs with a new build, or a changed
 #                                     # queue file; its lanes wait for the old queue's runs
 # Log: runs/queue.log; each run's own output: runs/<task>/<name>.log.
@@ -49,5 +49,5 @@ if [[ -z ${OPENBLAS_CORETYPE:-} || $OPENBLAS_CORETYPE == Haswell ]]; then
 fi
 mkdir -p runs
 echo "$(date -u +%FT%TZ) lanes: JOBS=${JOBS:-2} DGRL=$DGRL OPENBLAS_CORETYPE=${OPENBLAS_CORETYPE:-}" >>runs/queue.log
-JOBS=${JOBS:-2} DGRL=$DGRL setsid nohup bench/scripts/hierarchy_runs.sh queue >>runs/queue.log 2>&1 </dev/null &
+JOBS=${JOBS:-2} DGRL=$DGRL setsid nohup experiments/scripts/hierarchy_runs.sh queue >>runs/queue.log 2>&1 </dev/null &
 echo "queue started (pid $!), DGRL=$DGRL; follow it with: tail -f runs/queue.log"

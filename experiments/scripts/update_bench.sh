@@ -18,7 +18,7 @@ sizes=("300,300 128 30 2 8" "256,256 256 4 2 2")
 {
   echo "# Low-level TD3 update throughput"
   echo
-  echo "- command: \`bench/scripts/update_bench.sh\` (REPS=$reps ITERS=$iters)"
+  echo "- command: \`experiments/scripts/update_bench.sh\` (REPS=$reps ITERS=$iters)"
   echo "- commit: $(git rev-parse --short HEAD)"
   echo "- machine: $(nproc --all) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
   echo "- one torch thread, OPENBLAS_NUM_THREADS=1, libtorch $(dpkg-query -W -f='${Version}' libtorch-dev), BLAS $(readlink -f /usr/lib/x86_64-linux-gnu/libblas.so.3), OPENBLAS_CORETYPE=$OPENBLAS_CORETYPE for both"

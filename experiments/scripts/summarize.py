@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Summarize learning runs (runs/bench/<name>/) into bench/results/<out>.md and a curves CSV.
 
-    python3 bench/scripts/summarize.py --runs runs/bench --prefix u_ --out bench/results/pointmaze_u
+    python3 experiments/scripts/summarize.py --runs runs/bench --prefix u_ --out bench/results/pointmaze_u
 """
 import argparse
 import csv
@@ -67,7 +67,7 @@ def main():
     p.add_argument("--runs", default="runs/bench")
     p.add_argument("--prefix", default="")
     p.add_argument("--out", required=True)
-    p.add_argument("--command", default="bench/scripts/learning_runs.sh")
+    p.add_argument("--command", default="experiments/scripts/learning_runs.sh")
     p.add_argument("--provenance", default="", help="replaces the commit line (how the runs map "
                    "to commits, when they were made from an uncommitted tree)")
     a = p.parse_args()
@@ -110,7 +110,7 @@ def main():
         w.writerows(curves)
     fmt = lambda v, spec="{:.2f}": "-" if v is None else spec.format(v)
     lines = [f"# Learning runs: {a.prefix or 'all'}", "",
-             f"- command: `{a.command}`, then `python3 bench/scripts/summarize.py --runs {a.runs} "
+             f"- command: `{a.command}`, then `python3 experiments/scripts/summarize.py --runs {a.runs} "
              f"--prefix {a.prefix} --out {a.out}`",
              f"- commit: {a.provenance or commit()}", f"- machine: {machine()}",
              "- two runs at a time on the 2 cores, one torch/OpenBLAS thread each; wall time is "

@@ -2,8 +2,8 @@
 # The evaluations issue 4 reports for each finished Ant-maze run, beside its own final one: the
 # same low level under the other high levels and protocols, 50 episodes each, with the binary the
 # run was trained with (runs/<task>/<name>.binary). Evaluations already there are not run again.
-#   bench/scripts/final_evals.sh runs/antmaze/dgrl_hrac_s2 [more runs ...]
-#   WAIT=1 bench/scripts/final_evals.sh ...   # wait for each run's final_eval.json first
+#   experiments/scripts/final_evals.sh runs/antmaze/dgrl_hrac_s2 [more runs ...]
+#   WAIT=1 experiments/scripts/final_evals.sh ...   # wait for each run's final_eval.json first
 #   GOAL=X,Y for `dgrl graph stats --goal` (default: the evaluation goal of antmaze, 0,16, and
 #   of ant-u, 2.25,7.5; other tasks: graph stats without --goal)
 # Per run:
@@ -16,11 +16,11 @@
 #   progress near a path node, too       ... planner.prune_after=1 planner.reach_radius=0.5
 #                                        (and time_limit_ms=0 on graphs of over 10^4 nodes)
 #   and with waypoints nearer, too       ... planner.reach_radius=0.5 planner.horizon=10
-#   how the episodes ended (Ant tasks)   bench/scripts/end_pose.py RUN/*plans.jsonl
+#   how the episodes ended (Ant tasks)   experiments/scripts/end_pose.py RUN/*plans.jsonl
 #   where the goal's code decodes, and   dgrl graph stats RUN --goal $GOAL --goal-grid S
 #     how far codes decode from goals over the maze's free space (antmaze: S = 1, ant-u: 0.5)
 # Output: RUN/final_evals.txt (the end poses and graph stats) and the eval_*.json files `dgrl
-# eval` writes; bench/scripts/hierarchy_report.sh reads those.
+# eval` writes; experiments/scripts/hierarchy_report.sh reads those.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
@@ -96,7 +96,7 @@ for run in "$@"; do
     --protocol dhrl
   {
     if [[ $env == ant* ]]; then  # the ant's pose; other bodies cannot flip
-      bench/scripts/end_pose.py "$run"/*plans.jsonl
+      experiments/scripts/end_pose.py "$run"/*plans.jsonl
       echo
     fi
     echo "$stats"

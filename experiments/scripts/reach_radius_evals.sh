@@ -3,7 +3,7 @@
 # path node is reached only by its code) and 0.5 (also within 0.5 of its prototype), under both
 # of antmaze's protocols, 50 episodes each (bench/results/reach_radius.md). Works on a copy of the
 # run's latest checkpoint in /tmp/rr/TAG, so the run directory is left as it is.
-#   DGRL=runs/bin/dgrl-6559446 bench/scripts/reach_radius_evals.sh runs/antmaze/dgrl_hrac_s0 dgrl_hrac_s0
+#   DGRL=runs/bin/dgrl-6559446 experiments/scripts/reach_radius_evals.sh runs/antmaze/dgrl_hrac_s0 dgrl_hrac_s0
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 (( $# == 2 )) || { sed -n '2,6p' "$0"; exit 2; }
