@@ -44,5 +44,5 @@ planner:
   # SGM's pruning: an edge the agent stalled on (stuck_steps without progress) leaves every later
   # search of this planner (an evaluation's episodes; training's until the next graph rebuild).
   # The three seeds' 1M checkpoints, 50 episodes each, one build: 0.72, 0.32, 0.80 without;
-  # 0.96, 0.78, 0.88 with 1; 0.82, 0.66, 0.84 with 2 (bench/results/antmaze_notes.md, session 15)
+  # 0.96, 0.78, 0.88 with 1; 0.82, 0.66, 0.84 with 2 (experiments/antmaze/antmaze_notes.md, session 15)
   prune_after: 1

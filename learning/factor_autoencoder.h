@@ -24,7 +24,8 @@ struct FactorAutoencoderSettings {
     v.group_dim = 15;
     v.hidden = {256};  // each of encoder and decoder: input -> 256 -> output (two layers)
     // the seed gives none; 3e-3 reached 0.032 reconstruction error in 3,000 updates where 1e-3
-    // was at 0.066 after 1,000 (the mean image's is 0.071), bench/results/factorization.md
+    // was at 0.066 after 1,000 (the mean image's is 0.071),
+    // experiments/factorization/factorization.md
     v.lr = 3e-3;
     return v;
   }();

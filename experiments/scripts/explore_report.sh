@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Writes bench/results/antmaze_explore.md: the graph planner with and without frontier
+# Writes experiments/antmaze_explore/antmaze_explore.md: the graph planner with and without frontier
 # exploration on antmaze (runs/antmaze_absolute/graph_s*: the graph runs with the same absolute
 # goal input, trained before the graph configs set low.relative_goal;
 # runs/antmaze_explore/graph_explore_s* from `hierarchy_runs.sh explore`, and the stay and
@@ -12,7 +12,7 @@ base=$(find runs/antmaze_absolute -mindepth 1 -maxdepth 1 -type d -name 'graph_s
 expl=$(find runs/antmaze_explore -mindepth 1 -maxdepth 1 -type d -name 'graph_explore_s*' | sort)
 stay=$(find runs/antmaze_explore -mindepth 1 -maxdepth 1 -type d -name 'graph_stay_s*' | sort)
 goex=$(find runs/antmaze_explore -mindepth 1 -maxdepth 1 -type d -name 'graph_goexplore_s*' | sort)
-out=bench/results/antmaze_explore.md
+out=experiments/antmaze_explore/antmaze_explore.md
 {
   echo "# antmaze: the graph planner with and without frontier exploration"
   echo
@@ -68,7 +68,7 @@ PYEOF2
   build/bin/dgrl compare $base $expl $stay $goex
   echo '```'
   # the hand-written reading of the results
-  if [[ -f bench/results/antmaze_explore_notes.md ]]; then echo; cat bench/results/antmaze_explore_notes.md; fi
+  if [[ -f experiments/antmaze_explore/antmaze_explore_notes.md ]]; then echo; cat experiments/antmaze_explore/antmaze_explore_notes.md; fi
 } >"$out.tmp"
 mv "$out.tmp" "$out"
 echo "wrote $out"

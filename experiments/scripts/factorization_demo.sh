@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # The seed's factorization demo (`dgrl demo factorization`, src/agent/factorization_demo.h) over
 # seeds, into runs/factorization/NAME_sS (a run whose factorization.json is there is not run
-# again), then its records into bench/results/factorization/NAME_sS/ (factorization.json,
-# curve.csv), the first seed's figure into bench/results/factorization_NAME.png, and the table
-# over every kept record into bench/results/factorization.md.
+# again), then its records into experiments/runs/factorization/NAME_sS/ (factorization.json,
+# curve.csv), the first seed's figure into experiments/factorization/factorization_NAME.png, and the table
+# over every kept record into experiments/factorization/factorization.md.
 #   experiments/scripts/factorization_demo.sh G2                          # the seed's settings
 #   SEEDS='0 1' ARGS='--groups 4 --group-dim 8' experiments/scripts/factorization_demo.sh G4
 #   DGRL=runs/bin/dgrl-abc1234 experiments/scripts/factorization_demo.sh G2
@@ -21,18 +21,18 @@ for s in ${SEEDS:-0 1 2}; do
     echo "$run: $dgrl demo factorization --out $run --seed $s ${args[*]}"
     "$dgrl" demo factorization --out "$run" --seed "$s" "${args[@]}" | tail -8
   fi
-  keep=bench/results/factorization/${name}_s$s
+  keep=experiments/runs/factorization/${name}_s$s
   mkdir -p "$keep"
   cp "$run/factorization.json" "$run/curve.csv" "$keep/"
   echo "${dgrl} demo factorization --out $run --seed $s ${args[*]}" >"$keep/command.txt"
   "$dgrl" --version | head -1 >>"$keep/command.txt"
   grep -m1 'model name' /proc/cpuinfo | sed 's/.*: //' >>"$keep/command.txt"
 done
-cp "$first/factorization.png" "bench/results/factorization_${name}.png"
+cp "$first/factorization.png" "experiments/factorization/factorization_${name}.png"
 python3 - <<'PY'
 import glob, json, os, re
 rows = {}
-for f in sorted(glob.glob('bench/results/factorization/*/factorization.json')):
+for f in sorted(glob.glob('experiments/runs/factorization/*/factorization.json')):
     name, seed = re.match(r'(.*)_s(\d+)$', os.path.basename(os.path.dirname(f))).groups()
     rows.setdefault(name, []).append((int(seed), json.load(open(f)),
                                       open(os.path.join(os.path.dirname(f), 'command.txt')).read().split('\n')))
@@ -59,6 +59,6 @@ for name, runs in rows.items():
     for seed, j, cmd in sorted(runs, key=lambda r: r[0]):
         out.append(f'- `{cmd[0]}` ({cmd[1]}; {cmd[2]})')
     out.append('')
-open('bench/results/factorization.md', 'w').write('\n'.join(out))
-print('wrote bench/results/factorization.md')
+open('experiments/factorization/factorization.md', 'w').write('\n'.join(out))
+print('wrote experiments/factorization/factorization.md')
 PY

@@ -81,7 +81,7 @@ for run in "$@"; do
   # A path node is a code cell (~0.1 m across at G = 8), which the ant steps over without its
   # code ever being the node's, so progress along the path also counts within
   # planner.reach_radius of a node's prototype (G = 8: 0.12 / 0.04 with the code alone, 0.98 /
-  # 0.98 with 0.5; G = 2: no better; bench/results/reach_radius.md)
+  # 0.98 with 0.5; G = 2: no better; experiments/reach_radius/reach_radius.md)
   one "eval_graph~prune_after=1,reach_radius=0.5$tag.json" --high-level graph \
     planner.prune_after=1 planner.reach_radius=0.5 "${nolimit[@]}"
   one "eval_graph@dhrl~prune_after=1,reach_radius=0.5$tag.json" --high-level graph \

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The ablation over G (code groups) as one markdown table, a row per run, sorted by G.
 
-For each run directory (runs/<task>/<name> or its kept record bench/results/runs/<task>/<name>):
+For each run directory (runs/<task>/<name> or its kept record experiments/runs/<task>/<name>):
   G and codes per group            config.yaml low.vq.groups / low.vq.codes
   high level it trained with       config.yaml high_level (learned: DGRL+HRAC; graph: the planner)
   success, HRAC protocol           final_eval.json (the run's own high level, 50 episodes)

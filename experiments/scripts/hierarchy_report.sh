@@ -1,24 +1,24 @@
 #!/usr/bin/env bash
-# Writes bench/results/<task>.md from the runs under runs/<task>/ (experiments/scripts/hierarchy_runs.sh):
+# Writes experiments/<task>/<task>.md from the runs under runs/<task>/ (experiments/scripts/hierarchy_runs.sh):
 # the `dgrl compare` table (each run's own high level, plus any `dgrl eval --high-level` /
 # `--protocol` files in the run directories) and curves of the evaluation and training-rollout
 # success. Runs that are still going are reported as they stand (marked "partial"). The
-# hand-written bench/results/<task>_notes.md, when there is one, is appended.
+# hand-written experiments/<task>/<task>_notes.md, when there is one, is appended.
 #   experiments/scripts/hierarchy_report.sh antmaze
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 task=${1:?task: antmaze | antpush | antfall | ant-u | antmaze_groups}
 # runs with at least one evaluation row (a run stopped before its first one has nothing to show):
 # those in runs/<task>/, and the records that experiments/scripts/keep_runs.sh kept in
-# bench/results/runs/<task>/ of runs this machine no longer has
-kept=bench/results/runs/$task
+# experiments/runs/<task>/ of runs this machine no longer has
+kept=experiments/runs/$task
 dirs=$(for d in $( (find "runs/$task" "$kept" -mindepth 1 -maxdepth 1 -type d 2>/dev/null || true) |
   sort); do
   if [[ $d == "$kept"/* && -d runs/$task/$(basename "$d") ]]; then continue; fi
   if [[ -n ${EXCLUDE:-} ]] && echo "$(basename "$d")" | grep -Eq -- "$EXCLUDE"; then continue; fi
   if [[ -f $d/metrics.csv && $(wc -l <"$d/metrics.csv") -gt 1 ]]; then echo "$d"; fi; done)
 # EXCLUDE: run names left out (grep -E), e.g. a lost attempt kept for its curve that would pool
-# with its rerun as a second seed: EXCLUDE='_session20$' experiments/scripts/hierarchy_report.sh antmaze_groups
+# with its rerun as a second seed: EXCLUDE='_lost840k$' experiments/scripts/hierarchy_report.sh antmaze_groups
 # EXTRA: more run directories to report beside them (the G ablation's G = 2 point is
 # antmaze/dgrl_hrac_s0: EXTRA=runs/antmaze/dgrl_hrac_s0 experiments/scripts/hierarchy_report.sh antmaze_groups)
 for d in ${EXTRA:-}; do
@@ -26,11 +26,11 @@ for d in ${EXTRA:-}; do
   dirs="$dirs $d"
 done
 [[ -n $dirs ]] || { echo "hierarchy_report: no runs in runs/$task or $kept" >&2; exit 2; }
-out=bench/results/$task.md
+out=experiments/$task/$task.md
 for m in eval/success_rate rollout/success_rate eval/final_distance; do
   name=$(echo "$m" | tr '/' '_')
   # shellcheck disable=SC2086
-  build/bin/dgrl plot $dirs --metric "$m" --title "$task: $m" --out "bench/results/${task}_$name.svg"
+  build/bin/dgrl plot $dirs --metric "$m" --title "$task: $m" --out "experiments/$task/${task}_$name.svg"
 done
 {
   echo "# $task: graph planner, learned high levels and flat agents"
@@ -68,7 +68,7 @@ done
     experiments/scripts/groups_table.py $dirs
   fi
   # the hand-written reading of the results, kept beside the generated part
-  if [[ -f bench/results/${task}_notes.md ]]; then echo; cat "bench/results/${task}_notes.md"; fi
+  if [[ -f experiments/$task/${task}_notes.md ]]; then echo; cat "experiments/$task/${task}_notes.md"; fi
 } >"$out.tmp"
 mv "$out.tmp" "$out"  # a failed report leaves the last good one
 echo "wrote $out"

@@ -36,7 +36,7 @@ if [[ $which == queue ]]; then
   done <"${QUEUE:-experiments/scripts/issue4_queue.txt}"
   seeds=""
 fi
-done_record() { [[ -f runs/$1/final_eval.json || -f bench/results/runs/$1/final_eval.json ]]; }
+done_record() { [[ -f runs/$1/final_eval.json || -f experiments/runs/$1/final_eval.json ]]; }
 for seed in $seeds; do
   case $which in
     antmaze | antpush | antfall)

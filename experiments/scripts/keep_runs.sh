@@ -2,7 +2,7 @@
 # Copies the small records of each run under runs/<task>/ (config.yaml, metrics.csv, history.json,
 # final_eval.json, eval_*.json: what `dgrl compare` and `dgrl plot` read, and final_evals.txt:
 # the end poses and goal-code stats of final_evals.sh, ~40 KB a run) into
-# bench/results/runs/<task>/<name>/, so the results outlive the machine: runs/ is not in git, and
+# experiments/runs/<task>/<name>/, so the results outlive the machine: runs/ is not in git, and
 # a new machine starts without it (session 11 lost two half-trained runs that way). Checkpoints,
 # graphs and TensorBoard files stay in runs/. A kept record is a valid RUN_DIR for compare/plot;
 # hierarchy_report.sh uses it for runs that runs/ no longer has. A record's model/ (the run's
@@ -21,7 +21,7 @@ for task in "${tasks[@]}"; do
   for d in runs/"$task"/*/; do
     d=${d%/}
     [[ -f $d/config.yaml && -f $d/metrics.csv ]] || continue
-    keep=bench/results/runs/$task/$(basename "$d")
+    keep=experiments/runs/$task/$(basename "$d")
     mkdir -p "$keep.tmp"
     for f in "$d"/config.yaml "$d"/metrics.csv "$d"/history.json "$d"/final_eval.json "$d"/final_evals.txt \
       "$d"/eval_*.json; do

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Writes bench/results/antmaze_low_level.md: the graph planner on antmaze with the low level's
+# Writes experiments/antmaze_low_level/antmaze_low_level.md: the graph planner on antmaze with the low level's
 # training goals changed (runs/antmaze_absolute/graph_near_s* from `hierarchy_runs.sh near`: HER
 # future goals at most 50 steps ahead; runs/antmaze_absolute/graph_sub_s* from `hierarchy_runs.sh
 # sub`: the planner's waypoints as the goals HER leaves alone) against the plain graph runs of the
@@ -7,12 +7,12 @@
 # set low.relative_goal): 50k-step window means of the periodic evaluations' final distance
 # and success and of the training rollouts' success, and how far along the U the achieved
 # positions reached (experiments/scripts/antmaze_coverage.py --history). Runs still training are read
-# as they stand. Notes go below the tables, into bench/results/antmaze_low_level_notes.md.
+# as they stand. Notes go below the tables, into experiments/antmaze_low_level/antmaze_low_level_notes.md.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 runs=$(find runs/antmaze_absolute -mindepth 1 -maxdepth 1 -type d \( -name 'graph_s[0-9]*' -o -name 'graph_near_s*' -o -name 'graph_sub_s*' \) | sort)
 if [[ -z $runs ]]; then echo "no runs under runs/antmaze_absolute (hierarchy_runs.sh near | sub)" >&2; exit 2; fi
-out=bench/results/antmaze_low_level.md
+out=experiments/antmaze_low_level/antmaze_low_level.md
 # shellcheck disable=SC2086
 {
   echo "# antmaze: the graph planner's low level trained on other goals"
@@ -36,9 +36,9 @@ out=bench/results/antmaze_low_level.md
   echo '```'
   python3 experiments/scripts/antmaze_coverage.py --history $runs | column -s, -t
   echo '```'
-  if [[ -f bench/results/antmaze_low_level_notes.md ]]; then
+  if [[ -f experiments/antmaze_low_level/antmaze_low_level_notes.md ]]; then
     echo
-    cat bench/results/antmaze_low_level_notes.md
+    cat experiments/antmaze_low_level/antmaze_low_level_notes.md
   fi
 } >"$out.tmp"
 mv "$out.tmp" "$out"

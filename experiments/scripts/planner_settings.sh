@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One trained run's checkpoint under several planner settings (`dgrl eval RUN planner.KEY=V ...`):
 # the same low level and goal graph, only the high level's search and waypoint rules change.
-# Writes bench/results/<name>.md with success, final distance, replans, and where the episodes
+# Writes experiments/planner/<name>.md with success, final distance, replans, and where the episodes
 # ended (antmaze: how many at the inner wall's corner (12.4, 12.1), within 0.6).
 #   [REUSE=1] experiments/scripts/planner_settings.sh RUN_DIR NAME [EPISODES, default 50]
 #   SETTINGS='|planner.prune_after=2|planner.horizon=10 planner.prune_after=2' experiments/scripts/...
@@ -18,7 +18,7 @@ run=${1:?run directory}
 name=${2:?results name, e.g. antmaze_planner_settings}
 episodes=${3:-50}
 protocol=${PROTOCOL:-}
-out=bench/results/$name.md
+out=experiments/planner/$name.md
 settings=(
   ""
   "planner.horizon=10"

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The graph planner with SGM pruning on a finished run's low level, with planner.reach_radius 0 (a
 # path node is reached only by its code) and 0.5 (also within 0.5 of its prototype), under both
-# of antmaze's protocols, 50 episodes each (bench/results/reach_radius.md). Works on a copy of the
+# of antmaze's protocols, 50 episodes each (experiments/reach_radius/reach_radius.md). Works on a copy of the
 # run's latest checkpoint in /tmp/rr/TAG, so the run directory is left as it is.
 #   DGRL=runs/bin/dgrl-6559446 experiments/scripts/reach_radius_evals.sh runs/antmaze/dgrl_hrac_s0 dgrl_hrac_s0
 set -euo pipefail

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Writes bench/results/relative_goal.md: the graph planner's low level with low.relative_goal
+# Writes experiments/relative_goal/relative_goal.md: the graph planner's low level with low.relative_goal
 # (HRAC's controller input: the goal's decoded code prototype minus the ant's x, y, and an
 # observation without x, y) against the same config without it, same seed:
 #   ant-u:   runs/ant-u_absolute/graph_s0 (the config before it set relative_goal) vs
@@ -10,7 +10,7 @@
 #            relative config), with how far along the U the achieved positions reached
 #            (experiments/scripts/antmaze_coverage.py --history).
 # Runs still training are read as they stand. Notes go below the tables, from
-# bench/results/relative_goal_notes.md.
+# experiments/relative_goal/relative_goal_notes.md.
 #   experiments/scripts/relative_goal_report.sh
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -19,7 +19,7 @@ antu=$(existing runs/ant-u_absolute/graph_s0 runs/ant-u/graph_s0 runs/ant-u_abso
 maze=$(existing runs/antmaze_absolute/graph_s0 runs/antmaze/graph_s0 runs/antmaze/graph_s1 runs/antmaze/graph_s2)
 if [[ -z $antu && -z $maze ]]; then echo "no runs (see this script's header)" >&2; exit 2; fi
 latest() { for r in "$@"; do echo -n "$(basename "$r") $(tail -n 1 "$r/metrics.csv" | cut -d, -f1); "; done; }
-out=bench/results/relative_goal.md
+out=experiments/relative_goal/relative_goal.md
 # shellcheck disable=SC2086
 {
   echo "# The graph planner's low level with HRAC's relative goal input (low.relative_goal)"
@@ -77,9 +77,9 @@ print(f"| {run} | {os.path.basename(path)} | {step} | {d['success_rate']:.2f} | 
 PY
     done
   done
-  if [[ -f bench/results/relative_goal_notes.md ]]; then
+  if [[ -f experiments/relative_goal/relative_goal_notes.md ]]; then
     echo
-    cat bench/results/relative_goal_notes.md
+    cat experiments/relative_goal/relative_goal_notes.md
   fi
 } >"$out.tmp"
 mv "$out.tmp" "$out"

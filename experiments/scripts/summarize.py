@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
-"""Summarize learning runs (runs/bench/<name>/) into bench/results/<out>.md and a curves CSV.
+"""Summarize learning runs (runs/bench/<name>/) into <out>.md and a curves CSV.
 
-    python3 experiments/scripts/summarize.py --runs runs/bench --prefix u_ --out bench/results/pointmaze_u
+    python3 experiments/scripts/summarize.py --runs runs/bench --prefix u_ --out experiments/pointmaze_u/pointmaze_u
 """
 import argparse
 import csv

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Wall clock per 1M env steps of finished runs, and where it went (a markdown table).
 
-For each run directory (runs/<task>/<name> or its kept record bench/results/runs/<task>/<name>),
+For each run directory (runs/<task>/<name> or its kept record experiments/runs/<task>/<name>),
 the last metrics.csv row's time/ columns: total wall time (the run's own, over every session it
 spanned), updates (low level, manager, adjacency network), env steps, periodic evaluations,
 high-level decisions (planning), goal-graph rebuilds, and the rest (replay inserts, logging,
@@ -59,7 +59,7 @@ def main():
         parts = [t.get(k, 0.0) for k in ("update_s", "env_s", "eval_s", "plan_s", "graph_s")]
         rest = max(0.0, total - sum(parts))
         pct = " | ".join(f"{100 * p / total:.1f}" for p in parts + [rest])
-        name = run.rstrip("/").replace("bench/results/runs/", "").replace("runs/", "")
+        name = run.rstrip("/").replace("experiments/runs/", "").replace("runs/", "")
         print(f"| {name} | {steps} | {total:,.0f} | {total / steps * 1e6 / 3600:.2f} | {pct} | "
               f"{', '.join(builds)} | {'; '.join(machines) or '-'} |")
 
