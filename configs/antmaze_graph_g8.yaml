@@ -6,7 +6,7 @@
 # the ant upright (it flipped in 0.03 of its training episodes against 0.16 with 20 steps).
 # Trained as the queue lines antmaze_groups/graph_G8_h10_s* (experiments/scripts/issue4_queue.txt);
 # Seeds 0-2 at 1M: 1.00, 0.94, 0.94 (HRAC protocol), 1.00, 0.94, 0.88 strict; results in
-# experiments/antmaze_groups/antmaze_groups.md and antmaze_groups_notes.md (sessions 27-28).
+# bench/results/antmaze_groups.md and antmaze_groups_notes.md (sessions 27-28).
 env: antmaze
 env_protocol: hrac
 seed: 0
@@ -49,5 +49,5 @@ planner:
   # SGM's pruning: an edge the agent stalled on (stuck_steps without progress) leaves every later
   # search of this planner (an evaluation's episodes; training's until the next graph rebuild).
   # The three seeds' 1M checkpoints, 50 episodes each, one build: 0.72, 0.32, 0.80 without;
-  # 0.96, 0.78, 0.88 with 1; 0.82, 0.66, 0.84 with 2 (experiments/antmaze/antmaze_notes.md, session 15)
+  # 0.96, 0.78, 0.88 with 1; 0.82, 0.66, 0.84 with 2 (bench/results/antmaze_notes.md, session 15)
   prune_after: 1
