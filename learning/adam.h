@@ -6,7 +6,7 @@
 // Why not torch::optim::Adam: it issues about eight tensor ops per parameter and step, each with
 // its dispatch and a temporary the size of the parameter. For dgrl's 300-wide MLPs trained on
 // one thread that overhead was as large as the arithmetic (bench/results/agents_cost.md,
-// session 13); one loop that reads the gradient and both moments once costs a fraction of it.
+// 2026-12-17); one loop that reads the gradient and both moments once costs a fraction of it.
 // The results equal torch's up to float rounding (tests/learning/adam_test.cpp).
 #include <torch/torch.h>
 

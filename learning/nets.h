@@ -16,7 +16,7 @@ torch::nn::Sequential make_mlp(int in, const std::vector<int>& hidden, int out);
 
 // One input row through a make_mlp network (Linear, ReLU, ..., Linear) as plain loops over its
 // weights, into out (resized). For one row libtorch's per-op dispatch costs several times the
-// arithmetic (agents_cost.md, session 14). Equals net->forward up to float rounding: each dot
+// arithmetic (agents_cost.md, 2026-12-17). Equals net->forward up to float rounding: each dot
 // product is summed in eight interleaved partial sums, not in GEMM's order.
 void mlp_row(torch::nn::Sequential& net, const float* in, std::vector<float>* out);
 

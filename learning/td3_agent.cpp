@@ -181,7 +181,7 @@ void TD3Agent::act_batch(const float* obs, const float* goals, int n, float* act
   const size_t gd = static_cast<size_t>(m.gd);
   // A row that repeats the previous row's goal shares its goal part. HRAC's correction asks for
   // each candidate subgoal over k steps, and the encoder, quantizer and decoder on every row took
-  // a quarter of the correction's time (agents_cost.md, session 14).
+  // a quarter of the correction's time (agents_cost.md, 2026-12-17).
   std::vector<int64_t> run_of(static_cast<size_t>(n));  // which run of equal goals a row is in
   std::vector<float> run_goal;                          // each run's goal
   for (int i = 0; i < n; ++i) {

@@ -133,6 +133,6 @@ if [[ ${DRY:-0} == 1 ]]; then
   done
   exit 0
 fi
-# JOBS=1 trains one run at a time: two share the caches and memory bandwidth (on session 4's
-# machine each moved at ~0.55-0.6x beside the other; on session 12's Zen 5 at ~0.95-1x).
+# JOBS=1 trains one run at a time: two share the caches and memory bandwidth (on the 2026-12-14
+# machine each moved at ~0.55-0.6x beside the other; on the 2026-12-17 Zen 5 at ~0.95-1x).
 printf '%s\n' "${jobs[@]}" | xargs -P "${JOBS:-2}" -I{} bash -c 'run_one "$@"' _ {}

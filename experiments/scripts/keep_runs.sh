@@ -3,7 +3,7 @@
 # final_eval.json, eval_*.json: what `dgrl compare` and `dgrl plot` read, and final_evals.txt:
 # the end poses and goal-code stats of final_evals.sh, ~40 KB a run) into
 # experiments/runs/<task>/<name>/, so the results outlive the machine: runs/ is not in git, and
-# a new machine starts without it (session 11 lost two half-trained runs that way). Checkpoints,
+# a new machine starts without it (2026-12-15 lost two half-trained runs that way). Checkpoints,
 # graphs and TensorBoard files stay in runs/. A kept record is a valid RUN_DIR for compare/plot;
 # hierarchy_report.sh uses it for runs that runs/ no longer has. A record's model/ (the run's
 # `dgrl export`, a few MB: kept only for the runs chosen, with MODEL=) is left in place.

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Starts issue 4's run queue (experiments/scripts/issue4_queue.txt) in the background, two runs at a
 # time, detached from the shell, unless it is running already. A session's end stops its processes;
-# runs/ (checkpoints every 20k steps) stays while the machine does (sessions 12-20), so start it
+# runs/ (checkpoints every 20k steps) stays while the machine does (2026-12-17 to 2026-12-18), so start it
 # again first thing in a session: every interrupted run resumes from its latest checkpoint with the
-# binary it began with. A new machine starts without runs/ (session 21): keep_runs.sh before a
+# binary it began with. A new machine starts without runs/ (2026-12-18): keep_runs.sh before a
 # session ends saves each run's curve, not its checkpoints (hundreds of MB with the replay).
 #   experiments/scripts/lanes.sh            # new runs with a copy of build/bin/dgrl, runs/bin/dgrl-<commit>
 #   DGRL=runs/bin/dgrl-abc1234 experiments/scripts/lanes.sh

@@ -2,7 +2,7 @@
 # Whether two dgrl binaries train the same numbers: each trains the same short runs (same seed,
 # same configs), and their metrics.csv rows are compared with the time/ columns left out, and
 # their final evaluations with the timing, version and geodesic fields left out. For refactors
-# that must not change what a run learns (session 25's GoalAutoencoder was checked this way
+# that must not change what a run learns (the 2026-12-18 GoalAutoencoder was checked this way
 # against the build before it: experiments/same_numbers/same_numbers.md). Exit 0 when every run matches, 1
 # when one differs (its diff is printed).
 #   experiments/scripts/same_numbers.sh OLD_BINARY [NEW_BINARY]     # NEW: build/bin/dgrl

@@ -6,7 +6,7 @@ the last metrics.csv row's time/ columns: total wall time (the run's own, over e
 spanned), updates (low level, manager, adjacency network), env steps, periodic evaluations,
 high-level decisions (planning), goal-graph rebuilds, and the rest (replay inserts, logging,
 checkpoints). history.json names the builds that trained it, and the machines: its "cpu" field
-(model name, family and model numbers, CPUs, vector extension; builds from session 25 on), else
+(model name, family and model numbers, CPUs, vector extension; builds from 2026-12-18 on), else
 the OpenBLAS kernel set the run used ("kernels: SkylakeX"), which tells this project's machines
 apart where the model name does not (all report "AMD EPYC"): SkylakeX on the AVX-512 Zen 5,
 Sandybridge on the AVX2 Zen 1.
