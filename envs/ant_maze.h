@@ -3,7 +3,7 @@
 // the extra bodies of the manipulation tasks (movable blocks, a raised floor with a chasm),
 // simulated with MuJoCo 2.2. Goal-conditioned in the Gymnasium goal-env convention.
 //
-// The robot: the HIRO ant, written anew from its facts. anchors.md does not give them; they were
+// The robot: the HIRO ant, written anew from its facts. The papers do not give them; they were
 // read in DHRL's copy of the HIRO asset (jayLEE0301/dhrl_official envs/antenv/assets/ant.xml) and
 // HRAC's envs/ant.py (frame skip 5), maze_env.py (maze height, blocks):
 //   torso: sphere r 0.25 at z 0.75 (+ the platform height in a raised maze), free joint "root";

@@ -1,8 +1,10 @@
 #pragma once
 // The Ant task table: for each registered Ant task, the extra bodies its maze file cannot express
 // (movable blocks, raised floor, chasm) and its named protocols, with the literature's numbers.
-// Numbers come from ../shared/reference/anchors.md (HRAC §2.2, RIS §3.2, DHRL §4.4, OGBench §5)
-// unless a comment in ant_tasks.cpp says otherwise.
+// Numbers come from the papers' official code (HRAC: trzhang0116/HRAC envs/create_maze_env.py
+// and envs/maze_env.py; RIS: elliotchanesane31/RIS multiworld ant_maze.py; DHRL:
+// jayLEE0301/dhrl_official envs/antenv; OGBench: seohongpark/ogbench) unless a comment in
+// ant_tasks.cpp says otherwise.
 #include <string>
 #include <vector>
 

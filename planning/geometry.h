@@ -6,7 +6,7 @@
 //                       are free, every other cell inside the bounds is occupied (space the agent
 //                       never reached is not trusted). No map is needed.
 // motion_free() is exact for the disc: the swept volume of a disc moving along a segment is a
-// capsule, checked in one FCL query (dependencies.md §5: ~30x faster than continuousCollide and,
+// capsule, checked in one FCL query (with FCL 0.7, ~30x faster than continuousCollide and,
 // unlike sampling the segment, it cannot cut a wall corner).
 #include <memory>
 #include <string>

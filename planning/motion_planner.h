@@ -1,7 +1,7 @@
 #pragma once
 // Motion planning in the plane with OMPL (RealVectorStateSpace(2) over the geometry's bounds),
 // validity from a Geometry: states by free(), motions by the exact capsule sweep motion_free()
-// (OMPL's default discrete validator lets simplified paths cut wall corners: dependencies.md §6).
+// (OMPL 1.5.2's default discrete validator lets simplified paths cut wall corners).
 //
 // Only an exact solution is a solution. OMPL's approximate solutions (the closest the tree got)
 // are reported as kApproximate with no path, a search that used its whole time limit as
