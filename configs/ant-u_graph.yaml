@@ -1,11 +1,5 @@
-# DGRL + goal-graph planner on RIS's U-shaped ant maze (7.5 x 18; evaluation start (-2.25, 7.5)
-# -> goal (2.25, 7.5) on the two sides of the central wall; success within 0.5; sparse -1 reward;
-# 600 steps; training starts and goals uniform over free space). The low level is the TD3 + HER
-# learner of antmaze_graph.yaml (HRAC's 300-300 networks, batch 128) with gamma 0.98 for the
-# sparse reward (as pointmaze_u.yaml), conditioned on the quantized code of the goal, seen as
-# its decoded prototype relative to x, y (low.relative_goal). The same low level is evaluated
-# with the planner (high_level: graph) and flat (`dgrl eval --high-level none`), next to DGRL+RIS
-# and RIS (ant-u_dgrl_ris.yaml, ant-u_ris.yaml), which are evaluated flat.
+# DGRL + goal-graph planner on RIS's U-shaped ant maze (ant-u, RIS protocol: within 0.5).
+# TD3+HER low level on the goal's code, seen relative to the ant's x, y (low.relative_goal).
 env: ant-u
 env_protocol: ris
 seed: 0

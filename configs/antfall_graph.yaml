@@ -1,8 +1,5 @@
-# DGRL + goal-graph planner on HRAC's AntFall (3-D goal (0, 27, 4.5) across a chasm bridged by pushing
-# the block; success within 5 in x, y, z, protocol hrac; subgoal z bound +-0.5).
-# The low level is TD3 + HER on the ant observation without x, y and the quantized code of the
-# goal, seen as its decoded prototype relative to x, y (low.relative_goal), with HRAC's
-# network sizes (300-300), batch 128 and discount for the controller.
+# DGRL + goal-graph planner on HRAC's AntFall (3-D goal (0, 27, 4.5) across the chasm; hrac).
+# TD3+HER low level on the goal's code relative to x, y, with HRAC's controller sizes.
 env: antfall
 env_protocol: hrac
 seed: 0

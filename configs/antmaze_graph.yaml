@@ -1,8 +1,5 @@
-# DGRL + goal-graph planner on HRAC's AntMaze (U-maze, S = 8, evaluation goal (0, 16),
-# success within 5 under protocol 'hrac'; pass env_protocol=dhrl for the strict 0.5 one).
-# The low level is TD3 + HER on the ant observation without x, y and the quantized code of the
-# goal, seen as its decoded prototype relative to x, y (low.relative_goal), with HRAC's
-# network sizes (300-300), batch 128 and discount for the controller.
+# DGRL + goal-graph planner on HRAC's AntMaze (protocol hrac; env_protocol=dhrl for the strict one).
+# TD3+HER low level on the goal's code relative to x, y, HRAC's controller sizes; SGM pruning.
 env: antmaze
 env_protocol: hrac
 seed: 0
@@ -43,6 +40,4 @@ planner:
   stuck_steps: 50
   # SGM's pruning: an edge the agent stalled on (stuck_steps without progress) leaves every later
   # search of this planner (an evaluation's episodes; training's until the next graph rebuild).
-  # The three seeds' 1M checkpoints, 50 episodes each, one build: 0.72, 0.32, 0.80 without;
-  # 0.96, 0.78, 0.88 with 1; 0.82, 0.66, 0.84 with 2 (experiments/antmaze/antmaze_notes.md, session 15)
   prune_after: 1

@@ -1,8 +1,5 @@
-# DGRL + goal-graph planner on HRAC's AntMaze, as antmaze_graph.yaml, with frontier exploration:
-# half of the training episodes first go (by plan) to a node at the edge of what replay reached,
-# drawn with probability 1 / (visits of the nodes within 2 units), then chase their goal from
-# there. Without it, a goal beyond what replay has reached maps to the nearest known node, in the
-# U-maze often across the middle wall. Evaluation never explores.
+# antmaze_graph.yaml (absolute goal input) with frontier exploration: half the training episodes
+# first go to a node at the edge of what replay reached. Evaluation never explores.
 env: antmaze
 env_protocol: hrac
 seed: 0

@@ -1,10 +1,5 @@
-# DGRL + goal-graph planner on HRAC's AntMaze, as antmaze_graph_explore.yaml (frontier
-# exploration in half the training episodes), with planner.explore_random_steps: an episode that
-# arrives at the edge of the graph (its frontier node, or the node of a goal beyond the graph)
-# takes 100 random actions there, once (Go-Explore's explore-after-return). Conditioned on an edge
-# code the low level only walks back to that code's centre: at 1M steps without it, graph_s0 and
-# graph_explore_s0 stopped ~5.3 units from the goal, at the last codes replay had reached, so the
-# success threshold of 5 was met only when that edge moved past it. Evaluation never explores.
+# antmaze_graph_explore.yaml plus explore-after-return (Go-Explore): 100 random actions on arriving
+# at the edge of the graph (planner.explore_random_steps). Evaluation never explores.
 env: antmaze
 env_protocol: hrac
 seed: 0
@@ -44,4 +39,4 @@ planner:
   stuck_steps: 50
   explore_frontier: 0.5
   frontier_radius: 2         # world units: visits of nodes this close make a node's density
-  explore_random_steps: 100  # random steps on arriving at the edge (warm-up: ~1-2 units per 100-200)
+  explore_random_steps: 100  # random steps on arriving at the edge of the graph

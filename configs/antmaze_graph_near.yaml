@@ -1,10 +1,5 @@
-# DGRL + goal-graph planner on HRAC's AntMaze, as antmaze_graph.yaml, with HER's future goals
-# drawn at most 50 steps ahead (replay.her_future_steps; L3P bounds them at 100 on AntMaze).
-# Why: the planner hands the low level waypoints ~20 steps of path cost ahead, but an unbounded
-# future draw in a 500-step episode is a goal 100+ steps away about half the time, so few
-# updates teach the short reaches the plan is made of. graph_s0/s1 (unbounded) plateaued at an evaluation distance
-# of ~13 from 150k to 900k steps; at 1M most of graph_s1's final episodes end at x = 8-9 on the
-# U's top arm though its graph reaches x = 5.5, and with a horizon of 2-10 they stall at (12, 3).
+# antmaze_graph.yaml (absolute goal input) with HER's future goals at most 50 steps ahead
+# (replay.her_future_steps), so the low level trains on reaches as short as the waypoints.
 env: antmaze
 env_protocol: hrac
 seed: 0

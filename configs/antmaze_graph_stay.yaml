@@ -1,9 +1,5 @@
-# DGRL + goal-graph planner on HRAC's AntMaze, as antmaze_graph_explore.yaml (frontier
-# exploration in half the training episodes), with planner.frontier_stay: a frontier episode that
-# reaches its node goes on to another frontier node within 4 units, for the rest of the episode,
-# instead of chasing the episode's goal. The goal of an episode that starts at the maze's start
-# mostly lies back in explored space, so without it the exploring episodes spend their remaining
-# steps walking back. Evaluation never explores.
+# antmaze_graph_explore.yaml with planner.frontier_stay: a frontier episode that reaches its node
+# goes on to further frontier nodes within 4 units instead of chasing its goal.
 env: antmaze
 env_protocol: hrac
 seed: 0

@@ -1,10 +1,5 @@
-# DGRL + goal-graph planner on HRAC's AntMaze, as antmaze_graph.yaml, with the low level's
-# transitions that HER leaves alone keeping the waypoint the planner handed out at that step
-# (replay.goal_source: subgoal, as HRAC's controller learns from its manager's subgoals) instead
-# of the episode's goal, mostly far across the maze. Why: those transitions are the only ones that
-# teach the low level about waypoints it failed to reach; graph_s0/s1 stall ~1-2 units short of
-# their waypoints on AntMaze's top arm (see antmaze_graph_near.yaml for the other lever, HER's
-# reach).
+# antmaze_graph.yaml (absolute goal input) with the low level's non-HER transitions keeping the
+# planner's waypoint of that step as their goal (replay.goal_source: subgoal), as HRAC's controller.
 env: antmaze
 env_protocol: hrac
 seed: 0

@@ -1,7 +1,4 @@
-# Flat TD3 + HER (no bottleneck, no high level) on HRAC's AntMaze (U-maze, S = 8, evaluation goal (0, 16),
-# success within 5 under protocol 'hrac'; pass env_protocol=dhrl for the strict 0.5 one).
-# The low level is TD3 + HER on the 30-d ant observation and the quantized code of the
-# goal, with HRAC's network sizes (300-300), batch 128 and discount for the controller.
+# Flat TD3 + HER (no bottleneck, no high level) on HRAC's AntMaze (protocol hrac), HRAC's sizes.
 env: antmaze
 env_protocol: hrac
 seed: 0

@@ -1,8 +1,5 @@
-# DGRL + goal-graph planner on HRAC's AntPush (goal (0, 19): the block must be pushed aside;
-# success within 5, protocol hrac).
-# The low level is TD3 + HER on the ant observation without x, y and the quantized code of the
-# goal, seen as its decoded prototype relative to x, y (low.relative_goal), with HRAC's
-# network sizes (300-300), batch 128 and discount for the controller.
+# DGRL + goal-graph planner on HRAC's AntPush (goal (0, 19) behind a movable block; protocol hrac).
+# TD3+HER low level on the goal's code relative to x, y, with HRAC's controller sizes.
 env: antpush
 env_protocol: hrac
 seed: 0

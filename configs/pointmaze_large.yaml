@@ -1,5 +1,5 @@
-# DGRL on OGBench's large point maze (9x12 cells of 4 m, 5 evaluation tasks, 1000-step episodes,
-# success within 1.0). Long paths make the planner matter; compare with high_level=none.
+# DGRL (TD3+HER on the goal's code, goal-graph planner) on OGBench's large point maze (5 tasks).
+# Pass high_level=none for the same low level without the planner.
 env: pointmaze-large
 seed: 0
 high_level: graph

@@ -4,7 +4,7 @@
 # cell faces on +-8 (the ring of wall cells is the outer wall); the inner walls are extra walls.
 # S and G mark the cells of RIS's test start box [-2.5, -2] x [-6.75, -6.25] and goal box
 # [2, 2.5] x [-6.75, -6.25] (the boxes are in envs/ant_tasks.cpp).
-# Wall height is not in the anchors; 2 m is this project's choice (the ant cannot climb it).
+# Wall height is not in the source task; 2 m is this project's choice (the ant cannot climb it).
 name: ant-omega
 cell_size: 3.2
 wall_height: 2.0

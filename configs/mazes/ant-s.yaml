@@ -4,7 +4,7 @@
 # +-6 (the ring of wall cells is the outer wall); the two walls are extra walls. S and G mark the
 # cells of RIS's test start box [-4.75, -4.25] x [4.25, 4.75] and goal box
 # [4.25, 4.75] x [-4.75, -4.25] (the boxes are in envs/ant_tasks.cpp).
-# Wall height is not in the anchors; 2 m is this project's choice (the ant cannot climb it).
+# Wall height is not in the source task; 2 m is this project's choice (the ant cannot climb it).
 name: ant-s
 cell_size: 4.0
 wall_height: 2.0

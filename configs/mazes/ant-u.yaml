@@ -5,7 +5,7 @@
 # the ring of wall cells bounds x, and two 0.75 m extra walls close y at +-9. The central wall is
 # an extra wall too. S and G mark the cells of RIS's test start box [-2.5, -2] x [7.25, 7.75]
 # and goal box [2, 2.5] x [7.25, 7.75]; the boxes themselves are in envs/ant_tasks.cpp.
-# Wall height is not in the anchors; 2 m is this project's choice (the ant cannot climb it).
+# Wall height is not in the source task; 2 m is this project's choice (the ant cannot climb it).
 name: ant-u
 cell_size: 1.5
 wall_height: 2.0

@@ -4,7 +4,7 @@
 # S marks OGBench's first task start (1, 1). G marks the other goal cells of OGBench's five
 # evaluation tasks (row, col): (1,1)->(10,14), (1,14)->(10,1), (8,14)->(1,1), (8,3)->(5,12),
 # (5,9)->(3,8) (the third goal is the S cell). The task list lives in envs/ant_tasks.cpp.
-# Wall height is not in the anchors; 2 m is this project's choice (the ant cannot climb it).
+# Wall height is not in the source task; 2 m is this project's choice (the ant cannot climb it).
 name: antmaze-giant
 cell_size: 4.0
 wall_height: 2.0

@@ -4,7 +4,7 @@
 # ij_to_xy. S marks OGBench's first task start (1, 1). G marks the goal cells of OGBench's five
 # evaluation tasks (row, col): (1,1)->(7,10), (5,4)->(7,1), (7,4)->(1,10), (3,8)->(5,4),
 # (1,1)->(5,4). The task list lives in envs/ant_tasks.cpp.
-# Wall height is not in the anchors; 2 m is this project's choice (the ant cannot climb it).
+# Wall height is not in the source task; 2 m is this project's choice (the ant cannot climb it).
 name: antmaze-large
 cell_size: 4.0
 wall_height: 2.0
