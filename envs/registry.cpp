@@ -4,6 +4,7 @@
 #include <cstdlib>
 
 #include "core/error.h"
+#include "envs/ant_gather.h"
 #include "envs/ant_maze.h"
 #include "envs/ant_tasks.h"
 #include "envs/point_maze.h"
@@ -83,6 +84,13 @@ std::unique_ptr<GoalEnv> make_ant(const std::string& name, const EnvOptions& opt
 std::unique_ptr<GoalEnv> make_env(const std::string& name, const EnvOptions& options) {
   const auto& ants = ant_task_names();
   if (std::find(ants.begin(), ants.end(), name) != ants.end()) return make_ant(name, options);
+  if (name == "antgather") {
+    // HRAC's AntGather: its walled square is generated from the activity range (no maze file)
+    // and it has one protocol (envs/ant_gather.h)
+    if (!options.maze_file.empty() || !options.protocol.empty())
+      throw Error("antgather: takes no maze file and no protocol (leave both empty)");
+    return std::make_unique<AntGatherEnv>();
+  }
   if (name != "pointmaze-u" && name != "pointmaze-large")
     throw Error("unknown env '" + name + "' (valid: " + valid_names() + ")");
   if (!options.protocol.empty()) {
@@ -97,6 +105,7 @@ std::vector<std::string> env_names() {
   std::vector<std::string> names = {"pointmaze-u", "pointmaze-large"};
   const auto& ants = ant_task_names();
   names.insert(names.end(), ants.begin(), ants.end());
+  names.push_back("antgather");
   return names;
 }
 
