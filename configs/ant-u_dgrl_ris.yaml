@@ -4,9 +4,11 @@
 # flat (high_level: none), as in RIS. The goal, the achieved goals and the subgoals pass
 # through the DGRL encoder + factorized VQ (low.bottleneck: true).
 # RIS trains with batch 2048 on a GPU; on 2 CPU cores this config uses 256 (stated in results).
+# Deviations from RIS's code, for cost on CPU: batch 256 (RIS 2048), 0.5 updates per env step (RIS 1).
 env: ant-u
 env_protocol: ris
 seed: 0
+tuning_seeds: [0, 1, 2]
 high_level: none
 total_steps: 1000000
 train:
@@ -18,6 +20,7 @@ train:
   eval_interval: 10000
   eval_episodes: 10
   final_eval_episodes: 50
+  eval_stochastic: true     # RIS's train_ant.py evaluates with sampled actions (dgrl eval --actions deterministic: the mean)
   checkpoint_interval: 20000
   graph_interval: 10000
 low:
@@ -43,4 +46,5 @@ low:
 replay:
   capacity: 1000000
   her_strategy: future
-  her_ratio: 0.8
+  her_ratio: 0.4           # RIS's HER.py split: 40% future goals,
+  her_random_ratio: 0.4    # 40% random buffer states, 20% the rollout's own goal

@@ -2,8 +2,10 @@
 # the start (0, 0); success within 0.5; sparse -1 reward; 300 steps): a small task on which to see
 # RIS learn, beside configs/ant-u_ris.yaml. Evaluated flat (high_level: none), as in RIS; the
 # RIS settings are configs/ant-u_ris.yaml's (batch 256 where RIS uses 2048 on a GPU).
+# Deviations from RIS's code, for cost on CPU: batch 256 (RIS 2048), 0.5 updates per env step (RIS 1).
 env: pointmaze-u
 seed: 0
+tuning_seeds: [0, 1, 2]
 high_level: none
 total_steps: 100000
 train:
@@ -15,6 +17,7 @@ train:
   eval_interval: 5000
   eval_episodes: 10
   final_eval_episodes: 50
+  eval_stochastic: true     # RIS's train_ant.py evaluates with sampled actions (dgrl eval --actions deterministic: the mean)
   checkpoint_interval: 10000
   graph_interval: 2000
 low:
@@ -40,4 +43,5 @@ low:
 replay:
   capacity: 1000000
   her_strategy: future
-  her_ratio: 0.8
+  her_ratio: 0.4           # RIS's HER.py split: 40% future goals,
+  her_random_ratio: 0.4    # 40% random buffer states, 20% the rollout's own goal

@@ -284,8 +284,9 @@ ManagerStats HRACManager::update(const LowLevelAgent& low, Rng& rng) {
     std::vector<float> noise(static_cast<size_t>(B) * gd);
     for (int b = 0; b < B; ++b)
       for (int i = 0; i < gd; ++i) {
-        double e = rng.normal() * s.target_noise * m.scale[i];
-        double c = s.target_noise_clip * m.scale[i];
+        const double unit = s.target_noise_scaled ? m.scale[i] : 1.0;
+        double e = rng.normal() * s.target_noise * unit;
+        double c = s.target_noise_clip * unit;
         noise[b * gd + i] = static_cast<float>(std::clamp(e, -c, c));
       }
     auto na = torch::max(
@@ -319,7 +320,7 @@ ManagerStats HRACManager::update(const LowLevelAgent& low, Rng& rng) {
       FrozenParams critic_fixed(*m.q1), psi_fixed(*m.psi);
       auto a = m.pi(m.actor, on, gn);
       actor_loss = -m.q1->forward(m.critic_in(on, gn, a)).mean();
-      if (s.adjacency && m.adjacency_trainings > 0) {
+      if (s.adjacency && (m.adjacency_trainings > 0 || !s.adj_wait_for_training)) {
         // the subgoal must stay within k steps of the achieved goal in the learned embedding
         auto d = (m.embed(ag0) - m.embed(ag0 + a)).pow(2).sum(1).add(1e-12).sqrt();
         adj_loss = torch::relu(d - 0.5 * (s.adj_margin_pos + s.adj_margin_neg)).mean();
@@ -373,20 +374,42 @@ ManagerStats HRACManager::train_adjacency(Rng& rng) {
   m.pending_states = 0;
   const int n = static_cast<int>(m.cell_index.size());
   if (n < 2) return st;
-  std::vector<std::pair<int, int>> pos;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      if (i != j && m.adj[static_cast<size_t>(i) * M + j]) pos.emplace_back(i, j);
   auto centers = to_tensor(m.cell_center, n, gd);
-  const int steps = std::max(1, s.adj_pairs_per_epoch / s.adj_batch);
+  // The pairs of an epoch: HRAC's MetricDataset (every pair i < j, labelled by the adjacency
+  // matrix, shuffled, the last batch partial), or with adj_pairs_per_epoch > 0 that many drawn
+  // pairs, every other one adjacent (a cheaper deviation for arenas with many cells).
+  const bool all_pairs = s.adj_pairs_per_epoch == 0;
+  std::vector<std::pair<int, int>> pairs, pos;
+  if (all_pairs) {
+    pairs.reserve(static_cast<size_t>(n) * (n - 1) / 2);
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) pairs.emplace_back(i, j);
+  } else {
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        if (i != j && m.adj[static_cast<size_t>(i) * M + j]) pos.emplace_back(i, j);
+  }
+  const long long per_epoch = all_pairs ? static_cast<long long>(pairs.size())
+                                        : static_cast<long long>(s.adj_pairs_per_epoch);
+  const long long batches = std::max(1LL, (per_epoch + s.adj_batch - 1) / s.adj_batch);
   double epoch_loss = 0;
+  std::vector<int64_t> a, b;
+  std::vector<float> label;
   for (int e = 0; e < s.adj_epochs; ++e) {
     epoch_loss = 0;
-    for (int it = 0; it < steps; ++it) {
-      std::vector<int64_t> a(s.adj_batch), b(s.adj_batch);
-      std::vector<float> label(s.adj_batch);
-      for (int r = 0; r < s.adj_batch; ++r) {
-        if (r % 2 == 0 && !pos.empty()) {
+    if (all_pairs)  // Fisher-Yates from the run's sampling stream
+      for (size_t i = pairs.size(); i > 1; --i) std::swap(pairs[i - 1], pairs[rng.index(i)]);
+    for (long long it = 0; it < batches; ++it) {
+      const long long first = it * s.adj_batch;
+      const int rows = static_cast<int>(std::min<long long>(s.adj_batch, per_epoch - first));
+      a.resize(rows);
+      b.resize(rows);
+      label.resize(rows);
+      for (int r = 0; r < rows; ++r) {
+        if (all_pairs) {
+          a[r] = pairs[first + r].first;
+          b[r] = pairs[first + r].second;
+        } else if (r % 2 == 0 && !pos.empty()) {
           auto p = pos[rng.index(pos.size())];
           a[r] = p.first;
           b[r] = p.second;
@@ -399,7 +422,7 @@ ManagerStats HRACManager::train_adjacency(Rng& rng) {
       auto ea = m.embed(centers.index_select(0, torch::tensor(a)));
       auto eb = m.embed(centers.index_select(0, torch::tensor(b)));
       auto d = (ea - eb).pow(2).sum(1).add(1e-12).sqrt();
-      auto lab = torch::from_blob(label.data(), {s.adj_batch}).clone();
+      auto lab = torch::from_blob(label.data(), {rows}).clone();
       auto loss =
           (lab * torch::relu(d - s.adj_margin_pos) + (1 - lab) * torch::relu(s.adj_margin_neg - d))
               .mean();
@@ -415,7 +438,7 @@ ManagerStats HRACManager::train_adjacency(Rng& rng) {
         return st;
       }
       m.psi_opt->step();
-      epoch_loss += loss.item<double>() / steps;
+      epoch_loss += loss.item<double>() / static_cast<double>(batches);
     }
   }
   ++m.adjacency_trainings;

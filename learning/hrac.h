@@ -39,9 +39,12 @@ struct HRACSettings {
   double gamma = 0.99;  // manager discount (per proposal)
   double tau = 0.005;
   int batch_size = 128;
-  int policy_delay = 2;
-  double target_noise = 0.2;       // target smoothing noise, as a fraction of the scale
-  double target_noise_clip = 0.5;  // its clip, as a fraction of the scale
+  int policy_delay = 1;            // critic updates per actor/target update (HRAC: 1)
+  double target_noise = 0.2;       // target smoothing noise std (world units, HRAC's hrac.py)
+  double target_noise_clip = 0.5;  // its clip (world units)
+  // Deviation from HRAC, off by default: target_noise and its clip are fractions of the scale
+  // (0.2 x 10 = 2.0 on AntMaze) rather than world units.
+  bool target_noise_scaled = false;
   double explore_noise = 1.0;      // Gaussian exploration std of proposals (world units)
   double reward_scale = 0.1;       // man_rew_scale (0.1 AntMaze/AntPush/AntFall, 1 sparse)
   long long buffer = 200000;       // manager transitions kept
@@ -55,13 +58,18 @@ struct HRACSettings {
   double adj_lr = 2e-4;            // Adam
   int adj_epochs = 25;             // epochs per (re)training
   int adj_batch = 64;              // pairs per step
-  int adj_pairs_per_epoch = 8192;  // sampled pairs per epoch, half adjacent, half uniform
+  // 0: every pair i < j of the cells seen so far, shuffled, once per epoch (HRAC's
+  // MetricDataset). Deviation when > 0: this many sampled pairs per epoch, half adjacent.
+  int adj_pairs_per_epoch = 0;
   long long adj_interval = 50000;  // training states collected between (re)trainings
   double adj_cell = 1.0;           // grid cell (world units) that discretizes goals
   int adj_max_cells = 1500;        // cells the adjacency matrix holds (HRAC: 1500)
   double adj_margin_pos = 1.0;     // m+: adjacent pairs closer than this
   double adj_margin_neg = 1.2;     // m-: non-adjacent pairs farther than this
   double adj_coeff = 20;           // goal_loss_coeff of the constraint on the manager
+  // Deviation from HRAC, off by default: the constraint waits for the first adjacency training
+  // (HRAC applies it from step 0, with the network still at its initial weights).
+  bool adj_wait_for_training = false;
 };
 
 struct ManagerStats {

@@ -93,7 +93,11 @@ void ReplayBuffer::sample(int n, Rng& rng, Batch* out) const {
     // (HER)
     const double* g =
         &dg_[(static_cast<size_t>(slot) * goals_per_slot_ + (goals_per_slot_ > 1 ? t : 0)) * gd];
-    if (strategy_ != HerStrategy::kNone && rng.uniform() < settings_.her_ratio) {
+    // One draw splits the goals: HER (her_ratio), a random buffer state (her_random_ratio), the
+    // rest keep their own. Without her_random_ratio the draws are what they always were.
+    const bool draw = strategy_ != HerStrategy::kNone || settings_.her_random_ratio > 0;
+    const double u = draw ? rng.uniform() : 1.0;
+    if (strategy_ != HerStrategy::kNone && u < settings_.her_ratio) {
       int tg = len;
       if (strategy_ == HerStrategy::kFuture) {
         const int reach = settings_.her_future_steps > 0
@@ -104,6 +108,18 @@ void ReplayBuffer::sample(int n, Rng& rng, Batch* out) const {
         tg = static_cast<int>(rng.index(len + 1));
       }
       g = ag + static_cast<size_t>(tg) * gd;
+    } else if (settings_.her_random_ratio > 0 &&
+               u < (strategy_ != HerStrategy::kNone ? settings_.her_ratio : 0.0) +
+                       settings_.her_random_ratio) {
+      // RIS's HER.py sample_replay_buffer_states_as_goals: the achieved goal after a uniformly
+      // drawn transition of the whole buffer
+      long long gs;
+      int gt;
+      do {
+        gs = static_cast<long long>(rng.index(stored));
+        gt = static_cast<int>(rng.index(T_));
+      } while (gt >= lengths_[gs]);
+      g = &ag_[(static_cast<size_t>(gs) * (T_ + 1) + gt + 1) * gd];
     }
     for (int k = 0; k < od; ++k) {
       out->obs[i * od + k] = static_cast<float>(obs_[(row + t) * od + k]);

@@ -32,12 +32,18 @@ struct TD3Settings {
   double target_noise_clip = 0.5;     // clip of that noise
   double action_l2 = 1.0;   // weight of the actor's action-magnitude penalty (HER's action_l2)
   bool clip_target = true;  // clip TD targets to [-1/(1-gamma), 0] under sparse rewards
+  std::string critic_loss = "mse";  // mse | huber (SmoothL1 with beta 1, HRAC's controller)
+  double critic_weight_decay = 0;   // L2 weight decay of the critics' Adam (HRAC: 1e-4)
 };
 
 struct ReplaySettings {
   long long capacity = 1000000;         // transitions kept (oldest episodes are dropped first)
   std::string her_strategy = "future";  // future | final | episode | none
   double her_ratio = 0.8;  // probability that a sampled transition's goal is relabelled
+  // Probability that a sampled transition's goal is the achieved goal after a uniformly drawn
+  // transition of the whole buffer (RIS's replay-buffer goals: 0.4, with her_ratio 0.4 future
+  // goals and the remaining 0.2 the rollout's own). her_ratio + this must not exceed 1.
+  double her_random_ratio = 0;
   // future: the relabelled goal is achieved at most this many steps after the transition (L3P's
   // future_step, 100 on AntMaze). A low level that chases a graph planner's waypoints a few
   // steps ahead learns from goals at that range instead of ones hundreds of steps away (the

@@ -50,7 +50,8 @@ struct TD3Agent::Impl {
     actor_opt = std::make_unique<FusedAdam>(actor->parameters(), adam_settings(s.td3.actor_lr));
     std::vector<torch::Tensor> cp = q1->parameters();
     for (auto& p : q2->parameters()) cp.push_back(p);
-    critic_opt = std::make_unique<FusedAdam>(cp, adam_settings(s.td3.critic_lr));
+    critic_opt = std::make_unique<FusedAdam>(
+        cp, adam_settings(s.td3.critic_lr, s.td3.critic_weight_decay));
   }
 
   torch::Tensor norm_goal(const torch::Tensor& g) const { return (g - goal_center) / goal_half; }
@@ -302,7 +303,11 @@ UpdateStats TD3Agent::update(const Batch& batch, Rng& rng) {
   auto in = m.critic_in(obs, feat, act);
   auto c1 = m.q1->forward(in);
   auto c2 = m.q2->forward(in);
-  auto critic_loss = torch::mse_loss(c1, y) + torch::mse_loss(c2, y);
+  // HRAC's controller regresses with SmoothL1 (beta 1), which bounds the gradient of large TD
+  // errors; plain TD3 with MSE
+  auto critic_loss = t.critic_loss == "huber"
+                         ? torch::smooth_l1_loss(c1, y) + torch::smooth_l1_loss(c2, y)
+                         : torch::mse_loss(c1, y) + torch::mse_loss(c2, y);
 
   // A non-finite loss or gradient skips the optimizer steps, so the networks keep their last
   // finite values and the caller decides (stop or roll back) with the state still usable.

@@ -11,6 +11,9 @@ ConfigSchema make_schema(RunConfig* c) {
   s.add("env_protocol", &c->env_protocol,
         "named protocol of the task, e.g. antmaze: hrac | dhrl (empty: the task's default)");
   s.add("seed", &c->seed, "one seed for env, sampling, networks and planner", 0, 1LL << 62);
+  s.add("tuning_seeds", &c->tuning_seeds,
+        "training seeds this config's settings were chosen on (a run on another is a test run)",
+        0, true);
   s.add("high_level", &c->high_level, "high level over the same low level",
         {"graph", "learned", "none"});
 
@@ -25,6 +28,14 @@ ConfigSchema make_schema(RunConfig* c) {
   s.add("train.eval_episodes", &t.eval_episodes, "episodes per periodic evaluation", 1, 100000);
   s.add("train.final_eval_episodes", &t.final_eval_episodes, "episodes of the final evaluation", 1,
         100000);
+  s.add("train.eval_seed", &t.eval_seed,
+        "evaluation stream seed (-1: 1000000 + seed, disjoint from training seeds)", -1,
+        1LL << 62);
+  s.add("train.eval_stochastic", &t.eval_stochastic,
+        "evaluation samples a stochastic low level's actions (RIS's protocol)");
+  s.add("train.update_schedule", &t.update_schedule,
+        "updates interleaved with env steps, or all at each episode's end (HRAC)",
+        {"step", "episode"});
   s.add("train.checkpoint_interval", &t.checkpoint_interval, "env steps between checkpoints", 1,
         1LL << 40);
   s.add("train.keep_checkpoints", &t.keep_checkpoints, "newest checkpoints kept", 1, 1000);
@@ -58,6 +69,10 @@ ConfigSchema make_schema(RunConfig* c) {
   s.add("low.td3.target_noise", &d.target_noise, "target smoothing noise std", 0, 10);
   s.add("low.td3.target_noise_clip", &d.target_noise_clip, "target smoothing noise clip", 0, 10);
   s.add("low.td3.action_l2", &d.action_l2, "actor action-magnitude penalty", 0, 100);
+  s.add("low.td3.critic_loss", &d.critic_loss, "critic regression loss (HRAC: huber)",
+        {"mse", "huber"});
+  s.add("low.td3.critic_weight_decay", &d.critic_weight_decay,
+        "L2 weight decay of the critics' Adam (HRAC: 1e-4)", 0, 1);
   s.add("low.td3.clip_target", &d.clip_target, "clip TD targets to [-1/(1-gamma), 0] (sparse)");
   VQSettings& v = l.vq;
   s.add("low.vq.groups", &v.groups, "G: code groups", 1, 64);
@@ -94,6 +109,8 @@ ConfigSchema make_schema(RunConfig* c) {
   s.add("replay.her_strategy", &r.her_strategy, "HER goal relabelling",
         {"future", "final", "episode", "none"});
   s.add("replay.her_ratio", &r.her_ratio, "probability of relabelling a sampled goal", 0, 1);
+  s.add("replay.her_random_ratio", &c->replay.her_random_ratio,
+        "share of goals drawn from random buffer states (RIS: 0.4)", 0, 1);
   s.add("replay.her_future_steps", &r.her_future_steps,
         "future: relabel with a goal at most this many steps later (0: up to the episode end)", 0,
         1000000);
@@ -183,8 +200,10 @@ ConfigSchema make_schema(RunConfig* c) {
   s.add("hrac.tau", &h.tau, "manager target Polyak factor", 0, 1);
   s.add("hrac.batch_size", &h.batch_size, "manager transitions per update", 1, 1 << 16);
   s.add("hrac.policy_delay", &h.policy_delay, "manager critic updates per actor update", 1, 100);
-  s.add("hrac.target_noise", &h.target_noise, "target smoothing noise (fraction of scale)", 0, 10);
-  s.add("hrac.target_noise_clip", &h.target_noise_clip, "its clip (fraction of scale)", 0, 10);
+  s.add("hrac.target_noise", &h.target_noise, "target smoothing noise std (world units)", 0, 1e6);
+  s.add("hrac.target_noise_clip", &h.target_noise_clip, "its clip (world units)", 0, 1e6);
+  s.add("hrac.target_noise_scaled", &h.target_noise_scaled,
+        "deviation: target noise and clip as fractions of hrac.scale (HRAC: false)");
   s.add("hrac.explore_noise", &h.explore_noise, "proposal exploration std (world units)", 0, 1e6);
   s.add("hrac.reward_scale", &h.reward_scale, "manager reward = this x sum of env rewards", 0, 1e6);
   s.add("hrac.buffer", &h.buffer, "manager transitions kept", 1, 1LL << 32);
@@ -199,7 +218,8 @@ ConfigSchema make_schema(RunConfig* c) {
   s.add("hrac.adj_lr", &h.adj_lr, "adjacency network Adam learning rate", 1e-7, 1);
   s.add("hrac.adj_epochs", &h.adj_epochs, "epochs per adjacency (re)training", 1, 10000);
   s.add("hrac.adj_batch", &h.adj_batch, "pairs per adjacency step", 2, 1 << 16);
-  s.add("hrac.adj_pairs_per_epoch", &h.adj_pairs_per_epoch, "pairs per adjacency epoch", 2,
+  s.add("hrac.adj_pairs_per_epoch", &h.adj_pairs_per_epoch,
+        "0: every pair of seen cells per epoch (HRAC); deviation: this many drawn pairs", 0,
         1 << 28);
   s.add("hrac.adj_interval", &h.adj_interval, "training states between adjacency trainings", 1,
         1LL << 40);
@@ -211,6 +231,8 @@ ConfigSchema make_schema(RunConfig* c) {
         1e6);
   s.add("hrac.adj_coeff", &h.adj_coeff, "weight of the adjacency constraint on the manager", 0,
         1e6);
+  s.add("hrac.adj_wait_for_training", &h.adj_wait_for_training,
+        "deviation: constrain the manager only after the first adjacency training (HRAC: false)");
   return s;
 }
 
@@ -219,6 +241,24 @@ void validate(const RunConfig& c, const std::string& src) {
   if (c.hrac.hidden.empty()) throw Error(src + ": hrac.hidden: must list at least one size");
   if (c.train.final_eval_episodes <= 0)
     throw Error(src + ": train.final_eval_episodes: must be > 0");
+  if (c.replay.her_ratio + c.replay.her_random_ratio > 1 + 1e-12)
+    throw Error(src + ": replay.her_random_ratio: her_ratio + her_random_ratio is " +
+                std::to_string(c.replay.her_ratio + c.replay.her_random_ratio) +
+                "; they are shares of one batch and must sum to at most 1");
+  if (c.seed < 0 || c.seed >= kEvalSeedOffset)
+    throw Error(src + ": seed: must be in [0, " + std::to_string(kEvalSeedOffset) +
+                ") (larger seeds are the evaluation streams')");
+}
+
+long long eval_seed(const RunConfig& c) {
+  return c.train.eval_seed >= 0 ? c.train.eval_seed : kEvalSeedOffset + c.seed;
+}
+
+std::string seed_role(const RunConfig& c) {
+  if (c.tuning_seeds.empty()) return "unknown";
+  for (int s : c.tuning_seeds)
+    if (s == c.seed) return "tuning";
+  return "test";
 }
 
 RunConfig load_config(const std::string& path, const std::vector<std::string>& overrides,

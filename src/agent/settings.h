@@ -22,6 +22,17 @@ struct TrainSettings {
   long long eval_interval = 5000;  // environment steps between evaluations (one metrics row each)
   int eval_episodes = 10;          // episodes per periodic evaluation
   int final_eval_episodes = 50;    // episodes of the final evaluation
+  // Seed of the evaluation stream (every periodic and final evaluation, and `dgrl eval` unless
+  // --seed says otherwise); -1: kEvalSeedOffset + seed, which no training or tuning seed reaches.
+  long long eval_seed = -1;
+  // Evaluation actions sampled from a stochastic low level (SAC, RIS), as RIS's train_ant.py
+  // evaluates; false: the policy's mean (deterministic). TD3 is deterministic either way.
+  bool eval_stochastic = false;
+  // When the low level (and HRAC's manager) are updated: "step", interleaved with the env steps
+  // (updates_per_step after each; the manager every hrac.k steps), or "episode", all at the end of
+  // each training episode (updates_per_step x its steps; the manager ceil(steps / k) x
+  // updates_per_proposal times), as HRAC's train.py does.
+  std::string update_schedule = "step";
   long long checkpoint_interval = 10000;  // environment steps between checkpoints
   int keep_checkpoints = 2;               // newest checkpoints kept; older ones are deleted
   long long graph_interval = 2000;  // environment steps between goal-graph rebuilds from replay
@@ -37,11 +48,18 @@ struct TrainSettings {
   long long fault_nan_step = 0;
 };
 
+// Evaluation seeds start here: training seeds must stay below it (validate() checks), so that the
+// default evaluation stream of a run is never a stream any run trained or was tuned on.
+constexpr long long kEvalSeedOffset = 1000000;
+
 struct RunConfig {
   std::string env = "pointmaze-u";  // task name (see `dgrl envs`)
   std::string maze_file;            // override the task's maze file (empty: the task's own)
   std::string env_protocol;  // named protocol of the task (see `dgrl envs`); empty: its default
-  long long seed = 0;        // drives env, sampling, networks and planner
+  long long seed = 0;        // drives env, sampling, networks and planner (< kEvalSeedOffset)
+  // The training seeds on which this config's settings were chosen (tuned); a run whose seed is
+  // among them is a tuning run, any other a test run (`dgrl compare` labels each). Empty: unknown.
+  std::vector<int> tuning_seeds;
   std::string high_level = "graph";  // graph | learned (HRAC's manager) | none
   TrainSettings train;
   LowLevelSettings low;
@@ -61,5 +79,10 @@ RunConfig load_config(const std::string& path, const std::vector<std::string>& o
 // The resolved config as YAML (what the run directory keeps).
 std::string config_to_yaml(const RunConfig& cfg);
 void validate(const RunConfig& cfg, const std::string& source);
+// The resolved evaluation seed of a config (train.eval_seed, or kEvalSeedOffset + seed).
+long long eval_seed(const RunConfig& cfg);
+// "tuning" when cfg.seed is one of cfg.tuning_seeds, "test" when it is not, "unknown" when the
+// config names none.
+std::string seed_role(const RunConfig& cfg);
 
 }  // namespace dgrl

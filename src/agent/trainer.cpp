@@ -196,6 +196,9 @@ std::string EvalResult::to_json() const {
                       {"subgoal_distance", subgoal_distance},
                       {"geodesic", geodesic},
                       {"geometry", geometry},
+                      {"eval_seed", eval_seed},
+                      {"adaptation", adaptation},
+                      {"stochastic", stochastic},
                       {"dgrl", build_version()},
                       {"cpu", cpu_description()}};
   if (can_flip) j["flipped_rate"] = flipped_rate;
@@ -729,13 +732,15 @@ std::unique_ptr<HighLevelController> Trainer::make_controller(const std::string&
 
 EvalResult Trainer::evaluate(const std::string& high_level, int episodes,
                              std::vector<EpisodeTrace>* traces, const StepHook& on_step,
-                             const std::string& protocol) {
+                             const EvalOptions& options) {
   RunConfig ecfg = cfg_;
+  const std::string& protocol = options.protocol;
   if (!protocol.empty()) ecfg.env_protocol = protocol;
   auto env = build_env(ecfg);
   if (env->spec().obs_dim != env_->spec().obs_dim || env->spec().goal_dim != env_->spec().goal_dim)
     throw Error("protocol " + protocol + " of " + cfg_.env +
                 " has other observation or goal sizes than the run's; choose another");
+  // built now so that an unknown name or a missing manager fails before any episode
   auto hl = make_controller(high_level);
   EvalResult r;
   r.env = cfg_.env;
@@ -744,6 +749,9 @@ EvalResult Trainer::evaluate(const std::string& high_level, int episodes,
   r.protocol_name = ecfg.env_protocol.empty() ? "default" : ecfg.env_protocol;
   r.episodes = episodes;
   r.can_flip = env->spec().can_flip;
+  r.eval_seed = options.seed >= 0 ? options.seed : eval_seed(cfg_);
+  r.adaptation = options.adapt;
+  r.stochastic = options.stochastic < 0 ? cfg_.train.eval_stochastic : options.stochastic == 1;
   r.geometry = uses_map(cfg_.planner.geometry)       ? "map"
                : uses_octomap(cfg_.planner.geometry) ? "octomap"
                                                      : "none";
@@ -753,17 +761,33 @@ EvalResult Trainer::evaluate(const std::string& high_level, int episodes,
     oracle = maze_geometry(*env->maze(), cfg_.planner.geometry_radius);
   double ratio_sum = 0, geodesic_sum = 0, decision_s = 0, subgoal_sum = 0;
   int ratio_n = 0, geodesic_n = 0;
-  const uint64_t base = derive_seed(cfg_.seed, "eval");
-  Rng recover_rng(derive_seed(cfg_.seed, "eval-recover"));  // drawn only by recover_steps
+  const uint64_t base = derive_seed(static_cast<uint64_t>(r.eval_seed), "eval");
+  // drawn only by recover_steps and by sampled actions, from the evaluation's own stream
+  Rng recover_rng(derive_seed(static_cast<uint64_t>(r.eval_seed), "eval-recover"));
+  Rng action_rng(derive_seed(static_cast<uint64_t>(r.eval_seed), "eval-actions"));
   const int ad = env->spec().act_dim;
   Vec action(ad);
   int successes = 0, flipped = 0;
   long long total_steps = 0;
   double total_dist = 0;
+  PlannerStats planner_total;  // summed over the episodes' high levels
+  auto add_stats = [&](const HighLevelController& c) {
+    if (const PlannerStats* ps = c.stats()) {
+      planner_total.searches += ps->searches;
+      planner_total.replans += ps->replans;
+      planner_total.limited += ps->limited;
+      planner_total.search_seconds += ps->search_seconds;
+    }
+  };
   for (int ep = 0; ep < episodes; ++ep) {
     // Seed once, then continue the stream: a seeded reset restarts a multi-task protocol's task
     // cycle, so episode i runs task i mod n.
     GoalObs obs = ep == 0 ? env->reset(base, ResetMode::kEval) : env->reset(ResetMode::kEval);
+    // every episode from the same planner state, unless adapting (the first one is built above)
+    if (ep > 0 && !options.adapt) {
+      add_stats(*hl);
+      hl = make_controller(high_level);
+    }
     hl->reset(obs);
     StepResult res;
     int t = 0;
@@ -808,7 +832,8 @@ EvalResult Trainer::evaluate(const std::string& high_level, int episodes,
       if (hl->act_at_random()) {
         // the planner's recovery from a stall (planner.recover_steps), from its own stream
         for (auto& a : action) a = recover_rng.uniform(-1.0, 1.0);
-      } else {
+      } else if (!r.stochastic ||
+                 !agent_->act_sample(obs.observation.data(), sg, action_rng, action.data())) {
         agent_->act(obs.observation.data(), sg, action.data());
       }
       res = env->step(action);
@@ -846,11 +871,13 @@ EvalResult Trainer::evaluate(const std::string& high_level, int episodes,
   r.geodesic = geodesic_n ? geodesic_sum / geodesic_n : 0;
   r.decision_ms_per_step = total_steps ? 1e3 * decision_s / total_steps : 0;
   r.subgoal_distance = total_steps ? subgoal_sum / total_steps : 0;
-  if (const PlannerStats* ps = hl->stats()) {
-    r.replans_per_episode = static_cast<double>(ps->replans) / episodes;
-    r.search_ms_per_decision = ps->searches ? 1e3 * ps->search_seconds / ps->searches : 0;
-    r.searches = ps->searches;
-    r.searches_limited = ps->limited;
+  if (hl->stats()) {
+    add_stats(*hl);
+    const PlannerStats& ps = planner_total;
+    r.replans_per_episode = static_cast<double>(ps.replans) / episodes;
+    r.search_ms_per_decision = ps.searches ? 1e3 * ps.search_seconds / ps.searches : 0;
+    r.searches = ps.searches;
+    r.searches_limited = ps.limited;
   }
   return r;
 }
@@ -1019,6 +1046,30 @@ RunSummary Trainer::run(long long stop_after_steps) {
   Batch batch;
   auto run_t0 = Clock::now();
   double total_at_start = t_total_;
+  const bool per_episode = ts.update_schedule == "episode";
+  // n low-level updates, in whole updates: the fraction is carried to the next call
+  auto update_low = [&](double n) {
+    update_credit_ += n;
+    while (update_credit_ >= 1.0) {
+      replay_->sample(cfg_.low.td3.batch_size, sample_rng_, &batch);
+      if (agent_->wants_candidates()) replay_->sample_candidates(sample_rng_, &batch);
+      last_update_ = agent_->update(batch, sample_rng_);
+      if (!last_update_.nonfinite.empty())
+        throw NonFinite{
+            last_update_.nonfinite + " in low-level update " + std::to_string(agent_->updates() + 1),
+            step_};
+      update_credit_ -= 1.0;
+    }
+  };
+  auto update_manager = [&](int n) {
+    for (int u = 0; u < n; ++u) {
+      const ManagerStats ms = manager_->update(*agent_, sample_rng_);
+      if (!ms.nonfinite.empty())
+        throw NonFinite{
+            ms.nonfinite + " in manager update " + std::to_string(manager_->updates() + 1), step_};
+      last_manager_ = ms;
+    }
+  };
 
   while (step_ < ts.total_steps) {
     try {
@@ -1085,33 +1136,25 @@ RunSummary Trainer::run(long long stop_after_steps) {
         success = success || res.info.is_success;
         flipped = res.info.flipped;
 
-        if (step_ >= ts.warmup_steps && replay_->transitions() > 0) {
-          update_credit_ += ts.updates_per_step;
+        if (!per_episode && step_ >= ts.warmup_steps && replay_->transitions() > 0) {
           auto tu = Clock::now();
-          while (update_credit_ >= 1.0) {
-            replay_->sample(cfg_.low.td3.batch_size, sample_rng_, &batch);
-            if (agent_->wants_candidates()) replay_->sample_candidates(sample_rng_, &batch);
-            last_update_ = agent_->update(batch, sample_rng_);
-            if (!last_update_.nonfinite.empty())
-              throw NonFinite{last_update_.nonfinite + " in low-level update " +
-                                  std::to_string(agent_->updates() + 1),
-                              step_};
-            update_credit_ -= 1.0;
-          }
-          if (manager_ && step_ % cfg_.hrac.k == 0)
-            for (int u = 0; u < cfg_.hrac.updates_per_proposal; ++u) {
-              const ManagerStats ms = manager_->update(*agent_, sample_rng_);
-              if (!ms.nonfinite.empty())
-                throw NonFinite{
-                    ms.nonfinite + " in manager update " + std::to_string(manager_->updates() + 1),
-                    step_};
-              last_manager_ = ms;
-            }
+          update_low(ts.updates_per_step);
+          if (manager_ && step_ % cfg_.hrac.k == 0) update_manager(cfg_.hrac.updates_per_proposal);
           t_update_ += since(tu);
         }
         if (episode_end) break;
       }
       replay_->add(ep);
+      if (per_episode && step_ >= ts.warmup_steps) {
+        // HRAC's train.py: the controller as many times as the episode had steps, then the
+        // manager ceil(steps / k) times
+        auto tu = Clock::now();
+        update_low(ts.updates_per_step * ep.steps);
+        if (manager_)
+          update_manager(((ep.steps + cfg_.hrac.k - 1) / cfg_.hrac.k) *
+                         cfg_.hrac.updates_per_proposal);
+        t_update_ += since(tu);
+      }
       ++episodes_;
       ++roll_episodes_;
       roll_successes_ += success;

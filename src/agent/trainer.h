@@ -31,9 +31,11 @@
 namespace dgrl {
 
 // Evaluation protocol: `episodes` episodes from the env's evaluation start/goal (ResetMode::kEval;
-// the eval env is seeded once with derive_seed(seed, "eval"), so episode i runs task i mod n of a
-// multi-task protocol), deterministic low-level actions,
-// each episode ending at success or at the time limit. success_rate = successful episodes /
+// the eval env is seeded once with derive_seed(S, "eval") for the evaluation seed S, see
+// EvalOptions, so episode i runs task i mod n of a multi-task protocol), deterministic low-level
+// actions (or sampled ones, train.eval_stochastic, as RIS evaluates), each episode starting from
+// a fresh high level (no pruned edge or other planner state carries over from an earlier episode
+// unless EvalOptions::adapt), each ending at success or at the time limit. success_rate = successful episodes /
 // episodes; mean_steps = mean episode length over all episodes. Path quality (tasks with a maze):
 // path_ratio = mean over successful episodes of (goal-space path length up to the success) /
 // (the OMPL geodesic from the episode's start to its goal, planning/motion_planner.h), so 1 is
@@ -42,6 +44,9 @@ struct EvalResult {
   std::string env, high_level, protocol;
   std::string protocol_name;  // the named protocol (env_protocol), "default" for the task's own
   std::string geometry;       // the planner's geometry mode (none | map | octomap), for the graph
+  long long eval_seed = 0;    // the evaluation stream's seed (EvalOptions::seed, resolved)
+  bool adaptation = false;    // planner state carried across episodes (EvalOptions::adapt)
+  bool stochastic = false;    // low-level actions sampled rather than deterministic
   int episodes = 0;
   double success_rate = 0;
   bool can_flip = false;    // the env's EnvSpec::can_flip; flipped_rate is in the JSON only then
@@ -67,6 +72,21 @@ struct EvalResult {
 class EventWriter;
 
 // One evaluation episode as it happened, for pictures and reports.
+// How one evaluation runs, beyond the high level and the episode count.
+struct EvalOptions {
+  // another named protocol of the task (e.g. antmaze trained under "hrac", success within 5,
+  // evaluated under the strict "dhrl", within 0.5); empty: the run's own
+  std::string protocol;
+  // the evaluation stream's seed; < 0: the run's train.eval_seed (which defaults to
+  // kEvalSeedOffset + seed, disjoint from every training seed)
+  long long seed = -1;
+  // Test-time adaptation: one high level for all episodes, so edges the graph planner pruned in
+  // one episode stay pruned in the next. Off for every headline number; results carry the label.
+  bool adapt = false;
+  // -1: the run's train.eval_stochastic; 0: deterministic actions; 1: sampled (SAC/RIS)
+  int stochastic = -1;
+};
+
 struct EpisodeTrace {
   Vec start, goal;                      // achieved goal at reset, desired goal
   std::vector<Vec> achieved;            // achieved goal after each step (start not repeated)
@@ -106,11 +126,9 @@ class Trainer {
   // traces, if given, receives one EpisodeTrace per episode; on_step, if given, is called after
   // every env step with the evaluation env (e.g. to render it) and the subgoal that was chased.
   using StepHook = std::function<void(GoalEnv& env, const Subgoal& subgoal, int episode, int t)>;
-  // protocol, if not empty, evaluates under another named protocol of the task (e.g. antmaze
-  // trained under "hrac", success within 5, evaluated under the strict "dhrl", within 0.5).
   EvalResult evaluate(const std::string& high_level, int episodes,
                       std::vector<EpisodeTrace>* traces = nullptr, const StepHook& on_step = {},
-                      const std::string& protocol = "");
+                      const EvalOptions& options = {});
 
   const RunConfig& config() const { return cfg_; }
   const GoalGraph& graph() const { return graph_; }

@@ -84,20 +84,30 @@ int cmd_train(const std::string& config, const std::vector<std::string>& overrid
 }
 
 int cmd_eval(const std::string& dir, const std::vector<std::string>& planner_overrides,
-             int episodes, const std::string& high_level, const std::string& protocol, bool json) {
+             int episodes, const std::string& high_level, const EvalOptions& opts, bool json) {
   auto t = Trainer::open(dir);
   const std::vector<std::string> unchanged = t->override_planner(planner_overrides);
   std::string hl = high_level.empty() ? t->config().high_level : high_level;
   std::vector<EpisodeTrace> traces;
-  EvalResult r = t->evaluate(hl, episodes, &traces, {}, protocol);
+  EvalResult r = t->evaluate(hl, episodes, &traces, {}, opts);
+  const std::string& protocol = opts.protocol;
   // eval_<hl>.json, eval_<hl>@<protocol>.json under another protocol, and ~<changes> appended
-  // under other planner settings ("~horizon=10,geometry=octomap"), so none overwrites another
+  // under other planner settings ("~horizon=10,geometry=octomap"), then +seed<S> for another
+  // evaluation stream, +adapt for test-time adaptation and +stochastic / +deterministic for the
+  // other action mode, so none overwrites another
   std::string changes;
   for (const std::string& o : planner_overrides)
     changes += (changes.empty() ? "~" : ",") + o.substr(std::string("planner.").size());
   for (char& ch : changes)
     if (ch == '/' || ch == ' ') ch = '_';
-  const std::string stem = dir + "/eval_" + hl + (protocol.empty() ? "" : "@" + protocol) + changes;
+  std::string variant;
+  if (opts.seed >= 0 && opts.seed != eval_seed(t->config()))
+    variant += "+seed" + std::to_string(opts.seed);
+  if (opts.adapt) variant += "+adapt";
+  if (opts.stochastic >= 0 && (opts.stochastic == 1) != t->config().train.eval_stochastic)
+    variant += opts.stochastic == 1 ? "+stochastic" : "+deterministic";
+  const std::string stem =
+      dir + "/eval_" + hl + (protocol.empty() ? "" : "@" + protocol) + changes + variant;
   // The name keeps every override given, so that scripts find the file under the name they
   // asked for; the note says when one of them is the same evaluation as without it.
   for (const std::string& o : unchanged)
@@ -116,10 +126,14 @@ int cmd_eval(const std::string& dir, const std::vector<std::string>& planner_ove
     std::printf(
         "env %s  high level %s  episodes %d\nsuccess_rate %.3f  mean_steps %.1f  "
         "mean_final_distance %.3f  replans/episode %.2f\npath/geodesic %.2f  high-level "
-        "ms/step %.3f  subgoal distance %.2f  geometry %s\nprotocol: %s\n",
+        "ms/step %.3f  subgoal distance %.2f  geometry %s\nprotocol: %s\nevaluation seed %lld, "
+        "%s actions, %s\n",
         r.env.c_str(), r.high_level.c_str(), r.episodes, r.success_rate, r.mean_steps,
         r.mean_final_distance, r.replans_per_episode, r.path_ratio, r.decision_ms_per_step,
-        r.subgoal_distance, r.geometry.c_str(), r.protocol.c_str());
+        r.subgoal_distance, r.geometry.c_str(), r.protocol.c_str(), r.eval_seed,
+        r.stochastic ? "sampled" : "deterministic",
+        r.adaptation ? "ADAPTATION: planner state carried across episodes (not a headline number)"
+                     : "independent episodes");
     // an ant on its back is a lost episode whatever the plan: tells such failures from wrong routes
     if (t->env().spec().can_flip)
       std::printf("ended upside down %.3f (%d of %d episodes)\n", r.flipped_rate,
@@ -397,6 +411,18 @@ int main(int argc, char** argv) {
   eval->add_option("--protocol", eval_protocol,
                    "evaluate under another named protocol of the task (see `dgrl envs`)");
   eval->add_flag("--json", eval_json, "print JSON");
+  EvalOptions eval_opts;
+  eval->add_option("--seed", eval_opts.seed,
+                   "evaluation stream seed (default: the run's train.eval_seed, 1000000 + seed); "
+                   "another seed checks a number on episodes nobody chose: eval_<hl>+seed<S>.json")
+      ->check(CLI::NonNegativeNumber);
+  eval->add_flag("--adapt", eval_opts.adapt,
+                 "test-time adaptation: keep pruned edges across episodes (eval_<hl>+adapt.json; "
+                 "labelled, never a headline number)");
+  std::string eval_actions;
+  eval->add_option("--actions", eval_actions,
+                   "deterministic | stochastic (default: the run's train.eval_stochastic)")
+      ->check(CLI::IsMember({"deterministic", "stochastic"}));
 
   auto* exportc = app.add_subcommand(
       "export", "the trained model alone (policies, graph; no replay), to evaluate and share");
@@ -557,8 +583,11 @@ int main(int argc, char** argv) {
   }
   try {
     if (*train) return cmd_train(config, overrides, out, resume, help_config);
-    if (*eval)
-      return cmd_eval(eval_dir, eval_overrides, episodes, eval_hl, eval_protocol, eval_json);
+    if (*eval) {
+      eval_opts.protocol = eval_protocol;
+      if (!eval_actions.empty()) eval_opts.stochastic = eval_actions == "stochastic" ? 1 : 0;
+      return cmd_eval(eval_dir, eval_overrides, episodes, eval_hl, eval_opts, eval_json);
+    }
     if (*gstats) return cmd_graph_stats(graph_dir, graph_json, stats_goal, stats_grid);
     if (*exportc) return cmd_export(export_dir, export_out, export_ckpt);
     if (*gexport) return cli::graph_export(gx);

@@ -183,8 +183,11 @@ void ConfigSchema::add(const std::string& key, std::string* field, const std::st
                [=] { return *field; }});
 }
 
-void ConfigSchema::add(const std::string& key, std::vector<int>* field, const std::string& doc) {
-  std::string type = "a comma-separated list of positive integers, e.g. 256,256";
+void ConfigSchema::add(const std::string& key, std::vector<int>* field, const std::string& doc,
+                       int lo, bool allow_empty) {
+  std::string type = lo > 0 ? "a comma-separated list of positive integers, e.g. 256,256"
+                            : "a list of integers >= " + std::to_string(lo) + ", e.g. [0, 1, 2]";
+  if (allow_empty) type += " (or [] for none)";
   insert(key, {type, doc,
                [=](const std::string& v, const std::string& where) {
                  std::vector<int> out;
@@ -198,17 +201,18 @@ void ConfigSchema::add(const std::string& key, std::vector<int>* field, const st
                    if (tok.empty()) continue;
                    char* end = nullptr;
                    long n = std::strtol(tok.c_str(), &end, 10);
-                   if (*end != '\0' || n <= 0 || n > 1 << 16) bad(where, key, v, type);
+                   if (*end != '\0' || n < lo || n > (lo > 0 ? 1 << 16 : 1 << 30))
+                     bad(where, key, v, type);
                    out.push_back(static_cast<int>(n));
                  }
-                 if (out.empty()) bad(where, key, v, type);
+                 if (out.empty() && !allow_empty) bad(where, key, v, type);
                  *field = out;
                },
                [=] {
                  std::string s;
                  for (size_t i = 0; i < field->size(); ++i)
                    s += (i ? "," : "") + std::to_string((*field)[i]);
-                 return s;
+                 return field->empty() ? std::string("[]") : s;
                }});
 }
 

@@ -21,7 +21,9 @@ class ConfigSchema {
   void add(const std::string& key, std::string* field, const std::string& doc,
            std::vector<std::string> choices = {});
   // comma-separated list of positive ints, e.g. "256,256"
-  void add(const std::string& key, std::vector<int>* field, const std::string& doc);
+  // a list of integers >= lo (sizes: lo 1; seeds: lo 0), empty only with allow_empty
+  void add(const std::string& key, std::vector<int>* field, const std::string& doc, int lo = 1,
+           bool allow_empty = false);
 
   // Sets one key from its text form. `source` names where the value came from (a file, or
   // "command line") for the error message.

@@ -458,11 +458,16 @@ class PyAgent {
     return d;
   }
 
-  std::string evaluate(const std::string& high_level, int episodes, const std::string& protocol) {
+  std::string evaluate(const std::string& high_level, int episodes, const std::string& protocol,
+                       long long seed, bool adapt) {
     if (episodes < 1)
       throw Error("Agent.evaluate: episodes is " + std::to_string(episodes) + "; use >= 1");
+    EvalOptions o;
+    o.protocol = protocol;
+    o.seed = seed;
+    o.adapt = adapt;
     Released r(mutex_);
-    return tr_->evaluate(high_level.empty() ? name_ : high_level, episodes, nullptr, {}, protocol)
+    return tr_->evaluate(high_level.empty() ? name_ : high_level, episodes, nullptr, {}, o)
         .to_json();
   }
 
@@ -560,6 +565,6 @@ PYBIND11_MODULE(_dgrl, m) {
       .def("stats", &PyAgent::stats)
       .def("graph", &PyAgent::graph)
       .def("evaluate", &PyAgent::evaluate, py::arg("high_level") = "", py::arg("episodes") = 10,
-           py::arg("protocol") = "")
+           py::arg("protocol") = "", py::arg("seed") = -1, py::arg("adapt") = false)
       .def("config", &PyAgent::config);
 }

@@ -601,13 +601,13 @@ TEST(Trainer, EvaluatesUnderAnotherNamedProtocolOfTheTask) {
   Trainer t(c, dir);
   t.run();
   EvalResult loose = t.evaluate("none", 1);
-  EvalResult strict = t.evaluate("none", 1, nullptr, {}, "dhrl");
+  EvalResult strict = t.evaluate("none", 1, nullptr, {}, EvalOptions{"dhrl"});
   EXPECT_EQ(loose.protocol_name, "hrac");
   EXPECT_EQ(strict.protocol_name, "dhrl");
   EXPECT_NE(strict.protocol.find("<= 0.5"), std::string::npos) << strict.protocol;
   EXPECT_NE(loose.protocol.find("<= 5"), std::string::npos) << loose.protocol;
   EXPECT_GT(loose.geodesic, 16.0);  // around the U's inner wall, not through it
-  EXPECT_THROW(t.evaluate("none", 1, nullptr, {}, "nope"), Error);
+  EXPECT_THROW(t.evaluate("none", 1, nullptr, {}, EvalOptions{"nope"}), Error);
   // an ant can flip: the evaluation counts the episodes that ended on its back, as their end
   // observations (qpos[3:7], the torso quaternion) tell, and the metrics log both shares
   std::vector<EpisodeTrace> traces;

@@ -151,6 +151,54 @@ TEST(HRACManager, AdjacencyNetworkSeparatesFarCellsFromNearOnes) {
   EXPECT_GT(d[1], h.adj_margin_neg - 0.1);  // 9 units apart: not
 }
 
+// HRAC's MetricDataset: every pair of seen cells once per epoch (adj_pairs_per_epoch 0), the
+// default; it separates the same near and far cells as the sampled deviation does.
+TEST(HRACManager, EveryPairAdjacencyTrainingSeparatesFarCellsFromNearOnes) {
+  pin_compute_threads();
+  HRACSettings h = tiny();
+  h.adj_pairs_per_epoch = 0;
+  h.adj_epochs = 150;  // 19 cells: 171 pairs, 3 batches an epoch
+  HRACManager m(spec2d(), h, 6);
+  std::vector<double> walk;
+  for (int t = 0; t <= 36; ++t) {
+    walk.push_back(-9 + 0.5 * t);
+    walk.push_back(0);
+  }
+  for (int rep = 0; rep < 3; ++rep) m.add_trajectory(walk, 37);
+  Rng rng(7);
+  ManagerStats st = m.train_adjacency(rng);
+  EXPECT_TRUE(st.nonfinite.empty());
+  double a[4] = {-4, 0, -4, 0}, b[4] = {-3, 0, 5, 0}, d[2];
+  m.adjacency_distance(a, b, 2, d);
+  EXPECT_LT(d[0], h.adj_margin_pos + 0.1);
+  EXPECT_GT(d[1], h.adj_margin_neg - 0.1);
+}
+
+// HRAC passes the adjacency network to the manager's actor from step 0: the constraint term is
+// there before any adjacency training, unless the (deviating) adj_wait_for_training is set.
+TEST(HRACManager, TheAdjacencyConstraintAppliesFromTheFirstUpdate) {
+  pin_compute_threads();
+  LowLevelSettings ls = tiny_low();
+  TD3Agent low(spec2d(), ls, 3);
+  for (bool wait : {false, true}) {
+    HRACSettings h = tiny();
+    h.adj_wait_for_training = wait;
+    h.adj_coeff = 1;
+    // zero margins: any embedding distance between ag and ag + subgoal is penalized
+    h.adj_margin_pos = 0;
+    h.adj_margin_neg = 0;
+    HRACManager m(spec2d(), h, 4);
+    Rng rng(5);
+    for (int i = 0; i < 40; ++i) m.add_segment(segment(low, rng, h.k, {3, -3}, {3, -3}));
+    ManagerStats st = m.update(low, rng);
+    EXPECT_FALSE(m.adjacency_trained());
+    if (wait)
+      EXPECT_EQ(st.adj_loss, 0.0);
+    else
+      EXPECT_GT(st.adj_loss, 0.0);
+  }
+}
+
 TEST(HRACManager, SaveLoadContinuesBitForBit) {
   pin_compute_threads();
   TD3Agent low(spec2d(), tiny_low(), 3);

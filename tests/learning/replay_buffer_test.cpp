@@ -177,6 +177,38 @@ TEST(ReplayBuffer, RelabelRatioIsRespected) {
   EXPECT_NEAR(relabelled / 20000.0, 0.8, 0.02);
 }
 
+// RIS's HER.py split: 40% future goals of the same episode, 40% achieved goals after random
+// transitions anywhere in the buffer, 20% the rollout's own goal.
+TEST(ReplayBuffer, RisSplitDrawsRandomBufferGoalsFromEveryEpisode) {
+  ReplaySettings r = her("future", 0.4);
+  r.her_random_ratio = 0.4;
+  ReplayBuffer rb(walk_spec(10), r);
+  rb.add(walk(10));           // achieved x in 0..10
+  rb.add(walk(10, 100.0));    // achieved x in 100..110
+  Rng rng(4);
+  Batch b;
+  const int n = 40000;
+  rb.sample(n, rng, &b);
+  int own = 0, other_episode = 0, earlier_or_same = 0;
+  for (int i = 0; i < b.n; ++i) {
+    const float gx = b.goal[2 * i], ox = b.obs[i];
+    if (gx == 1000.0f) {
+      ++own;
+      continue;
+    }
+    // a future goal comes after the transition in its own episode; only random buffer goals
+    // land in the other episode or at or before the transition's own step
+    const bool same_episode = (gx >= 100) == (ox >= 100);
+    if (!same_episode) ++other_episode;
+    if (same_episode && gx <= ox) ++earlier_or_same;
+    EXPECT_NE(gx, ox < 100 ? 0.0f : 100.0f);  // never an episode's first state (achieved after)
+  }
+  EXPECT_NEAR(own / static_cast<double>(n), 0.2, 0.015);
+  // half of the random draws fall in the other episode (two episodes of equal length)
+  EXPECT_NEAR(other_episode / static_cast<double>(n), 0.2, 0.015);
+  EXPECT_GT(earlier_or_same, 0);
+}
+
 TEST(ReplayBuffer, ShortEpisodesAreSampledUniformlyOverTransitions) {
   ReplayBuffer rb(walk_spec(20), her("none", 0.0));
   rb.add(walk(2, 0));     // 2 transitions, obs 0..1

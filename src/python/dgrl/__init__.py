@@ -252,9 +252,17 @@ class Agent:
         (N,), ``edges`` (E, 2) node indices, ``cost``, ``count``, ``mean_steps``, ``pruned``."""
         return self._core.graph()
 
-    def evaluate(self, episodes=10, high_level=None, protocol=None):
-        """``dgrl eval``'s protocol in C++ (its own env and seeds): the result as a dict."""
-        return _json.loads(self._core.evaluate(high_level or "", episodes, protocol or ""))
+    def evaluate(self, episodes=10, high_level=None, protocol=None, seed=None, adapt=False):
+        """``dgrl eval``'s protocol in C++ (its own env and seeds): the result as a dict.
+
+        seed: another evaluation stream (default: the run's, 1000000 + its training seed);
+        adapt: keep the planner's pruned edges across episodes (test-time adaptation, labelled
+        ``adaptation`` in the result)."""
+        s = -1 if seed is None else int(seed)
+        if s < -1:
+            raise ValueError("evaluate: seed must be >= 0 (got %d)" % s)
+        return _json.loads(
+            self._core.evaluate(high_level or "", episodes, protocol or "", s, bool(adapt)))
 
 
 def _setting(v):
