@@ -128,7 +128,7 @@ AntGatherEnv::AntGatherEnv(AntGatherSettings settings)
   spec_.can_flip = true;
   const int r = s.activity_range;
   std::ostringstream p;
-  p << kName << ": protocol 'hrac' (HRAC envs/gather_env.py after rllab's GatherEnv, 500-step "
+  p << kName << ": HRAC's AntGather (HRAC envs/gather_env.py after rllab's GatherEnv, 500-step "
     << "wrapper of envs/__init__.py); HIRO ant (RK4, 0.02 s x 5 = 0.1 s per step, 8 motors in "
     << "[-1, 1], gear 30) in a square walled at +-" << r + 1 << " (1 m walls); " << s.n_apples
     << " apples (+1) and " << s.n_bombs << " bombs (-1) on distinct cells of {" << -r << ", "
