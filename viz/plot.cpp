@@ -1,5 +1,7 @@
 #include "viz/plot.h"
 
+#include "viz/stats.h"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -8,6 +10,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "viz/stats.h"
 #include "core/xml.h"
 
 namespace dgrl {
@@ -223,8 +226,15 @@ CurveStats curve_stats(const CurveGroup& group) {
     const MeanCI m = mean_ci95(values);
     st.n.push_back(m.n);
     st.mean.push_back(m.mean);
-    st.lo.push_back(m.lo);
-    st.hi.push_back(m.hi);
+    // the band: the percentile bootstrap of the mean, inside the values' own range
+    double lo = kNaN, hi = kNaN;
+    if (m.n >= 2) {
+      BootstrapSettings b;
+      b.reps = 1000;
+      bootstrap_mean_interval(values, &lo, &hi, b);
+    }
+    st.lo.push_back(lo);
+    st.hi.push_back(hi);
     st.iqm.push_back(iqm(values));
   }
   return st;
@@ -455,7 +465,7 @@ std::string plot_svg(const std::vector<CurveGroup>& groups, const PlotOptions& o
     }
     if (key) {
       std::string text = "solid: mean";
-      if (opt.show_ci) text += "; band: 95% CI of the mean";
+      if (opt.show_ci) text += "; band: 95% bootstrap CI of the mean";
       if (opt.show_iqm) text += "; dashed: interquartile mean";
       os << "<text class=\"legend-key\" x=\"" << ax0 << "\" y=\""
          << legend_top + rows * kLegendRow + 12 << "\" font-size=\"11\" fill=\"#555555\">"

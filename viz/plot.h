@@ -27,9 +27,9 @@ struct CurveGroup {
 // are never extrapolated, so a seed that stopped early drops out of later points) and each one's
 // value is linearly interpolated between its two neighbouring points.
 //   mean[i]        mean of those n[i] values
-//   lo[i], hi[i]   95% confidence interval of the mean, mean -+ t(n-1) * sd / sqrt(n) with the
-//                  sample standard deviation sd; NaN where n[i] == 1 (one value says nothing
-//                  about the spread)
+//   lo[i], hi[i]   95% percentile-bootstrap interval of the mean (viz/stats.h, 1000
+//                  resamples), which stays within the values' range; NaN where n[i] == 1 (one
+//                  value says nothing about the spread)
 //   iqm[i]         interquartile mean of the values (see iqm())
 struct CurveStats {
   std::vector<double> x, mean, lo, hi, iqm;

@@ -32,6 +32,7 @@ const std::vector<std::string> kMetricColumns = {"step",
                                                  "eval/success_rate",
                                                  "eval/mean_steps",
                                                  "eval/final_distance",
+                                                 "eval/mean_return",
                                                  "train/critic_loss",
                                                  "train/actor_loss",
                                                  "train/q_mean",
@@ -187,6 +188,7 @@ std::string EvalResult::to_json() const {
                       {"success_rate", success_rate},
                       {"mean_steps", mean_steps},
                       {"mean_final_distance", mean_final_distance},
+                      {"mean_return", mean_return},
                       {"replans_per_episode", replans_per_episode},
                       {"search_ms_per_decision", search_ms_per_decision},
                       {"searches", searches},
@@ -769,7 +771,7 @@ EvalResult Trainer::evaluate(const std::string& high_level, int episodes,
   Vec action(ad);
   int successes = 0, flipped = 0;
   long long total_steps = 0;
-  double total_dist = 0;
+  double total_dist = 0, total_return = 0;
   PlannerStats planner_total;  // summed over the episodes' high levels
   auto add_stats = [&](const HighLevelController& c) {
     if (const PlannerStats* ps = c.stats()) {
@@ -837,6 +839,7 @@ EvalResult Trainer::evaluate(const std::string& high_level, int episodes,
         agent_->act(obs.observation.data(), sg, action.data());
       }
       res = env->step(action);
+      total_return += res.reward;
       ++t;
       if (!success)
         path += std::hypot(res.obs.achieved_goal[0] - obs.achieved_goal[0],
@@ -867,6 +870,7 @@ EvalResult Trainer::evaluate(const std::string& high_level, int episodes,
   r.flipped_rate = static_cast<double>(flipped) / episodes;
   r.mean_steps = static_cast<double>(total_steps) / episodes;
   r.mean_final_distance = total_dist / episodes;
+  r.mean_return = total_return / episodes;
   r.path_ratio = ratio_n ? ratio_sum / ratio_n : 0;
   r.geodesic = geodesic_n ? geodesic_sum / geodesic_n : 0;
   r.decision_ms_per_step = total_steps ? 1e3 * decision_s / total_steps : 0;
@@ -900,6 +904,7 @@ void Trainer::eval_and_log() {
                              r.success_rate,
                              r.mean_steps,
                              r.mean_final_distance,
+                             r.mean_return,
                              last_update_.critic_loss,
                              last_update_.actor_loss,
                              last_update_.q_mean,

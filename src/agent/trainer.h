@@ -53,6 +53,7 @@ struct EvalResult {
   double flipped_rate = 0;  // share of episodes that ended upside down
   double mean_steps = 0;
   double mean_final_distance = 0;
+  double mean_return = 0;  // mean over episodes of the summed env reward (AntGather's measure)
   double replans_per_episode = 0;
   double search_ms_per_decision = 0;  // mean wall time of one graph search
   double decision_ms_per_step = 0;    // mean wall time of the high level's subgoal() per step

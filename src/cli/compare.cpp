@@ -10,7 +10,9 @@
 //     eval_<high level>@<protocol>.json from `--protocol P` (a stricter success threshold, say),
 //     and eval_<high level>[@<protocol>]~<changes>.json from `dgrl eval RUN planner.KEY=V ...`
 //     (the same policy under other planner settings: high level "graph~horizon=10", say).
-// Columns: seeds; success rate mean with its 95% Student-t interval over seeds (viz mean_ci95);
+// Columns: seeds (and whether they chose the config's settings: "test" seeds did not, "tuning"
+// ones did, from each run's tuning_seeds); success rate mean and IQM, each with its 95%
+// percentile-bootstrap interval over seeds (viz/stats.h, rliable's), and "k/n" seeds >= 0.8;
 // env steps at which the evaluation success first reached 0.5 and 0.8 (mean over the seeds that
 // did, "k/n" of them; from metrics.csv, so only for the run's own high level); path length over
 // the OMPL geodesic for successful episodes; high-level wall time per step and per graph search;
@@ -30,6 +32,7 @@
 #include "core/error.h"
 #include "core/fs.h"
 #include "viz/plot.h"
+#include "viz/stats.h"
 
 namespace dgrl::cli {
 
@@ -39,6 +42,7 @@ using json = nlohmann::json;
 
 struct Point {
   double success = 0, path_ratio = 0, decision_ms = 0, search_ms = 0, replans = 0;
+  double ret = NAN;  // mean return of the evaluation (absent from older files and partial rows)
   double flipped = NAN;  // share of episodes ended upside down; NaN: the env cannot flip
   long long step = 0;
   bool partial = false;
@@ -48,6 +52,7 @@ struct Point {
 
 struct Row {
   std::string env, protocol, agent, high_level, geometry;
+  std::map<std::string, int> roles;  // seed_role() of each run: tuning | test | unknown
   long long budget = 0;  // train.total_steps of the row's runs
   std::vector<Point> seeds;
   std::map<long long, std::string> dir_of_seed;  // which run gave each seed
@@ -104,6 +109,7 @@ Point from_eval_json(const std::string& path) {
   }
   Point p;
   p.success = j.value("success_rate", 0.0);
+  if (j.contains("mean_return")) p.ret = j.value("mean_return", 0.0);
   p.path_ratio = j.value("path_ratio", 0.0);
   p.decision_ms = j.value("decision_ms_per_step", 0.0);
   p.search_ms = j.value("search_ms_per_decision", 0.0);
@@ -114,15 +120,23 @@ Point from_eval_json(const std::string& path) {
   return p;
 }
 
-std::string fmt_ci(const MeanCI& m) {
+std::string fmt_ci(double x, double lo, double hi, int n) {
   char b[96];
-  if (m.n >= 2 && std::isfinite(m.lo))
-    std::snprintf(b, sizeof b, "%.2f [%.2f, %.2f]", m.mean, std::max(0.0, m.lo),
-                  std::min(1.0, m.hi));
+  if (n >= 2)
+    std::snprintf(b, sizeof b, "%.2f [%.2f, %.2f]", x, lo, hi);
   else
-    std::snprintf(b, sizeof b, "%.2f", m.mean);
+    std::snprintf(b, sizeof b, "%.2f", x);
   return b;
 }
+
+// "3 test", "2 tuning + 1 test": which seeds of a row chose the settings
+std::string fmt_roles(const std::map<std::string, int>& roles) {
+  std::string s;
+  for (const auto& [role, k] : roles) s += (s.empty() ? "" : " + ") + std::to_string(k) + " " + role;
+  return s;
+}
+
+json nullable(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 std::string fmt_reach(const std::vector<Point>& seeds, bool use08) {
   std::vector<double> v;
@@ -174,6 +188,13 @@ double flipped_of(const std::vector<Point>& seeds) {
   return n ? s / n : NAN;
 }
 
+// per-seed mean returns (null where a seed's evaluation did not record one): AntGather's measure
+json returns_of(const std::vector<Point>& seeds) {
+  json a = json::array();
+  for (const Point& p : seeds) a.push_back(std::isfinite(p.ret) ? json(p.ret) : json(nullptr));
+  return a;
+}
+
 }  // namespace
 
 int compare(const std::vector<std::string>& run_dirs, bool as_json) {
@@ -211,6 +232,7 @@ int compare(const std::vector<std::string>& run_dirs, bool as_json) {
       r.protocol = protocol;
       r.agent = agent_label(c);
       r.high_level = hl;
+      if (fresh) ++r.roles[seed_role(c)];
       r.geometry = hl.rfind("graph", 0) != 0 ? "-"
                    : p.geometry.empty()      ? c.planner.geometry
                                              : p.geometry;
@@ -242,6 +264,12 @@ int compare(const std::vector<std::string>& run_dirs, bool as_json) {
     std::sort(files.begin(), files.end());
     for (const std::string& f : files) {
       std::string stem = f.substr(5, f.size() - 10), protocol;
+      // +seed<S>, +adapt, +stochastic / +deterministic (dgrl eval's variants) label the row
+      std::string variant;
+      if (size_t v = stem.find('+'); v != std::string::npos) {
+        variant = stem.substr(v);
+        stem = stem.substr(0, v);
+      }
       if (size_t at = stem.find('@'); at != std::string::npos) {
         protocol = stem.substr(at + 1);
         stem = stem.substr(0, at);
@@ -257,7 +285,7 @@ int compare(const std::vector<std::string>& run_dirs, bool as_json) {
       if (stem != "graph" && stem != "learned" && stem != "none") continue;
       if (stem == c.high_level && protocol.empty() && changes.empty())
         continue;  // the run's own, counted above
-      add(stem + changes, from_eval_json(dir + "/" + f), protocol);
+      add(stem + changes + variant, from_eval_json(dir + "/" + f), protocol);
     }
   }
 
@@ -267,7 +295,7 @@ int compare(const std::vector<std::string>& run_dirs, bool as_json) {
     const std::vector<double>& succ = pool.success;
     const long long min_step = pool.min_step;
     const bool partial = pool.partial;
-    MeanCI m = mean_ci95(succ);
+    const SeedStats m = seed_stats(succ, 0.8);
     const double flip = flipped_of(r.seeds);
     auto reach = [&](bool use08) {
       json a = json::array();
@@ -285,11 +313,15 @@ int compare(const std::vector<std::string>& run_dirs, bool as_json) {
                    {"high_level", r.high_level},
                    {"geometry", r.geometry},
                    {"seeds", r.seeds.size()},
+                   {"seed_roles", r.roles},
                    {"success_rate", per_seed},
                    {"success_mean", m.mean},
-                   {"success_ci95",
-                    {std::isfinite(m.lo) ? json(m.lo) : json(nullptr),
-                     std::isfinite(m.hi) ? json(m.hi) : json(nullptr)}},
+                   {"success_ci95", {nullable(m.mean_lo), nullable(m.mean_hi)}},
+                   {"success_iqm", m.iqm},
+                   {"success_iqm_ci95", {nullable(m.iqm_lo), nullable(m.iqm_hi)}},
+                   {"seeds_at_least_0.8", m.at_least},
+                   {"return", returns_of(r.seeds)},
+                   {"interval", "95% percentile bootstrap over seeds, 2000 resamples"},
                    {"steps_to_0.5", reach(false)},
                    {"steps_to_0.8", reach(true)},
                    {"path_ratio", mean_of(r.seeds, &Point::path_ratio)},
@@ -311,11 +343,14 @@ int compare(const std::vector<std::string>& run_dirs, bool as_json) {
     wa = std::max(wa, static_cast<int>(r.agent.size()));
     wh = std::max(wh, static_cast<int>(r.high_level.size()));
   }
-  std::printf("%-16s %-8s %-*s %-*s %-6s %5s %-20s %-12s %-12s %6s %8s %8s %7s %7s %s\n", "task",
-              "protocol", wa, "agent", wh, "eval HL", "geom", "seeds", "success (95% CI)", "to 0.5",
-              "to 0.8", "path/", "HL ms/", "search", "replans", "flipped", "at step");
-  std::printf("%-16s %-8s %-*s %-*s %-6s %5s %-20s %-12s %-12s %6s %8s %8s %7s %7s\n", "", "", wa,
-              "", wh, "", "", "", "", "", "", "geod.", "step", "ms", "/ep", "");
+  std::printf(
+      "%-16s %-8s %-*s %-*s %-6s %-16s %-18s %-18s %-6s %-12s %-12s %6s %8s %8s %7s %7s %s\n",
+      "task", "protocol", wa, "agent", wh, "eval HL", "geom", "seeds", "success mean", "IQM",
+      ">=0.8", "to 0.5", "to 0.8", "path/", "HL ms/", "search", "replans", "flipped", "at step");
+  std::printf(
+      "%-16s %-8s %-*s %-*s %-6s %-16s %-18s %-18s %-6s %-12s %-12s %6s %8s %8s %7s %7s\n", "",
+      "", wa, "", wh, "", "", "", "[95% CI]", "[95% CI]", "", "", "", "geod.", "step", "ms", "/ep",
+      "");
   for (const auto& [key, r] : rows) {
     const Pooled pool = pooled(r.seeds);
     const std::vector<double>& succ = pool.success;
@@ -332,14 +367,24 @@ int compare(const std::vector<std::string>& run_dirs, bool as_json) {
       std::snprintf(flip, sizeof flip, "%.2f", f);
     else
       std::snprintf(flip, sizeof flip, "-");
+    const SeedStats m = seed_stats(succ, 0.8);
+    const int n = static_cast<int>(succ.size());
+    const std::string k = std::to_string(m.at_least) + "/" + std::to_string(n);
     std::printf(
-        "%-16s %-8s %-*s %-*s %-6s %5zu %-20s %-12s %-12s %6s %8.3f %8.3f %7.2f %7s %lld%s\n",
+        "%-16s %-8s %-*s %-*s %-6s %-16s %-18s %-18s %-6s %-12s %-12s %6s %8.3f %8.3f %7.2f %7s "
+        "%lld%s\n",
         r.env.c_str(), r.protocol.c_str(), wa, r.agent.c_str(), wh, r.high_level.c_str(),
-        r.geometry.c_str(), r.seeds.size(), fmt_ci(mean_ci95(succ)).c_str(),
+        r.geometry.c_str(), fmt_roles(r.roles).c_str(),
+        fmt_ci(m.mean, m.mean_lo, m.mean_hi, n).c_str(), fmt_ci(m.iqm, m.iqm_lo, m.iqm_hi, n).c_str(),
+        k.c_str(),
         fmt_reach(r.seeds, false).c_str(), fmt_reach(r.seeds, true).c_str(), ratio,
         mean_of(r.seeds, &Point::decision_ms), mean_of(r.seeds, &Point::search_ms),
         mean_of(r.seeds, &Point::replans), flip, min_step, partial ? " (partial)" : "");
   }
+  std::printf(
+      "success: each seed's final evaluation (or its latest, partial); mean and IQM over seeds "
+      "with 95%% percentile-bootstrap intervals (2000 resamples, inside [0, 1]); >=0.8: seeds at "
+      "or above 0.8; seeds: test = not among the config's tuning_seeds\n");
   return 0;
 }
 

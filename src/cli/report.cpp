@@ -1,6 +1,7 @@
 // dgrl report: resolved configs, curves, graph pictures with plans, codebook usage, the compare
 // table and any rendered media of run directories, on one self-contained HTML page.
 #include "viz/report.h"
+#include "viz/stats.h"
 
 #include <cstdio>
 #include <filesystem>
@@ -71,8 +72,10 @@ int report(const ReportCommand& c) {
   for (const char* metric : {"eval/success_rate", "rollout/success_rate", "graph/nodes",
                              "vq/perplexity", "train/critic_loss"})
     in.curves.push_back({metric, plot_groups_svg(groups, metric, metric)});
-  // groups over seeds: final success mean and 95% CI
-  in.compare_table.push_back({"group", "seeds", "final success (mean)", "95% CI", "per seed"});
+  // groups over seeds, as rliable reports them: mean and IQM with 95% percentile-bootstrap
+  // intervals (inside [0, 1]), and how many seeds reached 0.8
+  in.compare_table.push_back({"group", "seeds", "final success: mean [95% CI]", "IQM [95% CI]",
+                              "seeds >= 0.8", "per seed"});
   for (const RunGroup& g : groups) {
     std::vector<double> v;
     for (const auto& d : g.dirs)
@@ -80,11 +83,18 @@ int report(const ReportCommand& c) {
         v.push_back(nlohmann::json::parse(read_file(d + "/final_eval.json"))
                         .at("success_rate")
                         .get<double>());
-    const MeanCI m = mean_ci95(v);
-    std::string ci = v.size() >= 2 ? "[" + fmt2(m.lo) + ", " + fmt2(m.hi) + "]" : "-", per;
+    const SeedStats st = seed_stats(v, 0.8);
+    auto with_ci = [&](double x, double lo, double hi) {
+      return v.empty() ? std::string("-")
+                       : fmt2(x) + (v.size() >= 2 ? " [" + fmt2(lo) + ", " + fmt2(hi) + "]" : "");
+    };
+    std::string per;
     for (double x : v) per += (per.empty() ? "" : ", ") + fmt2(x);
-    in.compare_table.push_back({g.label, std::to_string(v.size()), v.empty() ? "-" : fmt2(m.mean),
-                                ci, per.empty() ? "-" : per});
+    in.compare_table.push_back(
+        {g.label, std::to_string(v.size()), with_ci(st.mean, st.mean_lo, st.mean_hi),
+         with_ci(st.iqm, st.iqm_lo, st.iqm_hi),
+         v.empty() ? "-" : std::to_string(st.at_least) + " of " + std::to_string(v.size()),
+         per.empty() ? "-" : per});
   }
   write_file_atomic(c.out, report_html(in));
   std::printf("wrote %s (%zu runs, %zu groups, %zu images, %zu videos)\n", c.out.c_str(),

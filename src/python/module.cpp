@@ -479,7 +479,8 @@ class PyAgent {
     d["maze_file"] = c.maze_file;
     d["seed"] = c.seed;
     // the seed of `dgrl eval`'s first reset (later episodes continue the env's stream)
-    d["eval_seed"] = derive_seed(static_cast<uint64_t>(c.seed), "eval");
+    // the seed dgrl eval resets its env with (train.eval_seed's stream, see Trainer::evaluate)
+    d["eval_seed"] = derive_seed(static_cast<uint64_t>(eval_seed(c)), "eval");
     d["trained_high_level"] = c.high_level;
     d["high_level"] = name_;
     d["steps"] = tr_->steps();

@@ -213,7 +213,7 @@ TEST(Cli, EnvsListsTasksWithProtocols) {
   for (const auto& e : j) names.insert(e["name"].get<std::string>());
   for (const char* task : {"pointmaze-u", "pointmaze-large", "antmaze", "antmaze-sparse", "antpush",
                            "antfall", "ant-u", "ant-s", "ant-pi", "ant-omega", "antmaze-medium",
-                           "antmaze-large", "antmaze-giant", "antmaze-complex"})
+                           "antmaze-large", "antmaze-giant", "antmaze-complex", "antgather"})
     EXPECT_TRUE(names.count(task)) << task;
   Result x = run("envs show antpush --xml");
   ASSERT_EQ(x.code, 0) << x.out;
@@ -223,7 +223,10 @@ TEST(Cli, EnvsListsTasksWithProtocols) {
   EXPECT_NE(bad.out.find("valid: hrac, dhrl"), std::string::npos) << bad.out;
   for (const auto& e : j) {
     EXPECT_GT(e["max_episode_steps"].get<int>(), 0);
-    EXPECT_GT(e["success_threshold"].get<double>(), 0);
+    // AntGather has no goal to reach: its measure is the return, its threshold 0
+    if (e["name"] != "antgather") {
+      EXPECT_GT(e["success_threshold"].get<double>(), 0);
+    }
     EXPECT_FALSE(e["protocol"].get<std::string>().empty());
   }
 }
@@ -282,13 +285,22 @@ TEST(Cli, CompareTablesEveryHighLevelOfTheSameLowLevel) {
     EXPECT_EQ(row["success_rate"].size(), 2u);
     EXPECT_TRUE(row.contains("steps_to_0.5") && row.contains("steps_to_0.8") &&
                 row.contains("path_ratio") && row.contains("search_ms_per_decision") &&
-                row.contains("replans_per_episode") && row.contains("success_ci95"));
+                row.contains("replans_per_episode") && row.contains("success_ci95") &&
+                row.contains("success_iqm_ci95") && row.contains("seeds_at_least_0.8"));
+    // bootstrap intervals stay inside the success rate's range
+    for (const auto& v : row["success_ci95"]) {
+      if (!v.is_null()) {
+        EXPECT_TRUE(v.get<double>() >= 0 && v.get<double>() <= 1) << row.dump();
+      }
+    }
     EXPECT_TRUE(row["flipped_rate"].is_null()) << "a point mass cannot flip";
   }
   EXPECT_EQ(hls, (std::set<std::string>{"graph", "none", "graph~horizon=3,geometry=octomap"}));
   Result table = run("compare " + dirs[0] + " " + dirs[1]);
   ASSERT_EQ(table.code, 0) << table.out;
-  EXPECT_NE(table.out.find("success (95% CI)"), std::string::npos) << table.out;
+  EXPECT_NE(table.out.find("success mean"), std::string::npos) << table.out;
+  EXPECT_NE(table.out.find("IQM"), std::string::npos) << table.out;
+  EXPECT_NE(table.out.find("percentile-bootstrap"), std::string::npos) << table.out;
   EXPECT_NE(table.out.find("flipped"), std::string::npos) << table.out;
   EXPECT_NE(table.out.find("DGRL+TD3 [trained: graph]"), std::string::npos) << table.out;
   // a low level trained on nearer HER goals is its own row, not a third seed

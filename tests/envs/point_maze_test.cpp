@@ -362,7 +362,7 @@ TEST(Registry, NamesAndUnknown) {
   const std::vector<std::string> names = {
       "pointmaze-u",    "pointmaze-large", "antmaze",       "antmaze-sparse", "antpush",
       "antfall",        "ant-u",           "ant-s",         "ant-pi",         "ant-omega",
-      "antmaze-medium", "antmaze-large",   "antmaze-giant", "antmaze-complex"};
+      "antmaze-medium", "antmaze-large",   "antmaze-giant", "antmaze-complex", "antgather"};
   EXPECT_EQ(env_names(), names);
   std::string valid;
   for (const auto& n : names) valid += (valid.empty() ? "" : ", ") + n;

@@ -63,9 +63,10 @@ TEST(CurveStats, InterpolatesOnTheUnionGrid) {
     EXPECT_DOUBLE_EQ(st.mean[i], mean[i]) << i;
     EXPECT_DOUBLE_EQ(st.iqm[i], mean[i]) << i;  // two values: IQM is their mean
   }
-  // two values a, b: sd = |a - b| / sqrt(2), half width = t(1) * sd / sqrt(2) = t(1) |a - b| / 2
-  EXPECT_NEAR(st.hi[0] - st.mean[0], t_critical_95(1) * 2 / 2, 1e-12);
-  EXPECT_NEAR(st.mean[0] - st.lo[0], t_critical_95(1) * 2 / 2, 1e-12);
+  // two values a, b: resampled means are a, (a + b) / 2 or b with 1/4, 1/2, 1/4, so the 95%
+  // percentile-bootstrap band is [min, max] of the two (a t-interval would reach far beyond)
+  EXPECT_DOUBLE_EQ(st.lo[0], 0);
+  EXPECT_DOUBLE_EQ(st.hi[0], 2);
 }
 
 TEST(CurveStats, SeedsOfDifferentLengths) {
@@ -92,13 +93,20 @@ TEST(CurveStats, SeedsOfDifferentLengths) {
 
 TEST(CurveStats, IntervalShrinksWithMoreSeeds) {
   // seeds alternate 0 and 1 at every step: the spread stays, the interval of the mean narrows
+  // (a percentile bootstrap over 2-4 seeds still spans the values' whole range)
   double prev = INFINITY;
-  for (int seeds : {2, 3, 4, 8, 16, 32}) {
+  for (int seeds : {2, 4, 8, 16, 32}) {
     CurveGroup g{"s", {}};
     for (int k = 0; k < seeds; ++k) g.seeds.push_back({{0, 1}, {k % 2 * 1.0, k % 2 * 1.0}});
     const CurveStats st = curve_stats(g);
     const double width = st.hi[1] - st.lo[1];
-    EXPECT_LT(width, prev) << seeds;
+    EXPECT_LE(width, prev) << seeds;
+    if (seeds >= 8) {
+      EXPECT_LT(width, 1.0) << seeds;
+    }
+    if (seeds >= 16) {
+      EXPECT_LT(width, prev) << seeds;
+    }
     EXPECT_LT(st.lo[1], st.mean[1]);
     EXPECT_GT(st.hi[1], st.mean[1]);
     prev = width;
