@@ -1,6 +1,7 @@
-# One test executable per source folder (tests/<folder>/*_test.cpp) so that torch is linked a few
-# times, not once per file. Tests in *_slow_test.cpp files go in a second executable per folder
-# labelled `slow`, which CI skips with `ctest -LE slow`.
+# One test executable per source folder (tests/<folder>/*_test.cpp, globbed: a new test file joins
+# its folder's executable) so that torch is linked a few times, not once per file. Tests in
+# *_slow_test.cpp files go in a second executable per folder labelled `slow`, which CI skips with
+# `ctest -LE slow`.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -34,16 +35,24 @@ function(dgrl_test_folder folder)
   endforeach()
 endfunction()
 
-dgrl_test_folder(core dgrl::core dgrl::agent)
+# Each folder's tests are built with its part (DGRL_BUILD_*): graph and planning need neither
+# libtorch nor MuJoCo.
+dgrl_test_folder(core dgrl::core)
 dgrl_test_folder(graph dgrl::graph)
-dgrl_test_folder(envs dgrl::envs mujoco::mujoco)
-dgrl_test_folder(learning dgrl::learning dgrl_torch)
 dgrl_test_folder(planning dgrl::planning)
-dgrl_test_folder(viz dgrl::viz)
-dgrl_test_folder(agent dgrl::agent dgrl::viz dgrl_torch)
-find_package(PNG REQUIRED)
-dgrl_test_folder(cli dgrl::core nlohmann_json::nlohmann_json PNG::PNG)
-if(TARGET cli_tests AND TARGET dgrl)
+if(DGRL_BUILD_ENVS)
+  dgrl_test_folder(envs dgrl::envs mujoco::mujoco)
+endif()
+if(DGRL_BUILD_LEARNING)
+  dgrl_test_folder(learning dgrl::learning dgrl_torch)
+endif()
+if(DGRL_BUILD_VIZ)
+  dgrl_test_folder(viz dgrl::viz)
+endif()
+if(DGRL_BUILD_AGENT)
+  dgrl_test_folder(agent dgrl::agent dgrl::viz dgrl_torch)
+  find_package(PNG REQUIRED)
+  dgrl_test_folder(cli dgrl::core nlohmann_json::nlohmann_json PNG::PNG)
   add_dependencies(cli_tests dgrl)
 endif()
 

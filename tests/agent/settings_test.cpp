@@ -1,0 +1,83 @@
+// The run config (agent/settings.h): unknown keys, wrong types and ranges name the file and key.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "agent/settings.h"
+#include "core/error.h"
+#include "core/fs.h"
+#include "test_util.h"
+
+namespace dgrl {
+namespace {
+
+TEST(RunConfig, YamlFileErrorsNameFileLineAndKey) {
+  std::string dir = (std::filesystem::temp_directory_path() / "dgrl_cfg_test").string();
+  make_dirs(dir);
+  std::string p = dir + "/c.yaml";
+  write_file_atomic(p, "env: pointmaze-u\nlow:\n  td3:\n    gamma: 2.0\n");
+  std::string e = error_of([&] { load_config(p, {}); });
+  EXPECT_NE(e.find(p + ":4: low.td3.gamma"), std::string::npos) << e;
+  write_file_atomic(p, "trian:\n  warmup_steps: 5\n");
+  e = error_of([&] { load_config(p, {}); });
+  EXPECT_NE(e.find("unknown key 'trian.warmup_steps'"), std::string::npos) << e;
+  EXPECT_NE(e.find("did you mean 'train.warmup_steps'"), std::string::npos) << e;
+  // a typo in the last component finds the key it meant, not one sharing a prefix
+  e = error_of([&] { load_config("", {"low.td3.hiden=64"}); });
+  EXPECT_NE(e.find("did you mean 'low.td3.hidden'?"), std::string::npos) << e;
+  e = error_of([&] { load_config("", {"train.total_steps=64"}); });
+  EXPECT_NE(e.find("did you mean 'total_steps'?"), std::string::npos) << e;
+  e = error_of([&] { load_config("", {"zzzzzz=1"}); });
+  EXPECT_NE(e.find("see `dgrl train --help-config`"), std::string::npos) << e;
+  write_file_atomic(p, "env: [unclosed\n");
+  EXPECT_NE(error_of([&] { load_config(p, {}); }).find("YAML syntax error"), std::string::npos);
+  EXPECT_NE(error_of([&] { load_config(dir + "/missing.yaml", {}); }).find("cannot read"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] {
+              load_config("", {"high_level=bogus"});
+            }).find("one of {graph, learned, none}"),
+            std::string::npos);
+}
+
+TEST(RunConfig, ResolvedYamlRoundTrips) {
+  RunConfig a = load_config("", {"seed=5", "low.vq.groups=4", "low.td3.hidden=64,32"});
+  std::string dir = (std::filesystem::temp_directory_path() / "dgrl_cfg_test2").string();
+  make_dirs(dir);
+  write_file_atomic(dir + "/r.yaml", config_to_yaml(a));
+  RunConfig b = load_config(dir + "/r.yaml", {});
+  EXPECT_EQ(config_to_yaml(a), config_to_yaml(b));
+  EXPECT_EQ(b.seed, 5);
+  EXPECT_EQ(b.low.vq.groups, 4);
+  EXPECT_EQ(b.low.td3.hidden, (std::vector<int>{64, 32}));
+}
+
+TEST(RunConfig, ShippedConfigsLoad) {
+  int n = 0;
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::string(DGRL_SOURCE_DIR) + "/configs"))
+    if (e.path().extension() == ".yaml") {
+      EXPECT_NO_THROW(load_config(e.path().string(), {})) << e.path();
+      ++n;
+    }
+  EXPECT_GE(n,
+            14);  // pointmaze x2, ant{maze,push,fall} x {graph, dgrl_hrac, hrac}, ant-u x2, flat x2
+}
+
+}  // namespace
+}  // namespace dgrl
+
+namespace dgrl {
+namespace {
+
+// Inputs the fuzzer (bench/fuzz) found, now one-line dgrl::Errors.
+TEST(RunConfig, FuzzFindingsAreOneLineErrors) {
+  for (const std::string text : {"seed: 1\n? [a, b]\n: 2\n", "seed: \"\\x01\\n\"\n"}) {
+    RunConfig cfg;
+    std::string err = error_of([&] { make_schema(&cfg).load_yaml_text(text, "c.yaml"); });
+    EXPECT_EQ(err.rfind("c.yaml", 0), 0u) << err;
+    EXPECT_EQ(err.find('\n'), std::string::npos) << err;
+  }
+}
+
+}  // namespace
+}  // namespace dgrl
