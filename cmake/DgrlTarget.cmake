@@ -1,6 +1,9 @@
-# dgrl_library(NAME): one static library per folder, aliased dgrl::NAME, built from the folder's
-# *.cpp files, with the project's warning flags. Include paths are rooted at the repository
-# (and src/), so includes read "graph/search.h", "core/rng.h", "agent/trainer.h".
+# dgrl_library(NAME SOURCES a.cpp b.cpp ...): one static library per folder, aliased dgrl::NAME,
+# built from the sources listed (relative to the folder), with the project's warning flags.
+# Include paths are rooted at the repository (and src/), so includes read "graph/search.h",
+# "core/rng.h", "agent/trainer.h".
+# Without SOURCES the folder's *.cpp files are globbed: kept only for src/agent until its call
+# lists its sources.
 function(dgrl_warnings tgt)
   target_compile_options(${tgt} PRIVATE -Wall -Wextra)
   if(DGRL_WERROR)
@@ -9,11 +12,18 @@ function(dgrl_warnings tgt)
 endfunction()
 
 function(dgrl_library name)
-  file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-  if(NOT _src)
-    # a folder whose sources are not written yet still configures
-    file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/dgrl_${name}_empty.cpp "")
-    set(_src ${CMAKE_CURRENT_BINARY_DIR}/dgrl_${name}_empty.cpp)
+  cmake_parse_arguments(PARSE_ARGV 1 _arg "" "" "SOURCES")
+  if(_arg_UNPARSED_ARGUMENTS)
+    message(FATAL_ERROR "dgrl_library(${name}): unknown arguments ${_arg_UNPARSED_ARGUMENTS}")
+  endif()
+  if(_arg_SOURCES)
+    set(_src ${_arg_SOURCES})
+  else()
+    file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+    if(NOT _src)
+      message(FATAL_ERROR "dgrl_library(${name}): no SOURCES and no *.cpp in "
+                          "${CMAKE_CURRENT_SOURCE_DIR}")
+    endif()
   endif()
   add_library(dgrl_${name} STATIC ${_src})
   add_library(dgrl::${name} ALIAS dgrl_${name})

@@ -1,4 +1,13 @@
-dgrl_library(envs)
+dgrl_library(envs SOURCES
+  ant_gather.cpp
+  ant_maze.cpp
+  ant_tasks.cpp
+  glyphs.cpp
+  mujoco_util.cpp
+  point_maze.cpp
+  registry.cpp
+  render.cpp
+  vec_env.cpp)
 target_link_libraries(dgrl_envs PUBLIC dgrl::core PRIVATE mujoco::mujoco)
 target_compile_definitions(dgrl_envs PRIVATE DGRL_MAZE_DIR="${PROJECT_SOURCE_DIR}/configs/mazes")
 

@@ -1,4 +1,16 @@
-dgrl_library(core)
+dgrl_library(core SOURCES
+  blas.cpp
+  build_info.cpp
+  checkpoint.cpp
+  config.cpp
+  error.cpp
+  fs.cpp
+  goal_env.cpp
+  heap.cpp
+  machine.cpp
+  maze_spec.cpp
+  rng.cpp
+  xml.cpp)
 target_link_libraries(dgrl_core PUBLIC Eigen3::Eigen PRIVATE ${DGRL_YAML} nlohmann_json::nlohmann_json)
 
 # the commit the build comes from (core/build_info.h), refreshed on every build

@@ -1,6 +1,6 @@
 # dgrl_python: the Python module _dgrl (module.cpp) and the package around it (dgrl/*.py), laid
 # out as build/python/dgrl/ so that PYTHONPATH=build/python imports it. Built when pybind11 is
-# found (Debian: pybind11-dev, installed by scripts/install-deps.sh); -DDGRL_PYTHON=OFF skips it.
+# found (Debian: pybind11-dev, installed by scripts/install-deps.sh); -DDGRL_BUILD_PYTHON=OFF skips it.
 #
 # The interpreter: Debian's /usr/bin/python3 unless -DPython_EXECUTABLE=... says otherwise. On
 # machines with a pyenv or conda python first on PATH, FindPython would pick that one, whose numpy
@@ -28,9 +28,7 @@ dgrl_warnings(dgrl_python)
 # the pure-Python files next to the module; configure_file tracks each one, so an edit
 # re-runs the configure step on the next build (a copy after linking would miss edits that
 # relink nothing)
-file(GLOB _py CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dgrl/*.py)
-foreach(_f ${_py})
-  get_filename_component(_name ${_f} NAME)
-  configure_file(${_f} ${_pkg}/${_name} COPYONLY)
+foreach(_name __init__.py spaces.py)
+  configure_file(${CMAKE_CURRENT_SOURCE_DIR}/dgrl/${_name} ${_pkg}/${_name} COPYONLY)
 endforeach()
 set(DGRL_PYTHON_EXECUTABLE ${Python_EXECUTABLE} PARENT_SCOPE)
