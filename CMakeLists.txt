@@ -13,8 +13,8 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 include(CMakeDependentOption)
 include(FeatureSummary)
 
-# The parts, floor by floor (docs/ARCHITECTURE.md): core/ and tuning/ are the ground, graph/ and
-# planning/ are always built (they need neither libtorch nor MuJoCo); every other part can be
+# The parts, floor by floor (docs/ARCHITECTURE.md): core/ and tuning/ are the ground; they, graph/
+# and planning/ are always built (they need neither libtorch nor MuJoCo); every other part can be
 # switched off. A part whose floors below are off is turned off with it, and says so.
 option(DGRL_BUILD_ENVS "MuJoCo tasks, VecEnv and rendering (envs/; needs MuJoCo, EGL/OSMesa headers, libpng)" ON)
 option(DGRL_BUILD_LEARNING "Learners: TD3, SAC, RIS, HRAC, the quantizer (learning/; needs libtorch)" ON)
@@ -86,8 +86,9 @@ endif()
 include(cmake/DgrlDeps.cmake)
 include(cmake/DgrlTarget.cmake)
 
-# floor 1, the ground: vocabulary
-add_subdirectory(src/core)
+# floor 1, the ground: vocabulary (core/) and process tuning (tuning/)
+add_subdirectory(core)
+add_subdirectory(tuning)
 # floor 2: parts that know only the ground
 add_subdirectory(graph)
 if(DGRL_BUILD_LEARNING)
@@ -104,6 +105,9 @@ endif()
 # floor 4, the agent, and floor 5, what a user runs
 if(DGRL_BUILD_AGENT)
   add_subdirectory(src/agent)
+  # the run header names the BLAS kernels and the CPU (agent/trainer.cpp); this link belongs in
+  # src/agent/CMakeLists.txt once that file lists its sources
+  target_link_libraries(dgrl_agent PRIVATE dgrl::tuning)
   add_subdirectory(src/cli)
 endif()
 if(DGRL_BUILD_PYTHON)

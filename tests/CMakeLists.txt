@@ -22,7 +22,8 @@ function(dgrl_test_folder folder)
       set(_exe ${_name}_slow_tests)
     endif()
     add_executable(${_exe} ${_files} ${CMAKE_CURRENT_SOURCE_DIR}/test_main.cpp)
-    target_link_libraries(${_exe} PRIVATE ${ARGN} dgrl::core GTest::gtest)
+    # test_main.cpp tunes the process as the dgrl executable does (tuning/)
+    target_link_libraries(${_exe} PRIVATE ${ARGN} dgrl::core dgrl::tuning GTest::gtest)
     target_include_directories(${_exe} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_compile_definitions(${_exe} PRIVATE DGRL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                DGRL_BINARY_DIR="${PROJECT_BINARY_DIR}")
@@ -38,6 +39,7 @@ endfunction()
 # Each folder's tests are built with its part (DGRL_BUILD_*): graph and planning need neither
 # libtorch nor MuJoCo.
 dgrl_test_folder(core dgrl::core)
+dgrl_test_folder(tuning dgrl::tuning)
 dgrl_test_folder(graph dgrl::graph)
 dgrl_test_folder(planning dgrl::planning)
 if(DGRL_BUILD_ENVS)

@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
-# dgrl replaces OpenBLAS's kernels when OpenBLAS misreads the CPU (src/core/blas.h); Python would
+# dgrl replaces OpenBLAS's kernels when OpenBLAS misreads the CPU (tuning/blas.h); Python would
 # keep the fallback, so both sides get the kernels dgrl ends up with.
 OPENBLAS_CORETYPE=$(build/bin/dgrl bench update --hidden 8 --batch 2 --iters 1 --json |
   python3 -c 'import json,sys; print(json.load(sys.stdin)["blas_core"])')

@@ -14,14 +14,14 @@
 #include <sstream>
 
 #include "agent/high_level.h"
-#include "core/blas.h"
 #include "core/build_info.h"
 #include "core/checkpoint.h"
 #include "core/error.h"
 #include "core/fs.h"
-#include "core/machine.h"
 #include "envs/registry.h"
 #include "planning/motion_planner.h"
+#include "tuning/blas.h"
+#include "tuning/machine.h"
 #include "viz/tensorboard.h"
 
 namespace dgrl {

@@ -17,9 +17,9 @@
 
 #include "agent/trainer.h"
 #include "cli/commands.h"
-#include "core/blas.h"
 #include "core/error.h"
-#include "core/machine.h"
+#include "tuning/blas.h"
+#include "tuning/machine.h"
 
 namespace dgrl::cli {
 

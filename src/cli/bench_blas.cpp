@@ -2,7 +2,7 @@
 //
 // OpenBLAS chooses its kernels from the CPU's family and model when it is loaded, so each set is
 // timed in a child process started with OPENBLAS_CORETYPE naming it. The newest set is not always
-// the fastest (src/core/blas.h), and a wrong guess costs a training run its speed for days, so the
+// the fastest (tuning/blas.h), and a wrong guess costs a training run its speed for days, so the
 // sets are measured rather than ranked by generation. Nothing switches by itself: the fastest set
 // is printed for the user (or experiments/scripts/lanes.sh) to put in OPENBLAS_CORETYPE, since the
 // kernels also change a run's numbers in their last bits.
@@ -20,11 +20,11 @@
 #include <vector>
 
 #include "cli/commands.h"
-#include "core/blas.h"
 #include "core/error.h"
 #include "core/rng.h"
 #include "learning/low_level.h"
 #include "learning/td3_agent.h"
+#include "tuning/blas.h"
 
 namespace dgrl::cli {
 namespace {

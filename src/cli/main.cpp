@@ -19,12 +19,9 @@
 #include "agent/settings.h"
 #include "agent/trainer.h"
 #include "commands.h"
-#include "core/blas.h"
 #include "core/build_info.h"
 #include "core/error.h"
 #include "core/fs.h"
-#include "core/heap.h"
-#include "core/machine.h"
 #include "core/maze_spec.h"
 #include "demo_command.h"
 #include "envs/registry.h"
@@ -33,6 +30,9 @@
 #include "learning/td3_agent.h"
 #include "learning/threads.h"
 #include "render_command.h"
+#include "tuning/blas.h"
+#include "tuning/heap.h"
+#include "tuning/machine.h"
 
 using namespace dgrl;
 

@@ -3,7 +3,7 @@
 #include <ATen/Parallel.h>
 #include <gtest/gtest.h>
 
-#include "core/blas.h"
+#include "tuning/blas.h"
 
 namespace dgrl {
 

@@ -1,6 +1,6 @@
 // describe_cpuinfo on /proc/cpuinfo texts of the two machines the project ran on, and on what a
 // container without one gives; cpu_description on this machine.
-#include "core/machine.h"
+#include "tuning/machine.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "core/machine.h"
+#include "tuning/machine.h"
 
 #include <fstream>
 #include <sstream>

@@ -1,4 +1,4 @@
-#include "core/blas.h"
+#include "tuning/blas.h"
 
 #include <dlfcn.h>
 #include <unistd.h>

@@ -1,6 +1,6 @@
 // The heap tuning keeps freed pages with the process: allocating blocks of the size of HRAC's
 // correction activations again after freeing them must not fault their pages in anew.
-#include "core/heap.h"
+#include "tuning/heap.h"
 
 #include <gtest/gtest.h>
 #include <sys/resource.h>

@@ -1,13 +1,12 @@
+# core/: the ground floor, the vocabulary every part speaks (goal envs, mazes, config, errors,
+# files, RNG, checkpoints). It includes no other part of dgrl.
 dgrl_library(core SOURCES
-  blas.cpp
   build_info.cpp
   checkpoint.cpp
   config.cpp
   error.cpp
   fs.cpp
   goal_env.cpp
-  heap.cpp
-  machine.cpp
   maze_spec.cpp
   rng.cpp
   xml.cpp)

@@ -226,7 +226,7 @@ MazeSpec parse_maze(const std::string& yaml_text, const std::string& source) {
   } catch (const YAML::Exception& e) {
     // a node shape the checks below did not foresee; still one line naming the place
     throw Error(source + ": line " + std::to_string(e.mark.line + 1) + ": " + e.msg +
-                " (see the format in src/core/maze_spec.h)");
+                " (see the format in core/maze_spec.h)");
   }
 }
 

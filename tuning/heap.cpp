@@ -1,4 +1,4 @@
-#include "core/heap.h"
+#include "tuning/heap.h"
 
 #include <cstdlib>
 #include <cstring>
