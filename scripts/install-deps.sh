@@ -18,6 +18,7 @@ pkgs=(
   libpng-dev libegl-dev libgl-dev libopengl-dev libgl1-mesa-dri libegl-mesa0 libosmesa6-dev
   graphviz librsvg2-bin ffmpeg chromium
   python3-dev pybind11-dev python3-numpy
+  slurmctld slurmd slurm-client munge  # a one-node cluster for the Slurm sweep tests (scripts/slurm-local.sh)
 )
 for opt in "$@"; do
   case "$opt" in

@@ -13,6 +13,14 @@
 // Re-running the same sweep skips finished runs (final_eval.json present), resumes interrupted
 // ones from their checkpoint, and restarts those killed before their first checkpoint. Every
 // run's config is validated before anything starts, so a typo fails at once.
+//
+// Backends: "local" (default) runs child processes here, --jobs at a time. "slurm" submits the
+// unfinished runs as one Slurm job array (task i = run i of the sweep's order) with
+// `--requeue --signal=B:USR1@<grace>`; each task runs `dgrl sweep SWEEP.yaml --run-task i`, the
+// same start/resume/skip decision as the local backend's, with dgrl train as a child that gets
+// the job's signals forwarded (it checkpoints and stops) and a requeue of the task when it
+// stopped unfinished. The batch script is written to OUT/slurm/sweep.sbatch, the job id to
+// OUT/slurm/job_id. `--status` reads each run's state from its directory and squeue.
 #include <sys/wait.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
@@ -21,22 +29,20 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <nlohmann/json.hpp>
 
 #include "agent/settings.h"
 #include "commands.h"
+#include "sweep_slurm.h"
 #include "core/error.h"
 #include "core/fs.h"
 #include "viz/plot.h"
+#include "viz/stats.h"
 
 namespace dgrl::cli {
 namespace {
 
-struct SweepRun {
-  std::string name, dir;
-  std::string group;  // grid combination without the seed
-  std::vector<std::string> overrides;
-};
 
 std::vector<std::string> string_list(const YAML::Node& n, const std::string& where) {
   std::vector<std::string> out;
@@ -77,8 +83,16 @@ pid_t spawn(const std::string& exe, const std::vector<std::string>& args, const 
 
 }  // namespace
 
-int sweep(const std::string& file, int jobs, const std::string& exe) {
-  if (jobs < 1) throw Error("command line: --jobs must be >= 1");
+namespace {
+
+// The sweep file's runs, validated.
+struct SweepPlan {
+  std::string file, config, out, metric;
+  std::vector<std::string> seeds;
+  std::vector<SweepRun> runs;
+};
+
+SweepPlan load_plan(const std::string& file) {
   YAML::Node root;
   try {
     root = YAML::LoadFile(file);
@@ -97,13 +111,14 @@ int sweep(const std::string& file, int jobs, const std::string& exe) {
   }
   if (!root["config"] || !root["out"] || !root["seeds"])
     throw Error(file + ": config, out and seeds are required");
-  const std::string config = root["config"].as<std::string>();
-  const std::string out = root["out"].as<std::string>();
-  const std::string metric =
-      root["metric"] ? root["metric"].as<std::string>() : "eval/success_rate";
-  const std::vector<std::string> seeds = string_list(root["seeds"], file + ": seeds");
+  SweepPlan p;
+  p.file = file;
+  p.config = root["config"].as<std::string>();
+  p.out = root["out"].as<std::string>();
+  p.metric = root["metric"] ? root["metric"].as<std::string>() : "eval/success_rate";
+  p.seeds = string_list(root["seeds"], file + ": seeds");
   const std::vector<std::string> common = string_list(root["overrides"], file + ": overrides");
-  if (seeds.empty()) throw Error(file + ": seeds: give at least one seed");
+  if (p.seeds.empty()) throw Error(file + ": seeds: give at least one seed");
 
   // the grid's product, in file order
   std::vector<std::vector<std::string>> combos = {{}};
@@ -123,52 +138,62 @@ int sweep(const std::string& file, int jobs, const std::string& exe) {
       combos = next;
     }
   }
-  std::vector<SweepRun> runs;
   for (const auto& combo : combos)
-    for (const auto& seed : seeds) {
+    for (const auto& seed : p.seeds) {
       SweepRun r;
       for (const auto& kv : combo) r.group += (r.group.empty() ? "" : "_") + safe_name(kv);
       r.name = (r.group.empty() ? "" : r.group + "_") + "seed-" + safe_name(seed);
-      r.dir = out + "/" + r.name;
+      r.dir = p.out + "/" + r.name;
       r.overrides = common;
       r.overrides.insert(r.overrides.end(), combo.begin(), combo.end());
       r.overrides.push_back("seed=" + seed);
-      load_config(config, r.overrides, file + ": run " + r.name);  // validate all before any starts
-      runs.push_back(std::move(r));
+      load_config(p.config, r.overrides, file + ": run " + r.name);  // validate all first
+      p.runs.push_back(std::move(r));
     }
-  make_dirs(out);
+  return p;
+}
 
-  // launch, at most `jobs` at a time
+std::string trim_id(std::string s) {
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+  return s;
+}
+
+bool finished(const SweepRun& r) { return file_exists(r.dir + "/final_eval.json"); }
+
+// The `dgrl train` arguments that start or continue a run; a run killed before its first
+// checkpoint has nothing to keep and starts again. Prints what it does.
+std::vector<std::string> train_args(const SweepPlan& p, const SweepRun& r) {
+  std::vector<std::string> args;
+  if (file_exists(r.dir + "/checkpoints/latest")) {
+    args = {"train", "--resume", r.dir};
+    std::printf("[sweep] resume %s\n", r.name.c_str());
+  } else {
+    if (std::filesystem::exists(r.dir)) std::filesystem::remove_all(r.dir);
+    args = {"train", p.config};
+    args.insert(args.end(), r.overrides.begin(), r.overrides.end());
+    args.push_back("--out");
+    args.push_back(r.dir);
+    std::printf("[sweep] start  %s\n", r.name.c_str());
+  }
+  std::fflush(stdout);
+  return args;
+}
+
+std::string log_of(const SweepPlan& p, const SweepRun& r) { return p.out + "/" + r.name + ".log"; }
+
+int run_local(const SweepPlan& p, int jobs, const std::string& exe, size_t* skipped) {
   std::map<pid_t, size_t> running;
-  std::vector<int> status(runs.size(), 0);
-  size_t next = 0, skipped = 0;
-  auto launch = [&](size_t i) {
-    const SweepRun& r = runs[i];
-    std::vector<std::string> args;
-    if (file_exists(r.dir + "/checkpoints/latest")) {
-      args = {"train", "--resume", r.dir};
-      std::printf("[sweep] resume %s\n", r.name.c_str());
-    } else {
-      // killed before its first checkpoint: nothing to keep
-      if (std::filesystem::exists(r.dir)) std::filesystem::remove_all(r.dir);
-      args = {"train", config};
-      args.insert(args.end(), r.overrides.begin(), r.overrides.end());
-      args.push_back("--out");
-      args.push_back(r.dir);
-      std::printf("[sweep] start  %s\n", r.name.c_str());
-    }
-    std::fflush(stdout);
-    running[spawn(exe, args, out + "/" + r.name + ".log")] = i;
-  };
-  while (next < runs.size() || !running.empty()) {
-    while (next < runs.size() && static_cast<int>(running.size()) < jobs) {
-      if (file_exists(runs[next].dir + "/final_eval.json")) {
-        std::printf("[sweep] done   %s (skipped)\n", runs[next].name.c_str());
-        ++skipped;
+  size_t next = 0;
+  while (next < p.runs.size() || !running.empty()) {
+    while (next < p.runs.size() && static_cast<int>(running.size()) < jobs) {
+      if (finished(p.runs[next])) {
+        std::printf("[sweep] done   %s (skipped)\n", p.runs[next].name.c_str());
+        ++*skipped;
         ++next;
         continue;
       }
-      launch(next++);
+      running[spawn(exe, train_args(p, p.runs[next]), log_of(p, p.runs[next]))] = next;
+      ++next;
     }
     if (running.empty()) break;
     int ws = 0;
@@ -178,26 +203,28 @@ int sweep(const std::string& file, int jobs, const std::string& exe) {
     if (it == running.end()) continue;
     const size_t i = it->second;
     running.erase(it);
-    status[i] = WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + WTERMSIG(ws);
-    std::printf("[sweep] %s %s%s\n", status[i] == 0 ? "ok    " : "FAILED", runs[i].name.c_str(),
-                status[i] == 0 ? ""
-                               : (" (exit " + std::to_string(status[i]) + ", see " + out + "/" +
-                                  runs[i].name + ".log)")
-                                     .c_str());
+    const int status = WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + WTERMSIG(ws);
+    std::printf("[sweep] %s %s%s\n", status == 0 ? "ok    " : "FAILED", p.runs[i].name.c_str(),
+                status == 0 ? ""
+                            : (" (exit " + std::to_string(status) + ", see " +
+                               log_of(p, p.runs[i]) + ")")
+                                  .c_str());
     std::fflush(stdout);
   }
+  return 0;
+}
 
-  // aggregate: final success per group, mean and 95% CI over seeds
+// Final success per group: mean and IQM with their bootstrap intervals, k of n >= 0.8, into
+// OUT/summary.md, summary.csv and curves.svg. Returns the runs without a final evaluation.
+int summarize(const SweepPlan& p, const std::string& command, size_t skipped) {
   std::map<std::string, std::vector<std::pair<std::string, double>>> finals;
-  std::vector<std::string> order;
-  std::vector<std::string> done_dirs;
+  std::vector<std::string> order, done_dirs;
   int failed = 0;
-  for (size_t i = 0; i < runs.size(); ++i) {
-    const SweepRun& r = runs[i];
+  for (const SweepRun& r : p.runs) {
     const std::string g = r.group.empty() ? "(base)" : r.group;
     if (!finals.count(g)) order.push_back(g);
     finals[g];
-    if (!file_exists(r.dir + "/final_eval.json")) {
+    if (!finished(r)) {
       ++failed;
       continue;
     }
@@ -205,46 +232,91 @@ int sweep(const std::string& file, int jobs, const std::string& exe) {
     finals[g].emplace_back(r.name, j.at("success_rate").get<double>());
     done_dirs.push_back(r.dir);
   }
-  std::string md = "# Sweep " + file + "\n\nbase config `" + config + "`, seeds " +
-                   std::to_string(seeds.size()) + ", command `dgrl sweep " + file + " --jobs " +
-                   std::to_string(jobs) +
-                   "`\n\n| group | runs | final success (mean) | 95% CI | "
-                   "per seed |\n|---|---|---|---|---|\n";
+  auto f2 = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.2f", v);
+    return std::string(b);
+  };
+  std::string md = "# Sweep " + p.file + "\n\nbase config `" + p.config + "`, seeds " +
+                   std::to_string(p.seeds.size()) + ", command `" + command +
+                   "`; final success over seeds: mean and IQM with 95% percentile-bootstrap "
+                   "intervals\n\n| group | runs | mean [95% CI] | IQM [95% CI] | >= 0.8 | per seed "
+                   "|\n|---|---|---|---|---|---|\n";
   std::string csv = "group,run,final_success_rate\n";
   for (const auto& g : order) {
     const auto& v = finals[g];
     std::vector<double> rates;
-    for (const auto& p : v) rates.push_back(p.second);
-    const MeanCI m95 = mean_ci95(rates);
-    std::string ci = "-";
-    if (v.size() >= 2) {
-      char buf[64];
-      std::snprintf(buf, sizeof(buf), "[%.2f, %.2f]", m95.lo, m95.hi);
-      ci = buf;
-    }
+    for (const auto& q : v) rates.push_back(q.second);
+    const SeedStats st = seed_stats(rates, 0.8);
+    auto with_ci = [&](double x, double lo, double hi) {
+      if (v.empty()) return std::string("-");
+      return f2(x) + (v.size() >= 2 ? " [" + f2(lo) + ", " + f2(hi) + "]" : "");
+    };
     std::string per;
-    for (const auto& p : v) {
-      char buf[32];
-      std::snprintf(buf, sizeof(buf), "%.2f", p.second);
-      per += (per.empty() ? "" : ", ") + std::string(buf);
-      csv += g + "," + p.first + "," + buf + "\n";
+    for (const auto& q : v) {
+      per += (per.empty() ? "" : ", ") + f2(q.second);
+      csv += g + "," + q.first + "," + f2(q.second) + "\n";
     }
-    char m[32];
-    std::snprintf(m, sizeof(m), "%.2f", m95.mean);
-    md += "| " + g + " | " + std::to_string(v.size()) + " | " + (v.empty() ? "-" : m) + " | " + ci +
-          " | " + per + " |\n";
+    md += "| " + g + " | " + std::to_string(v.size()) + " | " +
+          with_ci(st.mean, st.mean_lo, st.mean_hi) + " | " + with_ci(st.iqm, st.iqm_lo, st.iqm_hi) +
+          " | " + std::to_string(st.at_least) + " of " + std::to_string(v.size()) + " | " + per +
+          " |\n";
   }
-  write_file_atomic(out + "/summary.md", md);
-  write_file_atomic(out + "/summary.csv", csv);
+  write_file_atomic(p.out + "/summary.md", md);
+  write_file_atomic(p.out + "/summary.csv", csv);
   if (!done_dirs.empty())
-    write_file_atomic(out + "/curves.svg",
-                      plot_groups_svg(group_runs(done_dirs), metric, metric + " (" + file + ")"));
+    write_file_atomic(p.out + "/curves.svg", plot_groups_svg(group_runs(done_dirs), p.metric,
+                                                             p.metric + " (" + p.file + ")"));
   std::printf("%s", md.c_str());
   std::printf(
       "[sweep] %zu runs (%zu skipped as finished), %d without a final evaluation; wrote "
       "%s/summary.md, summary.csv%s\n",
-      runs.size(), skipped, failed, out.c_str(), done_dirs.empty() ? "" : ", curves.svg");
-  return failed == 0 ? 0 : 1;
+      p.runs.size(), skipped, failed, p.out.c_str(), done_dirs.empty() ? "" : ", curves.svg");
+  return failed;
+}
+
+}  // namespace
+
+int sweep(const std::string& file, const SweepOptions& o, const std::string& exe) {
+  if (o.jobs < 1) throw Error("command line: --jobs must be >= 1");
+  if (o.backend != "local" && o.backend != "slurm")
+    throw Error("command line: --backend must be local or slurm (got '" + o.backend + "')");
+  const SweepPlan p = load_plan(file);
+  make_dirs(p.out);
+  if (o.run_task >= 0) return slurm_run_task(p.runs, o.run_task, exe, [&](size_t i) {
+      return train_args(p, p.runs[i]);
+    });
+  if (o.status) return sweep_status(p.out, p.runs);
+  size_t skipped = 0;
+  std::string command = "dgrl sweep " + file;
+  if (o.backend == "slurm") {
+    // what is neither finished nor still in the sweep's last job array goes in a new one
+    const std::set<size_t> queued = slurm_queued(p.out);
+    std::vector<size_t> todo;
+    for (size_t i = 0; i < p.runs.size(); ++i) {
+      if (finished(p.runs[i]))
+        ++skipped;
+      else if (!queued.count(i))
+        todo.push_back(i);
+    }
+    if (todo.empty() && !queued.empty())
+      std::printf("[sweep] %zu runs still queued in job %s; nothing new to submit\n",
+                  queued.size(), trim_id(read_file(p.out + "/slurm/job_id")).c_str());
+    if (!todo.empty()) slurm_submit(file, p.out, p.runs, todo, o, exe);
+    if (!o.wait) return 0;
+    slurm_wait(p.out, p.runs);
+    command += " --backend slurm";
+  } else {
+    run_local(p, o.jobs, exe, &skipped);
+    command += " --jobs " + std::to_string(o.jobs);
+  }
+  return summarize(p, command, skipped) == 0 ? 0 : 1;
+}
+
+int sweep(const std::string& file, int jobs, const std::string& exe) {
+  SweepOptions o;
+  o.jobs = jobs;
+  return sweep(file, o, exe);
 }
 
 }  // namespace dgrl::cli
