@@ -1,18 +1,26 @@
 #!/usr/bin/env bash
 # Whether two dgrl binaries train the same numbers: each trains the same short runs (same seed,
-# same configs), and their metrics.csv rows are compared with the time/ columns left out, and
-# their final evaluations with the timing, version and geodesic fields left out. For refactors
+# same configs), and their metrics.csv rows and TensorBoard scalars are compared with the time/
+# columns left out, and their final evaluations with the timing, version and geodesic fields
+# left out. For refactors
 # that must not change what a run learns (the 2026-12-18 GoalAutoencoder was checked this way
 # against the build before it: experiments/same_numbers/same_numbers.md). Exit 0 when every run matches, 1
 # when one differs (its diff is printed).
-#   experiments/scripts/same_numbers.sh OLD_BINARY [NEW_BINARY]     # NEW: build/bin/dgrl
+#   experiments/scripts/same_numbers.sh OLD_BINARY [NEW_BINARY]     # NEW: $BUILD/bin/dgrl
+#   BUILD=build-mine (default build): the build directory of the repository NEW comes from;
+#   relative binary paths are taken from the directory the script is called in
 #   CONFIGS='configs/pointmaze_u.yaml configs/antmaze_dgrl_hrac.yaml' experiments/scripts/same_numbers.sh ...
 #   STEPS=6000 (default): 1000 warmup steps, then updates; a metrics row every sixth
 # Runs go to a temporary directory, removed at the end unless KEEP=1.
 set -euo pipefail
+(($# >= 1)) || { sed -n '2,14p' "$0"; exit 2; }
+here=$PWD
 cd "$(dirname "$0")/../.."
-(($# >= 1)) || { sed -n '2,11p' "$0"; exit 2; }
-old=$1 new=${2:-build/bin/dgrl}
+# binaries given relative to where the script was called; the default one inside the repository
+absolute() { [[ $1 == /* ]] && echo "$1" || echo "$here/$1"; }
+old=$(absolute "$1")
+new=${2:+$(absolute "$2")}
+new=${new:-$PWD/${BUILD:-build}/bin/dgrl}
 for b in "$old" "$new"; do [[ -x $b ]] || { echo "$b: not an executable" >&2; exit 2; }; done
 configs=${CONFIGS:-configs/pointmaze_u.yaml configs/pointmaze_u_dgrl_ris.yaml}
 steps=${STEPS:-6000}
@@ -47,6 +55,44 @@ for k in list(j):
 print(json.dumps(j, indent=1, sort_keys=True))
 EOF
 }
+# the TensorBoard scalars without the time/ tags: "step tag value" per value, in file order
+scalars() {
+  python3 - "$1"/tb/events.out.tfevents.* <<'EOF'
+import struct, sys
+def varint(b, i):
+    v = s = 0
+    while True:
+        x = b[i]; i += 1; v |= (x & 0x7f) << s; s += 7
+        if x < 0x80: return v, i
+def fields(b):  # (field number, value) of one protobuf message
+    i = 0
+    while i < len(b):
+        key, i = varint(b, i)
+        f, w = key >> 3, key & 7
+        if w == 0: v, i = varint(b, i)
+        elif w == 1: v = b[i:i + 8]; i += 8
+        elif w == 5: v = b[i:i + 4]; i += 4
+        elif w == 2: n, i = varint(b, i); v = b[i:i + n]; i += n
+        else: raise SystemExit(f"{sys.argv[1]}: wire type {w}")
+        yield f, v
+data = open(sys.argv[1], "rb").read()
+i = 0
+while i < len(data):
+    (n,) = struct.unpack_from("<Q", data, i)
+    event = data[i + 12:i + 12 + n]
+    i += 16 + n
+    step = 0
+    for f, v in fields(event):
+        if f == 2: step = v
+        if f != 5: continue
+        for _, value in fields(v):
+            tag = val = None
+            for vf, x in fields(value):
+                if vf == 1: tag = x.decode()
+                if vf == 2: (val,) = struct.unpack("<f", x)
+            if not tag.startswith("time/"): print(step, tag, repr(val))
+EOF
+}
 status=0
 for c in $configs; do
   name=$(basename "$c" .yaml)
@@ -57,8 +103,9 @@ for c in $configs; do
       { echo "$name: $bin train failed: $(tail -1 "$tmp/${name}_$side.log")"; exit 2; }
   done
   if diff <(numbers "$tmp/${name}_old/metrics.csv") <(numbers "$tmp/${name}_new/metrics.csv") &&
+    diff <(scalars "$tmp/${name}_old") <(scalars "$tmp/${name}_new") &&
     diff <(outcome "$tmp/${name}_old/final_eval.json") <(outcome "$tmp/${name}_new/final_eval.json"); then
-    echo "$name: same numbers ($steps steps, $(($(wc -l <"$tmp/${name}_new/metrics.csv") - 1)) metric rows)"
+    echo "$name: same numbers ($steps steps, $(($(wc -l <"$tmp/${name}_new/metrics.csv") - 1)) metric rows, $(scalars "$tmp/${name}_new" | wc -l) scalars)"
   else
     echo "$name: the numbers differ (above)"
     status=1

@@ -1,10 +1,14 @@
 #pragma once
 // The dgrl verbs that live outside main.cpp. Each returns the process exit code and throws
 // dgrl::Error for bad input (main turns it into one line and exit code 2).
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "agent/logger.h"
+#include "core/fs.h"
 #include "viz/graph_svg.h"
+#include "viz/tensorboard.h"
 
 namespace dgrl {
 class Trainer;
@@ -134,5 +138,41 @@ struct BenchBlasOptions {
   bool child = false;  // internal: time the kernels this process runs and print one JSON line
 };
 int bench_blas(const BenchBlasOptions& o, const std::string& self_exe);
+
+}  // namespace dgrl::cli
+
+namespace dgrl::cli {
+
+// The metrics rows as TensorBoard scalars in RUN_DIR/tb/events.out.tfevents.* (same tags as
+// metrics.csv's columns), plugged into a Trainer by `dgrl train` (Trainer::add_writer): the
+// agent itself knows no TensorBoard. A resumed run continues its file (kept in checkpoints as
+// "tb_file"), rebuilt first from the rows that stand, so each step is in it once.
+class TensorBoardWriter : public MetricWriter {
+ public:
+  std::string file_key() const override { return "tb_file"; }
+  void attach(const LogContext& ctx, std::string& file) override {
+    const std::string dir = ctx.run_dir + "/tb";
+    events_.reset();
+    if (file.empty()) {  // a new run, or one from before tb/ existed
+      events_ = std::make_unique<EventWriter>(dir);
+      file = events_->filename();
+      if (ctx.rows->empty()) return;
+      events_.reset();
+    }
+    std::string data = tfrecord(encode_file_version_event(ctx.t0));
+    for (const MetricRow& row : *ctx.rows)
+      data += tfrecord(encode_scalars_event(row.values, row.step, row.wall_time));
+    make_dirs(dir);
+    write_file_atomic(dir + "/" + file, data);
+    events_ = std::make_unique<EventWriter>(dir, file);
+  }
+  void write(const MetricRow& row) override {
+    events_->add_scalars(row.values, row.step, row.wall_time);
+  }
+  void flush() override { events_->flush(); }
+
+ private:
+  std::unique_ptr<EventWriter> events_;
+};
 
 }  // namespace dgrl::cli

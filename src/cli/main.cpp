@@ -67,6 +67,7 @@ int cmd_train(const std::string& config, const std::vector<std::string>& overrid
     RunConfig cfg = load_config(config, overrides);
     trainer = std::make_unique<Trainer>(cfg, out);
   }
+  trainer->add_writer(std::make_unique<cli::TensorBoardWriter>());
   const std::string dir = resume.empty() ? out : resume;
   std::fprintf(stderr, "env %s | high level %s | low level %s%s | geometry %s | protocol: %s\n",
                trainer->config().env.c_str(), trainer->config().high_level.c_str(),

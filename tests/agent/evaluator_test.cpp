@@ -1,28 +1,24 @@
 // The evaluation protocol a reviewer needs: an evaluation stream disjoint from training seeds
 // (and another one on request), episodes that start from the same high-level state unless
-// adaptation is asked for and labelled, and HRAC's end-of-episode update schedule.
+// adaptation is asked for and labelled, other named protocols of a task, and flips counted.
+#include "agent/evaluator.h"
+
 #include <gtest/gtest.h>
 
-#include <filesystem>
+#include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "agent/trainer.h"
 #include "core/error.h"
+#include "core/fs.h"
+#include "fixtures.h"
 #include "learning/threads.h"
 #include "test_util.h"
 
 namespace dgrl {
 namespace {
 
-namespace fs = std::filesystem;
-
-std::string fresh_dir(const std::string& name) {
-  std::string d = (fs::temp_directory_path() / ("dgrl_eval_test_" + name)).string();
-  fs::remove_all(d);
-  return d;
-}
-
-RunConfig tiny_config() {
+// shorter than tiny_config(): one evaluation, at the end
+RunConfig tiny_eval_config() {
   RunConfig c;
   c.env = "pointmaze-u";
   c.seed = 7;
@@ -47,8 +43,8 @@ RunConfig tiny_config() {
 const std::string& trained_run() {
   static const std::string dir = [] {
     pin_compute_threads();
-    std::string d = fresh_dir("run");
-    RunConfig c = tiny_config();
+    std::string d = fresh_dir("run", "dgrl_eval_test_");
+    RunConfig c = tiny_eval_config();
     c.planner.prune_after = 1;
     c.planner.stuck_steps = 5;
     Trainer(c, d).run();
@@ -124,21 +120,64 @@ TEST(Evaluation, ARunKnowsWhetherItsSeedChoseItsSettings) {
             std::string::npos);
 }
 
-// HRAC's train.py trains the controller at the end of each episode, once per step of it.
-TEST(Evaluation, EpisodeScheduleUpdatesOncePerStepAtEachEpisodesEnd) {
+TEST(Trainer, EvaluatesUnderAnotherNamedProtocolOfTheTask) {
   pin_compute_threads();
+  std::string dir = fresh_dir("ant_protocols");
   RunConfig c = tiny_config();
-  c.high_level = "none";
-  c.train.total_steps = 600;
-  c.train.warmup_steps = 0;
-  c.train.updates_per_step = 1;
-  c.train.update_schedule = "episode";
-  c.train.eval_interval = 600;
-  c.train.checkpoint_interval = 600;
-  std::string d = fresh_dir("episode_schedule");
-  Trainer t(c, d);
+  c.env = "antmaze";
+  c.env_protocol = "hrac";
+  c.train.total_steps = 400;
+  c.train.warmup_steps = 200;
+  c.train.eval_interval = 400;
+  c.train.eval_episodes = 1;
+  c.train.final_eval_episodes = 1;
+  c.train.checkpoint_interval = 400;
+  c.train.graph_interval = 200;
+  Trainer t(c, dir);
   t.run();
-  EXPECT_EQ(t.agent().updates(), 600);
+  EvalResult loose = t.evaluate("none", 1);
+  EvalResult strict = t.evaluate("none", 1, nullptr, {}, EvalOptions{"dhrl"});
+  EXPECT_EQ(loose.protocol_name, "hrac");
+  EXPECT_EQ(strict.protocol_name, "dhrl");
+  EXPECT_NE(strict.protocol.find("<= 0.5"), std::string::npos) << strict.protocol;
+  EXPECT_NE(loose.protocol.find("<= 5"), std::string::npos) << loose.protocol;
+  EXPECT_GT(loose.geodesic, 16.0);  // around the U's inner wall, not through it
+  EXPECT_THROW(t.evaluate("none", 1, nullptr, {}, EvalOptions{"nope"}), Error);
+  // an ant can flip: the evaluation counts the episodes that ended on its back, as their end
+  // observations (qpos[3:7], the torso quaternion) tell, and the metrics log both shares
+  std::vector<EpisodeTrace> traces;
+  EvalResult e = t.evaluate("none", 2, &traces);
+  ASSERT_EQ(traces.size(), 2u);
+  int on_back = 0;
+  for (const EpisodeTrace& tr : traces) {
+    const Vec& o = tr.end_observation;
+    on_back += o[3] * o[3] + o[6] * o[6] < o[4] * o[4] + o[5] * o[5];
+  }
+  EXPECT_TRUE(e.can_flip);
+  EXPECT_DOUBLE_EQ(e.flipped_rate, on_back / 2.0);
+  // with no high level the subgoal is the goal: its distance is the one to the goal before each
+  // step, averaged over every step of both episodes
+  double to_goal = 0;
+  size_t steps = 0;
+  for (const EpisodeTrace& tr : traces) {
+    for (size_t i = 0; i < tr.achieved.size(); ++i) {
+      const Vec& a = i == 0 ? tr.start : tr.achieved[i - 1];
+      to_goal += std::hypot(a[0] - tr.goal[0], a[1] - tr.goal[1]);
+    }
+    steps += tr.achieved.size();
+  }
+  EXPECT_NEAR(e.subgoal_distance, to_goal / steps, 1e-9);
+  EXPECT_EQ(nlohmann::json::parse(e.to_json())["flipped_rate"].get<double>(), e.flipped_rate);
+  const std::string header = read_file(dir + "/metrics.csv").substr(0, 4096);
+  EXPECT_NE(header.find("rollout/flipped_rate,eval/flipped_rate"), std::string::npos);
+  // a point mass cannot: neither its evaluation file nor its metrics mention flips
+  const std::string pdir = fresh_dir("point_no_flips");
+  RunConfig pc = tiny_config();
+  pc.train.total_steps = 400;
+  Trainer p(pc, pdir);
+  p.run();
+  EXPECT_FALSE(nlohmann::json::parse(p.evaluate("none", 1).to_json()).contains("flipped_rate"));
+  EXPECT_EQ(read_file(pdir + "/metrics.csv").find("flipped"), std::string::npos);
 }
 
 }  // namespace
