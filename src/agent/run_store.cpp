@@ -1,12 +1,18 @@
 #include "agent/run_store.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "core/build_info.h"
 #include "core/error.h"
@@ -78,7 +84,7 @@ std::vector<std::string> RunStore::checkpoint_files() const {
 }
 
 bool RunStore::has_checkpoint() const {
-  return file_exists(path("checkpoints/latest"));
+  return file_exists(path("checkpoints/latest")) || !checkpoint_files().empty();
 }
 
 void RunStore::write_checkpoint(const Checkpoint& ck, int keep) const {
@@ -97,10 +103,15 @@ Checkpoint RunStore::read_checkpoint(const std::string& chosen, std::string* pat
   std::string name = chosen;
   if (name.empty()) {
     const std::string latest = cdir + "/latest";
-    if (!file_exists(latest))
-      throw Error(dir_ + ": no checkpoint yet (checkpoints/latest is missing); start the run again");
-    name = read_file(latest);
-    while (!name.empty() && (name.back() == '\n' || name.back() == ' ')) name.pop_back();
+    if (file_exists(latest)) {
+      name = read_file(latest);
+      while (!name.empty() && (name.back() == '\n' || name.back() == ' ')) name.pop_back();
+    } else if (std::vector<std::string> files = checkpoint_files(); !files.empty()) {
+      name = files.back();  // killed between a checkpoint's write and `latest`'s
+    } else {
+      throw Error(dir_ +
+                  ": no checkpoint yet (checkpoints/latest is missing); start the run again");
+    }
   } else if (!file_exists(cdir + "/" + name)) {
     std::string have;
     for (const auto& f : checkpoint_files()) have += (have.empty() ? "" : ", ") + f;
@@ -170,6 +181,12 @@ void RunStore::append_guard_log(const std::string& line) const {
   append_line(path("guard.log"), line);
 }
 
+void RunStore::clear_logs() const {
+  std::error_code ec;
+  std::filesystem::remove(path("metrics.csv"), ec);
+  std::filesystem::remove_all(path("tb"), ec);
+}
+
 void RunStore::export_model(const std::string& out_dir, const Checkpoint& ck,
                             const std::string& model_json) const {
   if (out_dir.empty()) throw Error("command line: dgrl export needs --out MODEL_DIR");
@@ -194,6 +211,45 @@ void RunStore::export_model(const std::string& out_dir, const Checkpoint& ck,
     std::filesystem::remove_all(tmp, ec);  // no half a model is left behind
     throw;
   }
+}
+
+std::unique_ptr<RunLock> RunLock::acquire(const std::string& run_dir, double wait_seconds) {
+  make_dirs(run_dir);
+  const std::string file = run_dir + "/.lock";
+  // not truncated on open: the holder's PID stays readable until this process holds the lock
+  const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) throw Error(file + ": cannot open the run's lock file: " + std::strerror(errno));
+  std::unique_ptr<RunLock> lock(new RunLock);
+  lock->fd_ = fd;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    if (errno != EWOULDBLOCK && errno != EINTR)
+      throw Error(file + ": cannot lock the run directory: " + std::strerror(errno));
+    const double waited =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (waited >= wait_seconds) {
+      std::string pid = read_file(file);
+      while (!pid.empty() && (pid.back() == '\n' || pid.back() == ' ')) pid.pop_back();
+      const std::string holder = pid.empty() ? "another process" : "process " + pid;
+      throw Error(run_dir + ": " + holder + " is training in this run directory (" + file +
+                  " is locked" +
+                  (wait_seconds > 0
+                       ? ", still after " + std::to_string(static_cast<long long>(wait_seconds)) +
+                             " s of --wait-lock"
+                       : "") +
+                  "); wait for it to end or stop it, then `dgrl train --resume " + run_dir + "`");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  const std::string me = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(fd, 0) != 0 ||
+      ::pwrite(fd, me.data(), me.size(), 0) != static_cast<ssize_t>(me.size()))
+    throw Error(file + ": cannot write this process's PID: " + std::strerror(errno));
+  return lock;
+}
+
+RunLock::~RunLock() {
+  if (fd_ >= 0) ::close(fd_);  // closing the last descriptor releases the flock
 }
 
 }  // namespace dgrl

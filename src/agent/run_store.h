@@ -12,8 +12,10 @@
 //   RUN_DIR/tb/events.out.tfevents.* the metrics rows as TensorBoard scalars (same tags), when
 //                                  a TensorBoard writer is plugged in (as `dgrl train` does)
 //   RUN_DIR/guard.log              non-finite values caught and what was done (only if any)
+//   RUN_DIR/.lock                  held by the one `dgrl train` writing the run (RunLock)
 // Every file is written atomically (core/fs.h), so readers (`dgrl eval`, `export`, `graph`,
 // `report`) never see half a file and need no lock.
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -46,7 +48,7 @@ class RunStore {
   // The run's config.yaml and the keys it sets; "not a run directory" when it has none.
   RunConfig read_config(std::vector<std::string>* keys) const;
 
-  // whether a checkpoint was completed (`latest` names it)
+  // whether a checkpoint file was ever completed (`latest`, or a ckpt_*.bin it did not name yet)
   bool has_checkpoint() const;
   // Writes ckpt_<step>.bin, points `latest` at it, copies its graph to graph.json and keeps the
   // newest `keep` checkpoint files.
@@ -64,6 +66,9 @@ class RunStore {
   // trained by several binaries says which trained what. A damaged file is kept aside.
   void record_history(const char* event, long long step) const;
   void append_guard_log(const std::string& line) const;
+  // A run killed before its first checkpoint starts again: its partial metrics.csv and
+  // TensorBoard files go (config.yaml and history.json stay).
+  void clear_logs() const;
 
   // Writes an exported model into out_dir (new; built aside and renamed into place, so a
   // failure leaves nothing): config.yaml as the run has it, model.json, the run's
@@ -73,6 +78,23 @@ class RunStore {
 
  private:
   std::string dir_;
+};
+
+// One writer per run directory: an exclusive flock(2) on RUN_DIR/.lock, released by the kernel
+// when the process ends however it ends, with the holder's PID written into the file so that a
+// second writer can name it.
+class RunLock {
+ public:
+  // Takes the lock, waiting up to wait_seconds (0: not at all) for another holder to let go;
+  // throws dgrl::Error naming the holder's PID when it cannot. Creates the directory if needed.
+  static std::unique_ptr<RunLock> acquire(const std::string& run_dir, double wait_seconds = 0);
+  ~RunLock();
+  RunLock(const RunLock&) = delete;
+  RunLock& operator=(const RunLock&) = delete;
+
+ private:
+  RunLock() = default;
+  int fd_ = -1;
 };
 
 }  // namespace dgrl

@@ -80,6 +80,17 @@ std::unique_ptr<Trainer> Trainer::open(const std::string& run_dir, const std::st
 }
 
 std::unique_ptr<Trainer> Trainer::resume(const std::string& run_dir, long long total_steps) {
+  const RunStore store(run_dir);
+  if (file_exists(store.path("config.yaml")) && !store.has_checkpoint()) {
+    // Killed before its first checkpoint: nothing learned can be kept, so the run starts again
+    // from its own config (a requeued cluster task must not need its CONFIG.yaml again).
+    RunConfig cfg = store.read_config(nullptr);
+    if (total_steps > 0) cfg.train.total_steps = total_steps;
+    store.clear_logs();
+    std::fprintf(stderr, "%s: no checkpoint yet; training again from step 0 with its config.yaml\n",
+                 run_dir.c_str());
+    return std::unique_ptr<Trainer>(new Trainer(cfg, run_dir, true));
+  }
   auto t = open(run_dir);
   if (t->exported_)
     throw Error(run_dir +
@@ -351,7 +362,9 @@ RunSummary Trainer::run(long long stop_after_steps) {
         while (s_.next_eval <= s_.step) s_.next_eval += ts.eval_interval;
       }
       s_.time.total = total_at_start + since(run_t0);
-      const bool stop_now = stop_after_steps > 0 && s_.step - started_at >= stop_after_steps;
+      // a stop request (a signal) is served here, between episodes, as stop_after_steps is
+      const bool stop_now = (stop_after_steps > 0 && s_.step - started_at >= stop_after_steps) ||
+                            (stop_flag_ && *stop_flag_ != 0);
       if (s_.step >= s_.next_ckpt || s_.step >= ts.total_steps || stop_now) {
         while (s_.next_ckpt <= s_.step) s_.next_ckpt += ts.checkpoint_interval;
         checkpoint();

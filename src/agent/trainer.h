@@ -6,6 +6,7 @@
 //   agent/graph_builder.h the goal graph, its edge costs, the occupancy map and the geometry
 //   agent/logger.h        metrics.csv, the progress line and any writer plugged in from above
 //   agent/train_state.h   the loop's counters and timings, as checkpoints keep them
+#include <csignal>
 #include <functional>
 #include <memory>
 #include <string>
@@ -32,7 +33,7 @@ struct RunSummary {
   long long steps = 0;
   double wall_seconds = 0;
   EvalResult final_eval;  // empty unless the run completed
-  bool stopped = false;   // returned early (stop_after_steps) after a checkpoint
+  bool stopped = false;   // returned early (stop_after_steps or a stop request) after a checkpoint
 };
 
 class Trainer {
@@ -40,7 +41,8 @@ class Trainer {
   // A new run in run_dir (created; must not already hold a run).
   Trainer(const RunConfig& cfg, const std::string& run_dir);
   // Continue the run in run_dir from its latest checkpoint. total_steps, if > 0, replaces the
-  // saved total (to extend a finished run).
+  // saved total (to extend a finished run). A run killed before its first checkpoint starts
+  // again from step 0 with its config.yaml (its partial metrics.csv and tb/ files cleared).
   static std::unique_ptr<Trainer> resume(const std::string& run_dir, long long total_steps = 0);
   // Load a run's latest state (or the checkpoint file named `checkpoint`, e.g.
   // "ckpt_000000010000.bin") for evaluation or inspection (no training).
@@ -50,8 +52,11 @@ class Trainer {
 
   // Trains until total_steps, writing metrics, checkpoints and the final evaluation.
   // stop_after_steps > 0 makes it return (after a checkpoint) once that many steps were done in
-  // this call, which tests use to simulate an interruption.
+  // this call, which tests use to simulate an interruption; so does a stop request (stop_on).
   RunSummary run(long long stop_after_steps = 0);
+  // A flag (set by a signal handler) that, once non-zero, makes run() end the current episode,
+  // write a checkpoint and return with RunSummary::stopped: a preempted run resumes exactly.
+  void stop_on(const volatile std::sig_atomic_t* flag) { stop_flag_ = flag; }
   // Another destination for the metrics rows (e.g. TensorBoard): it is attached to the rows
   // the run holds so far and receives every later one.
   void add_writer(std::unique_ptr<MetricWriter> writer) { log_.add_writer(std::move(writer)); }
@@ -135,6 +140,7 @@ class Trainer {
   std::string checkpoint_file_;  // the checkpoint file this state was loaded from
   std::string loaded_hash_;      // and the config hash it was written with
   bool fault_fired_ = false;     // train.fault_nan_step fires once per process
+  const volatile std::sig_atomic_t* stop_flag_ = nullptr;
 };
 
 }  // namespace dgrl

@@ -1,6 +1,9 @@
 // dgrl: the command-line front end. Every dgrl::Error (bad config, bad file, bad argument, a
-// run directory that cannot be written) becomes one line on stderr and exit code 2; a run
-// stopped by a guard (RunStopped: NaN/Inf) gives exit code 3.
+// run directory that cannot be written, or one another `dgrl train` holds) becomes one line on
+// stderr and exit code 2; a run stopped by a guard (RunStopped: NaN/Inf) gives exit code 3; a
+// `dgrl train` stopped by SIGTERM or SIGUSR1 (preemption, a time limit) checkpoints after the
+// current episode and exits with kExitStopped (75, sysexits' EX_TEMPFAIL: try again), ready for
+// `dgrl train --resume`.
 #include <ATen/Parallel.h>
 #include <unistd.h>
 
@@ -12,6 +15,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -38,14 +42,22 @@ using namespace dgrl;
 
 namespace {
 
+constexpr int kExitStopped = 75;
+
+// the signal that asked a training run to stop (0: none yet)
+volatile std::sig_atomic_t g_stop_signal = 0;
+void request_stop(int sig) { g_stop_signal = sig; }
+
 int cmd_train(const std::string& config, const std::vector<std::string>& overrides,
-              const std::string& out, const std::string& resume, bool help_config) {
+              const std::string& out, const std::string& resume, bool help_config,
+              double wait_lock) {
   if (help_config) {
     RunConfig cfg;
     std::cout << make_schema(&cfg).describe();
     return 0;
   }
   std::unique_ptr<Trainer> trainer;
+  std::unique_ptr<RunLock> lock;  // one writer per run directory, held until the process ends
   if (!resume.empty()) {
     // with --resume there is no CONFIG.yaml: the first positional is an override
     std::vector<std::string> given = overrides;
@@ -59,13 +71,27 @@ int cmd_train(const std::string& config, const std::vector<std::string>& overrid
       make_schema(&tmp).set("total_steps", o.substr(12), "command line");
       total = tmp.train.total_steps;
     }
+    // checked before the lock, which would make a run directory of a mistyped name; a .lock
+    // alone is a run whose writer has not written its config.yaml yet
+    if (!file_exists(resume + "/config.yaml") && !file_exists(resume + "/.lock"))
+      throw Error(resume + ": not a run directory (no config.yaml; create one with `dgrl train`)");
+    lock = RunLock::acquire(resume, wait_lock);
     trainer = Trainer::resume(resume, total);
     std::fprintf(stderr, "resuming %s at step %lld\n", resume.c_str(), trainer->steps());
   } else {
     if (config.empty()) throw Error("command line: dgrl train needs CONFIG.yaml (or --resume DIR)");
     if (out.empty()) throw Error("command line: dgrl train needs --out RUN_DIR");
     RunConfig cfg = load_config(config, overrides);
-    trainer = std::make_unique<Trainer>(cfg, out);
+    const bool made = !std::filesystem::exists(out);
+    lock = RunLock::acquire(out, wait_lock);
+    try {
+      trainer = std::make_unique<Trainer>(cfg, out);
+    } catch (const Error&) {
+      // a directory made only to hold the lock does not stay behind a refused config
+      std::error_code ec;
+      if (made) std::filesystem::remove_all(out, ec);
+      throw;
+    }
   }
   trainer->add_writer(std::make_unique<cli::TensorBoardWriter>());
   const std::string dir = resume.empty() ? out : resume;
@@ -75,7 +101,20 @@ int cmd_train(const std::string& config, const std::vector<std::string>& overrid
                trainer->config().planner.geometry.c_str(), trainer->env().spec().protocol.c_str());
   std::fprintf(stderr, "dgrl %s | %s\n", build_version().c_str(),
                blas_kernels().describe().c_str());
+  // a stop request (preemption, a time limit) ends the current episode and checkpoints; a
+  // second signal ends the process as before (SA_RESETHAND); system calls under way go on
+  struct sigaction sa {};
+  sa.sa_handler = request_stop;
+  sa.sa_flags = SA_RESETHAND | SA_RESTART;
+  sigemptyset(&sa.sa_mask);
+  for (int sig : {SIGTERM, SIGUSR1}) sigaction(sig, &sa, nullptr);
+  trainer->stop_on(&g_stop_signal);
   RunSummary s = trainer->run();
+  if (s.stopped) {
+    std::printf("stopped by signal %d at step %lld; resume with dgrl train --resume %s\n",
+                static_cast<int>(g_stop_signal), s.steps, dir.c_str());
+    return kExitStopped;
+  }
   std::printf("success_rate %.3f (%d episodes, %s protocol, high level %s)\n",
               s.final_eval.success_rate, s.final_eval.episodes, s.final_eval.env.c_str(),
               s.final_eval.high_level.c_str());
@@ -394,6 +433,11 @@ int main(int argc, char** argv) {
   train->add_option("--out", out, "run directory to create");
   train->add_option("--resume", resume, "run directory to continue from its last checkpoint");
   train->add_flag("--help-config", help_config, "list every config key with its default and doc");
+  double wait_lock = 0;
+  train->add_option("--wait-lock", wait_lock,
+                    "seconds to wait for another dgrl train to release the run directory "
+                    "(a requeued task whose predecessor is still stopping); default 0")
+      ->check(CLI::NonNegativeNumber);
 
   auto* eval = app.add_subcommand("eval", "evaluate a run with the documented protocol");
   std::string eval_dir, eval_hl;
@@ -583,7 +627,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    if (*train) return cmd_train(config, overrides, out, resume, help_config);
+    if (*train) return cmd_train(config, overrides, out, resume, help_config, wait_lock);
     if (*eval) {
       eval_opts.protocol = eval_protocol;
       if (!eval_actions.empty()) eval_opts.stochastic = eval_actions == "stochastic" ? 1 : 0;

@@ -1,10 +1,14 @@
-// RunStore: the run directory alone (checkpoint rotation, the damaged-newest fallback), and
-// through the Trainer: history.json, export.
+// RunStore and RunLock: the run directory alone (checkpoint rotation, the damaged-newest
+// fallback, one writer at a time), and through the Trainer: history.json, export, resume of a
+// run killed before its first checkpoint.
 #include "agent/run_store.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "core/error.h"
 #include "core/fs.h"
@@ -144,6 +148,51 @@ TEST(RunStore, CheckpointsRotateAndADamagedNewestFallsBackToAnOlderOne) {
   EXPECT_THROW(store.read_checkpoint(RunStore::checkpoint_name(300), nullptr), Error);
   EXPECT_NE(error_of([&] { store.read_checkpoint("ckpt_9.bin", nullptr); }).find("have: "),
             std::string::npos);
+  // killed between a checkpoint's write and `latest`'s: the newest file that reads is used
+  fs::remove(store.path("checkpoints/latest"));
+  EXPECT_TRUE(store.has_checkpoint());
+  EXPECT_EQ(store.read_checkpoint("", nullptr).step, 200);
+}
+
+TEST(RunLock, ASecondWriterIsRefusedWithTheHoldersPid) {
+  const std::string dir = fresh_dir("lock");
+  auto held = RunLock::acquire(dir);
+  EXPECT_EQ(read_file(dir + "/.lock"), std::to_string(::getpid()) + "\n");
+  // flock locks belong to open files, so a second acquire in this process conflicts as another
+  // process's would
+  const std::string e = error_of([&] { RunLock::acquire(dir); });
+  EXPECT_NE(e.find("process " + std::to_string(::getpid())), std::string::npos) << e;
+  EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+  const std::string waited = error_of([&] { RunLock::acquire(dir, 0.3); });
+  EXPECT_NE(waited.find("--wait-lock"), std::string::npos) << waited;
+  // a bounded wait gets the lock once the holder lets go
+  std::thread release([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    held.reset();
+  });
+  auto t0 = std::chrono::steady_clock::now();
+  auto next = RunLock::acquire(dir, 30);
+  release.join();
+  EXPECT_NE(next, nullptr);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(10));
+}
+
+// A run killed before its first checkpoint (here: its constructor ran, a partial row was cut
+// short) starts again from step 0 with its config.yaml and finishes.
+TEST(Trainer, AResumeWithoutACheckpointStartsAgainFromStepZero) {
+  pin_compute_threads();
+  RunConfig c = tiny_config();
+  c.train.total_steps = 800;
+  const std::string a = fresh_dir("restart_straight"), b = fresh_dir("restart_killed");
+  { start_run(c, a)->run(); }
+  { start_run(c, b); }
+  append_line(b + "/metrics.csv", "400,1,0.5");
+  auto t = resume_run(b);
+  EXPECT_EQ(t->steps(), 0);
+  EXPECT_EQ(t->config().train.total_steps, 800);
+  EXPECT_EQ(t->run().steps, 800);
+  EXPECT_EQ(learning_rows(a), learning_rows(b));
+  EXPECT_EQ(tensorboard_rows(a), tensorboard_rows(b));
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <csignal>
 #include <nlohmann/json.hpp>
 
 #include "core/build_info.h"
@@ -256,6 +257,35 @@ TEST(Trainer, SacAndRisLearnersTrainResumeAndEvaluate) {
   }
 }
 
+// A stop request (what `dgrl train` sets on SIGTERM/SIGUSR1) ends the episode under way, writes a
+// checkpoint and returns; the resumed run finishes with the metrics of an uninterrupted one.
+TEST(Trainer, AStopRequestCheckpointsAfterTheEpisodeAndResumesExactly) {
+  pin_compute_threads();
+  const RunConfig c = tiny_config();
+  std::string a = fresh_dir("stop_straight"), b = fresh_dir("stop_requested");
+  { start_run(c, a)->run(); }
+  volatile std::sig_atomic_t stop = 0;
+  {
+    auto t = start_run(c, b);
+    t->run(/*stop_after_steps=*/350);  // past the warm-up, so that updates have begun
+    stop = 1;
+  }
+  {
+    auto t = resume_run(b);
+    t->stop_on(&stop);
+    RunSummary s = t->run();
+    EXPECT_TRUE(s.stopped);
+    EXPECT_LT(s.steps, 1200);
+    EXPECT_EQ(t->steps(), s.steps);
+  }
+  EXPECT_FALSE(file_exists(b + "/final_eval.json"));
+  EXPECT_GT(Trainer::open(b)->steps(), 350);  // checkpointed where it stopped
+  RunSummary done = resume_run(b)->run();
+  EXPECT_FALSE(done.stopped);
+  EXPECT_EQ(done.steps, 1200);
+  EXPECT_EQ(learning_rows(a), learning_rows(b));
+  EXPECT_EQ(tensorboard_rows(a), tensorboard_rows(b));
+}
 
 }  // namespace
 }  // namespace dgrl
