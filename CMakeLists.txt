@@ -105,9 +105,6 @@ endif()
 # floor 4, the agent, and floor 5, what a user runs
 if(DGRL_BUILD_AGENT)
   add_subdirectory(src/agent)
-  # the run header names the BLAS kernels and the CPU (agent/trainer.cpp); this link belongs in
-  # src/agent/CMakeLists.txt once that file lists its sources
-  target_link_libraries(dgrl_agent PRIVATE dgrl::tuning)
   add_subdirectory(src/cli)
 endif()
 if(DGRL_BUILD_PYTHON)

@@ -1,8 +1,18 @@
-if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
-  return()
-endif()
-file(GLOB _cli_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_executable(dgrl ${_cli_src})
-target_link_libraries(dgrl PRIVATE dgrl::agent dgrl::viz dgrl::tuning dgrl_torch CLI11::CLI11
-                      nlohmann_json::nlohmann_json ${DGRL_YAML} mujoco::mujoco)
+# the dgrl executable: one file per command group
+add_executable(dgrl
+  bench_agents.cpp
+  bench_blas.cpp
+  bench_env.cpp
+  bench_plan.cpp
+  compare.cpp
+  curves.cpp
+  demo.cpp
+  graph_export.cpp
+  main.cpp
+  render.cpp
+  report.cpp
+  sweep.cpp
+  sweep_slurm.cpp)
+target_link_libraries(dgrl PRIVATE dgrl::agent dgrl::viz dgrl::tuning dgrl_torch
+                      CLI11::CLI11 nlohmann_json::nlohmann_json ${DGRL_YAML} mujoco::mujoco)
 dgrl_warnings(dgrl)
