@@ -1,6 +1,7 @@
 dgrl_library(envs SOURCES
   ant_gather.cpp
   ant_maze.cpp
+  ant_maze_mjcf.cpp
   ant_tasks.cpp
   gl_context.cpp
   glyphs.cpp
