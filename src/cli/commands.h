@@ -66,7 +66,23 @@ std::string plot_groups_svg(const std::vector<RunGroup>& groups, const std::stri
 // 95% interval over seeds, steps to 0.5 / 0.8, path/geodesic, planning time, replans.
 int compare(const std::vector<std::string>& run_dirs, bool as_json);
 
-// dgrl sweep SWEEP.yaml --jobs N (the file format is in sweep.cpp's header comment).
+// dgrl sweep SWEEP.yaml [--jobs N | --backend slurm ...] (the file format is in sweep.cpp's
+// header comment).
+struct SweepOptions {
+  std::string backend = "local";  // local | slurm
+  int jobs = 1;                   // local: runs at a time
+  // slurm: sbatch's --partition, --time, --cpus-per-task, --mem (empty / 0: the cluster's
+  // defaults) and any further sbatch arguments
+  std::string partition, time, mem;
+  int cpus_per_task = 1;
+  std::vector<std::string> sbatch_args;
+  int signal_grace = 120;  // seconds before the time limit that the task is asked to stop
+  bool wait = false;       // slurm: wait for the array to end, then summarize
+  bool status = false;     // print each run's state and exit
+  int run_task = -1;       // internal: run task i inside a Slurm job
+};
+int sweep(const std::string& sweep_file, const SweepOptions& options,
+          const std::string& dgrl_exe);
 int sweep(const std::string& sweep_file, int jobs, const std::string& dgrl_exe);
 
 }  // namespace dgrl::cli

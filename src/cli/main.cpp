@@ -557,11 +557,30 @@ int main(int argc, char** argv) {
   comparec->add_option("run_dirs", compare_dirs, "run directories")->required();
   comparec->add_flag("--json", compare_json, "print JSON");
 
-  auto* sweepc = app.add_subcommand("sweep", "seeds x overrides, N runs at a time, aggregated");
+  auto* sweepc = app.add_subcommand(
+      "sweep", "seeds x overrides, here N at a time or as a Slurm job array, aggregated");
   std::string sweep_file;
-  int sweep_jobs = 1;
+  cli::SweepOptions sweep_opts;
   sweepc->add_option("sweep_file", sweep_file, "SWEEP.yaml")->required();
-  sweepc->add_option("--jobs", sweep_jobs, "runs at a time (each pinned to one thread)");
+  sweepc->add_option("--jobs", sweep_opts.jobs, "local: runs at a time (each pinned to one thread)");
+  sweepc->add_option("--backend", sweep_opts.backend, "local (default) | slurm")
+      ->check(CLI::IsMember({"local", "slurm"}));
+  sweepc->add_option("--partition", sweep_opts.partition, "slurm: sbatch --partition");
+  sweepc->add_option("--time", sweep_opts.time, "slurm: sbatch --time, e.g. 04:00:00");
+  sweepc->add_option("--cpus-per-task", sweep_opts.cpus_per_task,
+                     "slurm: sbatch --cpus-per-task (and the run's BLAS threads)")
+      ->check(CLI::PositiveNumber);
+  sweepc->add_option("--mem", sweep_opts.mem, "slurm: sbatch --mem, e.g. 8G");
+  sweepc->add_option("--sbatch-arg", sweep_opts.sbatch_args,
+                     "slurm: a further sbatch argument, e.g. --sbatch-arg=--qos=long (repeatable)");
+  sweepc->add_option("--signal-grace", sweep_opts.signal_grace,
+                     "slurm: seconds before the time limit at which a task checkpoints and requeues")
+      ->check(CLI::PositiveNumber);
+  sweepc->add_flag("--wait", sweep_opts.wait, "slurm: wait for the job array, then summarize");
+  sweepc->add_flag("--status", sweep_opts.status,
+                   "each run's state: finished, running, pending, interrupted, failed, new");
+  sweepc->add_option("--run-task", sweep_opts.run_task, "internal: run task I inside a Slurm job")
+      ->group("");
 
   auto* bplan = bench->add_subcommand("plan", "graph search time by graph size, geometry checks/s");
   std::string bplan_env = "antmaze";
@@ -647,7 +666,7 @@ int main(int argc, char** argv) {
       return cli::bench_plan(bplan_env, bplan_sizes, bplan_graphs, bplan_queries, bplan_json);
     if (*reportc) return cli::report(rc);
     if (*comparec) return cli::compare(compare_dirs, compare_json);
-    if (*sweepc) return cli::sweep(sweep_file, sweep_jobs, self_exe(argv[0]));
+    if (*sweepc) return cli::sweep(sweep_file, sweep_opts, self_exe(argv[0]));
     if (*bupdate)
       return cmd_bench_update(hidden, batch, obs_dim, goal_dim, act_dim, iters, bench_bottleneck,
                               bench_json);
