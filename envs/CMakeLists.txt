@@ -16,12 +16,12 @@ dgrl_library(envs SOURCES
 target_link_libraries(dgrl_envs PUBLIC dgrl::core PRIVATE mujoco::mujoco)
 target_compile_definitions(dgrl_envs PRIVATE DGRL_MAZE_DIR="${PROJECT_SOURCE_DIR}/configs/mazes")
 
-# Rendering (envs/render.h: gl_context, renderer, png, video, image_obs_env). MuJoCo 2.2.2 fetches
-# its GL functions once per process from the first of eglGetProcAddress / OSMesaGetProcAddress /
-# glXGetProcAddressARB it finds among the loaded symbols, so an executable linking both libEGL and
-# libOSMesa can never render with OSMesa (measured: "gladLoadGL error"). gl_context.cpp therefore
-# dlopen()s the backend it picks at run time and needs only the EGL and OSMesa headers here;
-# nothing GL-related is linked or appears in the library's public headers.
+# Rendering (gl_context, renderer, png, video, image_obs_env). MuJoCo 2.2.2 fetches its GL functions
+# once per process from the first of eglGetProcAddress / OSMesaGetProcAddress / glXGetProcAddressARB
+# it finds among the loaded symbols, so an executable linking both libEGL and libOSMesa can never
+# render with OSMesa (measured: "gladLoadGL error"). gl_context.cpp therefore dlopen()s the backend
+# it picks at run time and needs only the EGL and OSMesa headers here; nothing GL-related is linked
+# or appears in the library's public headers.
 find_path(DGRL_EGL_INCLUDE_DIR EGL/egl.h)
 find_path(DGRL_OSMESA_INCLUDE_DIR GL/osmesa.h)
 if(NOT DGRL_EGL_INCLUDE_DIR OR NOT DGRL_OSMESA_INCLUDE_DIR)

@@ -1,5 +1,5 @@
 #pragma once
-// MujocoEnv: what a renderer (envs/render.h) needs from a MuJoCo-based goal env. PointMazeEnv and
+// MujocoEnv: what a renderer (envs/renderer.h) needs from a MuJoCo-based goal env. PointMazeEnv and
 // AntMazeEnv implement it next to GoalEnv, so code holding a GoalEnv finds it with
 //   if (auto* mj = dynamic_cast<MujocoEnv*>(&env)) ...
 // No MuJoCo header is included: the types are MuJoCo's own struct tags, complete only in files

@@ -6,7 +6,7 @@
 #include "core/error.h"
 #include "core/fs.h"
 #include "demo_command.h"
-#include "envs/render.h"
+#include "envs/png.h"
 
 namespace dgrl::cli {
 

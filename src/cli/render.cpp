@@ -1,6 +1,4 @@
 // dgrl render and dgrl bench render: see render_command.h.
-#include "envs/render.h"
-
 #include <CLI/CLI.hpp>
 #include <cctype>
 #include <cmath>
@@ -14,7 +12,11 @@
 #include "agent/trainer.h"
 #include "core/error.h"
 #include "core/rng.h"
+#include "envs/gl_context.h"
+#include "envs/png.h"
 #include "envs/registry.h"
+#include "envs/renderer.h"
+#include "envs/video.h"
 #include "render_command.h"
 
 namespace dgrl::cli {

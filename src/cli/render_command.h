@@ -23,7 +23,7 @@ struct RenderCommand {
   std::string target;  // task name or run directory
   std::string out;     // FILE.png or FILE.mp4
   int episodes = 1;
-  std::string camera = "top";  // top | track (envs/render.h RenderSettings)
+  std::string camera = "top";  // top | track (envs/renderer.h RenderSettings)
   int width = 480, height = 480;
   double fps = 0;
   uint64_t seed = 0;
@@ -32,7 +32,7 @@ struct RenderCommand {
 int render(const RenderCommand& c);
 
 // dgrl bench render [--env antmaze] [--camera top] [--width 84 --height 84] [--frames 200]
-// [--json]: frames/s of Renderer::render (envs/render.h measure_render_fps), with the backend.
+// [--json]: frames/s of Renderer::render (envs/renderer.h measure_render_fps), with the backend.
 struct BenchRenderCommand {
   std::string env = "antmaze";
   std::string camera = "top";

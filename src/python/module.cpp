@@ -24,7 +24,7 @@
 #include "core/goal_env.h"
 #include "core/rng.h"
 #include "envs/registry.h"
-#include "envs/render.h"
+#include "envs/renderer.h"
 #include "envs/vec_env.h"
 #include "learning/threads.h"
 

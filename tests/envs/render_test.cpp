@@ -1,5 +1,3 @@
-#include "envs/render.h"
-
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 #include <unistd.h>
@@ -15,8 +13,13 @@
 
 #include "core/error.h"
 #include "core/rng.h"
+#include "envs/gl_context.h"
+#include "envs/image_obs_env.h"
+#include "envs/png.h"
 #include "envs/registry.h"
+#include "envs/renderer.h"
 #include "envs/vec_env.h"
+#include "envs/video.h"
 #include "test_util.h"
 
 namespace dgrl {
