@@ -2,8 +2,6 @@
 # built from the sources listed (relative to the folder), with the project's warning flags.
 # Include paths are rooted at the repository (and src/), so includes read "graph/search.h",
 # "core/rng.h", "agent/trainer.h".
-# Without SOURCES the folder's *.cpp files are globbed: kept only for src/agent until its call
-# lists its sources.
 function(dgrl_warnings tgt)
   target_compile_options(${tgt} PRIVATE -Wall -Wextra)
   if(DGRL_WERROR)
@@ -16,16 +14,10 @@ function(dgrl_library name)
   if(_arg_UNPARSED_ARGUMENTS)
     message(FATAL_ERROR "dgrl_library(${name}): unknown arguments ${_arg_UNPARSED_ARGUMENTS}")
   endif()
-  if(_arg_SOURCES)
-    set(_src ${_arg_SOURCES})
-  else()
-    file(GLOB _src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-    if(NOT _src)
-      message(FATAL_ERROR "dgrl_library(${name}): no SOURCES and no *.cpp in "
-                          "${CMAKE_CURRENT_SOURCE_DIR}")
-    endif()
+  if(NOT _arg_SOURCES)
+    message(FATAL_ERROR "dgrl_library(${name}): list the folder's sources after SOURCES")
   endif()
-  add_library(dgrl_${name} STATIC ${_src})
+  add_library(dgrl_${name} STATIC ${_arg_SOURCES})
   add_library(dgrl::${name} ALIAS dgrl_${name})
   target_include_directories(dgrl_${name} PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
   set_target_properties(dgrl_${name} PROPERTIES LINKER_LANGUAGE CXX)
