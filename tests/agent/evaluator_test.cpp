@@ -4,6 +4,7 @@
 #include "agent/evaluator.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -43,7 +44,8 @@ RunConfig tiny_eval_config() {
 const std::string& trained_run() {
   static const std::string dir = [] {
     pin_compute_threads();
-    std::string d = fresh_dir("run", "dgrl_eval_test_");
+    // the process's own: ctest -j runs each test in a process of its own
+    std::string d = fresh_dir("run" + std::to_string(getpid()), "dgrl_eval_test_");
     RunConfig c = tiny_eval_config();
     c.planner.prune_after = 1;
     c.planner.stuck_steps = 5;

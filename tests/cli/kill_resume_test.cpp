@@ -109,10 +109,11 @@ std::string fresh(const std::string& name) {
   return d;
 }
 
-// The uninterrupted run the interrupted ones are held to (trained once per process).
+// The uninterrupted run the interrupted ones are held to (trained once per process; ctest -j
+// runs each test in a process of its own, so the directory is the process's).
 const std::string& straight_run() {
   static const std::string dir = [] {
-    std::string a = fresh("a");
+    std::string a = fresh("a" + std::to_string(getpid()));
     EXPECT_EQ(wait_exit(spawn(train_args(a))), 0);
     return a;
   }();
