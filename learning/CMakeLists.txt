@@ -2,9 +2,12 @@
 # learning/nets.h, which is included only by learning/*.cpp. A precompiled header keeps each
 # TU's compile time down (torch.h alone costs ~20 s per TU).
 dgrl_library(learning SOURCES
+  actor_critic.cpp
+  actor_critic_agent.cpp
   adam.cpp
   factor_autoencoder.cpp
   goal_autoencoder.cpp
+  goal_features.cpp
   hrac.cpp
   low_level.cpp
   nets.cpp

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "learning/actor_critic.h"
 #include "learning/adam.h"
 #include "learning/nets.h"
 
@@ -45,10 +46,9 @@ struct HRACManager::Impl {
   torch::Tensor scale_t;                 // 1 x gd
   torch::Tensor goal_center, goal_half;  // 1 x gd
   torch::Tensor obs_offset, obs_scale;   // 1 x od
-  torch::nn::Sequential actor{nullptr}, actor_t{nullptr};
-  torch::nn::Sequential q1{nullptr}, q2{nullptr}, q1_t{nullptr}, q2_t{nullptr};
+  ActorCritic ac;  // the TD3 manager: obs + goal -> relative subgoal; critics also see the subgoal
   torch::nn::Sequential psi{nullptr};
-  std::unique_ptr<FusedAdam> actor_opt, critic_opt, psi_opt;
+  std::unique_ptr<FusedAdam> psi_opt;
   long long updates = 0;
   double last_actor_loss = 0, last_adj_loss = 0, last_adjacency_loss = 0;
   long long adjacency_trainings = 0;
@@ -76,20 +76,13 @@ struct HRACManager::Impl {
     for (int i = 2; i < gd; ++i) scale[i] = s.scale_extra;
     scale_t = to_tensor(scale.data(), 1, gd);
     spec_normalizers(spec, &goal_center, &goal_half, &obs_offset, &obs_scale);
-    actor = make_mlp(od + gd, s.hidden, gd);
-    actor_t = make_mlp(od + gd, s.hidden, gd);
-    q1 = make_mlp(od + 2 * gd, s.hidden, 1);
-    q2 = make_mlp(od + 2 * gd, s.hidden, 1);
-    q1_t = make_mlp(od + 2 * gd, s.hidden, 1);
-    q2_t = make_mlp(od + 2 * gd, s.hidden, 1);
-    hard_update(*actor_t, *actor);
-    hard_update(*q1_t, *q1);
-    hard_update(*q2_t, *q2);
+    // torch's generator draws in this order: actor, actor_t, the critics, then psi
+    ac.actor = make_mlp(od + gd, s.hidden, gd);
+    ac.actor_t = make_mlp(od + gd, s.hidden, gd);
+    ac.make_critics(od + 2 * gd, s.hidden);
+    hard_update(*ac.actor_t, *ac.actor);
     psi = make_mlp(gd, {s.adj_hidden, s.adj_hidden, s.adj_hidden}, s.adj_embedding);
-    actor_opt = std::make_unique<FusedAdam>(actor->parameters(), adam_settings(s.actor_lr));
-    std::vector<torch::Tensor> cp = q1->parameters();
-    for (auto& p : q2->parameters()) cp.push_back(p);
-    critic_opt = std::make_unique<FusedAdam>(cp, adam_settings(s.critic_lr, s.critic_weight_decay));
+    ac.make_optimizers(s.actor_lr, s.critic_lr, s.critic_weight_decay);
     psi_opt = std::make_unique<FusedAdam>(psi->parameters(), adam_settings(s.adj_lr));
     cap = std::max<long long>(1, s.buffer);
     adj.assign(static_cast<size_t>(s.adj_max_cells) * s.adj_max_cells, 0);
@@ -160,7 +153,7 @@ Vec HRACManager::propose(const double* obs, const double* goal, Rng* explore) co
   torch::NoGradGuard no_grad;
   Impl& m = *impl_;
   auto sg =
-      m.pi(m.actor, m.norm_obs(to_tensor(obs, 1, m.od)), m.norm_goal(to_tensor(goal, 1, m.gd)))
+      m.pi(m.ac.actor, m.norm_obs(to_tensor(obs, 1, m.od)), m.norm_goal(to_tensor(goal, 1, m.gd)))
           .contiguous();
   Vec out(sg.data_ptr<float>(), sg.data_ptr<float>() + m.gd);
   if (explore)
@@ -290,26 +283,24 @@ ManagerStats HRACManager::update(const LowLevelAgent& low, Rng& rng) {
         noise[b * gd + i] = static_cast<float>(std::clamp(e, -c, c));
       }
     auto na = torch::max(
-        torch::min(m.pi(m.actor_t, onext, gn) + to_tensor(noise, B, gd), m.scale_t), -m.scale_t);
-    auto in = m.critic_in(onext, gn, na);
-    auto qt = torch::min(m.q1_t->forward(in), m.q2_t->forward(in));
+        torch::min(m.pi(m.ac.actor_t, onext, gn) + to_tensor(noise, B, gd), m.scale_t), -m.scale_t);
+    auto qt = m.ac.min_q_target(m.critic_in(onext, gn, na));
     y = rew * s.reward_scale + (1 - term) * s.gamma * qt;
   }
   auto in = m.critic_in(on, gn, sg);
-  auto critic_loss =
-      torch::smooth_l1_loss(m.q1->forward(in), y) + torch::smooth_l1_loss(m.q2->forward(in), y);
+  auto critic_loss = m.ac.regress(in, y, /*huber=*/true).loss;
   if (!all_finite(critic_loss)) {
     st.nonfinite = "manager critic loss";
     return st;
   }
-  m.critic_opt->zero_grad();
+  m.ac.critic_opt->zero_grad();
   critic_loss.backward();
-  if (!m.critic_opt->grads_finite()) {
-    m.critic_opt->zero_grad();
+  if (!m.ac.critic_opt->grads_finite()) {
+    m.ac.critic_opt->zero_grad();
     st.nonfinite = "manager critic gradient";
     return st;
   }
-  m.critic_opt->step();
+  m.ac.critic_opt->step();
   ++m.updates;
 
   if (m.updates % s.policy_delay == 0) {
@@ -317,29 +308,21 @@ ManagerStats HRACManager::update(const LowLevelAgent& low, Rng& rng) {
     {
       // The actor's loss passes through q1 and psi; their weight gradients would be thrown away
       // (psi is trained by its own contrastive loss only).
-      FrozenParams critic_fixed(*m.q1), psi_fixed(*m.psi);
-      auto a = m.pi(m.actor, on, gn);
-      actor_loss = -m.q1->forward(m.critic_in(on, gn, a)).mean();
+      FrozenParams critic_fixed(*m.ac.q1), psi_fixed(*m.psi);
+      auto a = m.pi(m.ac.actor, on, gn);
+      actor_loss = -m.ac.q1->forward(m.critic_in(on, gn, a)).mean();
       if (s.adjacency && (m.adjacency_trainings > 0 || !s.adj_wait_for_training)) {
         // the subgoal must stay within k steps of the achieved goal in the learned embedding
         auto d = (m.embed(ag0) - m.embed(ag0 + a)).pow(2).sum(1).add(1e-12).sqrt();
         adj_loss = torch::relu(d - 0.5 * (s.adj_margin_pos + s.adj_margin_neg)).mean();
         actor_loss = actor_loss + s.adj_coeff * adj_loss;
       }
-      m.actor_opt->zero_grad();
-      actor_loss.backward();
+      if (!guarded_step(*m.ac.actor_opt, actor_loss, "manager actor", &st.nonfinite)) return st;
     }
-    if (!all_finite(actor_loss) || !m.actor_opt->grads_finite()) {
-      m.actor_opt->zero_grad();
-      st.nonfinite = all_finite(actor_loss) ? "manager actor gradient" : "manager actor loss";
-      return st;
-    }
-    m.actor_opt->step();
     m.last_actor_loss = actor_loss.item<double>();
     m.last_adj_loss = adj_loss.defined() ? adj_loss.item<double>() : 0;
-    soft_update(*m.actor_t, *m.actor, s.tau);
-    soft_update(*m.q1_t, *m.q1, s.tau);
-    soft_update(*m.q2_t, *m.q2, s.tau);
+    m.ac.soft_update_actor(s.tau);
+    m.ac.soft_update_critics(s.tau);
   }
   st.critic_loss = critic_loss.item<double>();
   st.actor_loss = m.last_actor_loss;
@@ -470,7 +453,7 @@ std::string HRACManager::archive(bool policy_only) const {
   Impl& m = *impl_;
   torch::serialize::OutputArchive ar;
   if (policy_only) ar.write("policy_only", i64(1));
-  save_actor_critic(ar, m, policy_only);
+  save_actor_critic(ar, m.ac, policy_only);
   save_module(ar, "psi", *m.psi);
   ar.write("updates", i64(m.updates));
   ar.write("adjacency_trainings", i64(m.adjacency_trainings));
@@ -518,7 +501,7 @@ void HRACManager::load(const std::string& bytes, const std::string& source) {
     const bool policy_only = ar.try_read("policy_only", po);
     // the targets equal the networks after a policy-only archive, and the optimizers start
     // fresh; the replay stays empty: a manager that proposes subgoals for evaluation
-    load_actor_critic(ar, m, policy_only);
+    load_actor_critic(ar, m.ac, policy_only);
     load_module(ar, "psi", *m.psi);
     auto read_int = [&](const std::string& key) {
       torch::Tensor v;  // a fresh tensor each time: reading into a defined one keeps its dtype

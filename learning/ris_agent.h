@@ -10,12 +10,12 @@
 // world positions the envs' goals are), so pi_H is a Laplace distribution over goal space. Where
 // a subgoal must stand in for a state (the value V(subgoal, g)), the current observation with
 // its achieved-goal entries obs[0:goal_dim] replaced by the subgoal is used.
-// Pimpl: the torch types stay in ris_agent.cpp.
+// Pimpl: the torch types stay in ris_agent.cpp; what it shares with TD3Agent (goal features,
+// actor-critic bookkeeping, archive) is ActorCriticAgent's (learning/actor_critic_agent.h).
 #include <memory>
 #include <string>
-#include <vector>
 
-#include "learning/low_level.h"
+#include "learning/actor_critic_agent.h"
 
 namespace dgrl {
 
@@ -29,32 +29,22 @@ struct RISStats {
   double rep_commit = 0;  // ris + bottleneck: commitment of candidate, goal and subgoal encodings
 };
 
-class RISAgent final : public LowLevelAgent {
+class RISAgent final : public ActorCriticAgent {
  public:
   // Throws dgrl::Error unless settings.algo is "sac" or "ris" (or for "ris" when the
   // observation is shorter than the goal, see above).
   RISAgent(const EnvSpec& spec, const LowLevelSettings& settings, uint64_t seed);
   ~RISAgent() override;
-  RISAgent(const RISAgent&) = delete;
-  RISAgent& operator=(const RISAgent&) = delete;
 
-  const LowLevelSettings& settings() const override;
   void act(const double* obs, const Subgoal& subgoal, double* action) const override;
   // tanh of a sample from the actor's Gaussian (SAC's and RIS's exploration)
   bool act_sample(const double* obs, const Subgoal& subgoal, Rng& rng,
                   double* action) const override;
   void act_batch(const float* obs, const float* goals, int n, float* actions) const override;
-  void encode_batch(const double* goals, int n, std::vector<CodeTuple>* out) const override;
-  Vec decode(const CodeTuple& code) const override;
   void distance_batch(const float* obs, const float* goals, int n, float* out) const override;
   // "ris" needs batch.cand_obs / cand_goal (n rows each); throws dgrl::Error without them.
   UpdateStats update(const Batch& batch, Rng& rng) override;
   bool wants_candidates() const override;
-  VQStats vq_stats() const override;
-  long long updates() const override;
-  std::string save() const override;
-  std::string save_policy() const override;
-  void load(const std::string& bytes, const std::string& source) override;
 
   // ris: the mean of pi_H(. | obs, goal) in world units (goal_dim); obs raw, goal in world units.
   // "sac" has no high-level policy and returns the goal itself.
@@ -62,7 +52,7 @@ class RISAgent final : public LowLevelAgent {
   const RISStats& last_stats() const;
 
  private:
-  std::string archive(bool policy_only) const;
+  Parts& parts() const override;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "learner_fixtures.h"
 #include "learning/adam.h"
 #include "learning/threads.h"
 #include "test_util.h"
@@ -69,14 +70,6 @@ struct Parts {
   }
 };
 
-bool same(torch::nn::Module& a, torch::nn::Module& b) {
-  auto pa = a.parameters(), pb = b.parameters();
-  if (pa.size() != pb.size()) return false;
-  for (size_t i = 0; i < pa.size(); ++i)
-    if (!torch::equal(pa[i], pb[i])) return false;
-  return true;
-}
-
 std::string archive_of(const Parts& p, bool policy_only) {
   torch::serialize::OutputArchive ar;
   save_actor_critic(ar, p, policy_only);
@@ -86,21 +79,22 @@ std::string archive_of(const Parts& p, bool policy_only) {
 TEST(ActorCriticArchive, AFullArchiveKeepsTheTargetsAndAPolicyOnlyOneResetsThem) {
   torch::manual_seed(1);
   Parts a(8), b(8);
-  ASSERT_FALSE(same(*a.q1, *a.q1_t));  // drawn apart, as targets are after training
+  ASSERT_FALSE(same_parameters(*a.q1, *a.q1_t));  // drawn apart, as targets are after training
   auto load = [](Parts& into, const std::string& bytes, bool policy_only) {
     read_archive(bytes, "ckpt", "learner state", [&](torch::serialize::InputArchive& ar) {
       load_actor_critic(ar, into, policy_only);
     });
   };
   load(b, archive_of(a, false), false);
-  EXPECT_TRUE(same(*b.actor, *a.actor) && same(*b.q2, *a.q2));
-  EXPECT_TRUE(same(*b.q1_t, *a.q1_t) && same(*b.actor_t, *a.actor_t));
+  EXPECT_TRUE(same_parameters(*b.actor, *a.actor) && same_parameters(*b.q2, *a.q2));
+  EXPECT_TRUE(same_parameters(*b.q1_t, *a.q1_t) && same_parameters(*b.actor_t, *a.actor_t));
   Parts c(8);
   const std::string policy = archive_of(a, true);
   EXPECT_LT(policy.size(), archive_of(a, false).size());  // no targets or moments
   load(c, policy, true);
-  EXPECT_TRUE(same(*c.q1, *a.q1));
-  EXPECT_TRUE(same(*c.q1_t, *c.q1) && same(*c.q2_t, *c.q2) && same(*c.actor_t, *c.actor));
+  EXPECT_TRUE(same_parameters(*c.q1, *a.q1));
+  EXPECT_TRUE(same_parameters(*c.q1_t, *c.q1) && same_parameters(*c.q2_t, *c.q2) &&
+              same_parameters(*c.actor_t, *c.actor));
 }
 
 TEST(ActorCriticArchive, AnArchiveOfAnotherConfigIsOneErrorLineNamingItsSource) {

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "learner_fixtures.h"
 #include "learning/td3_agent.h"
 #include "learning/threads.h"
 #include "test_util.h"
@@ -17,20 +18,6 @@ namespace dgrl {
 namespace {
 
 EnvSpec spec2d() { return toy_spec2d(); }
-
-LowLevelSettings tiny(const std::string& algo, bool bottleneck) {
-  LowLevelSettings s;
-  s.algo = algo;
-  s.bottleneck = bottleneck;
-  s.td3.hidden = {32, 32};
-  s.td3.batch_size = 16;
-  s.vq.hidden = {16};
-  s.vq.codes = 8;
-  s.vq.restart_interval = 3;
-  s.ris.high_hidden = {32, 32};
-  s.ris.n_ensemble = 4;
-  return s;
-}
 
 Batch random_batch(Rng& rng, int n) { return toy_batch(rng, n, /*with_candidates=*/true); }
 
@@ -55,8 +42,8 @@ TEST(RISAgent, SameSeedSameUpdates) {
   pin_compute_threads();
   for (const Case& c : kCases) {
     SCOPED_TRACE(std::string(c.algo) + (c.bottleneck ? " bottleneck" : " flat"));
-    RISAgent a(spec2d(), tiny(c.algo, c.bottleneck), 11),
-        b(spec2d(), tiny(c.algo, c.bottleneck), 11);
+    RISAgent a(spec2d(), tiny_learner(c.algo, c.bottleneck), 11),
+        b(spec2d(), tiny_learner(c.algo, c.bottleneck), 11);
     Rng ra(1), rb(1), data(2);
     for (int i = 0; i < 4; ++i) {
       Batch batch = random_batch(data, 16);
@@ -75,7 +62,7 @@ TEST(RISAgent, SameSeedSameUpdates) {
 
 TEST(RISAgent, TrainingActionsSampleTheGaussianPolicyReproducibly) {
   for (const char* algo : {"sac", "ris"}) {
-    RISAgent a(spec2d(), tiny(algo, true), 3);
+    RISAgent a(spec2d(), tiny_learner(algo, true), 3);
     double obs[4] = {1, -2, 0.5, 0}, mean[2], x[2], y[2], z[2];
     Subgoal sg;
     sg.goal = {2, 3};
@@ -91,7 +78,7 @@ TEST(RISAgent, TrainingActionsSampleTheGaussianPolicyReproducibly) {
     for (double v : {x[0], x[1], z[0], z[1]}) EXPECT_LE(std::abs(v), 1.0);
   }
   // TD3 explores with the trainer's Gaussian noise instead
-  LowLevelSettings t = tiny("td3", true);
+  LowLevelSettings t = tiny_learner("td3", true);
   auto td3 = make_low_level(spec2d(), t, 3);
   double obs[4] = {0, 0, 0, 0}, a[2] = {7, 7};
   Subgoal sg;
@@ -105,11 +92,11 @@ TEST(RISAgent, SaveLoadContinuesBitForBit) {
   pin_compute_threads();
   for (const char* algo : {"sac", "ris"}) {
     SCOPED_TRACE(algo);
-    RISAgent a(spec2d(), tiny(algo, true), 5);
+    RISAgent a(spec2d(), tiny_learner(algo, true), 5);
     Rng ra(1), data(2);
     for (int i = 0; i < 5; ++i) a.update(random_batch(data, 16), ra);
     std::string img = a.save();
-    RISAgent b(spec2d(), tiny(algo, true), 999);  // other init, overwritten by load
+    RISAgent b(spec2d(), tiny_learner(algo, true), 999);  // other init, overwritten by load
     b.load(img, "test");
     EXPECT_EQ(b.updates(), a.updates());
     Rng rb = ra;
@@ -131,12 +118,12 @@ TEST(RISAgent, APolicyOnlyImageActsAsTheLearner) {
   pin_compute_threads();
   for (const char* algo : {"sac", "ris"}) {
     SCOPED_TRACE(algo);
-    RISAgent a(spec2d(), tiny(algo, true), 5);
+    RISAgent a(spec2d(), tiny_learner(algo, true), 5);
     Rng ra(1), data(2);
     for (int i = 0; i < 5; ++i) a.update(random_batch(data, 16), ra);
     const std::string policy = a.save_policy();
     EXPECT_LT(policy.size(), a.save().size() / 2);
-    RISAgent b(spec2d(), tiny(algo, true), 999);
+    RISAgent b(spec2d(), tiny_learner(algo, true), 999);
     b.load(policy, "model");
     EXPECT_EQ(b.updates(), a.updates());
     EXPECT_EQ(action_of(a), action_of(b));
@@ -150,7 +137,7 @@ TEST(RISAgent, NonFiniteUpdatesAreReportedAndNotApplied) {
   pin_compute_threads();
   for (const char* algo : {"sac", "ris"}) {
     SCOPED_TRACE(algo);
-    RISAgent a(spec2d(), tiny(algo, true), 5);
+    RISAgent a(spec2d(), tiny_learner(algo, true), 5);
     Rng ra(1), data(2);
     for (int i = 0; i < 3; ++i) EXPECT_EQ(a.update(random_batch(data, 16), ra).nonfinite, "");
     const long long updates = a.updates();
@@ -181,8 +168,8 @@ TEST(RISAgent, NonFiniteUpdatesAreReportedAndNotApplied) {
 }
 
 TEST(RISAgent, LoadRejectsAnotherLearner) {
-  RISAgent sac(spec2d(), tiny("sac", true), 5);
-  RISAgent ris(spec2d(), tiny("ris", true), 5);
+  RISAgent sac(spec2d(), tiny_learner("sac", true), 5);
+  RISAgent ris(spec2d(), tiny_learner("ris", true), 5);
   try {
     ris.load(sac.save(), "ckpt/a");
     FAIL() << "loaded a sac archive into ris";
@@ -190,12 +177,12 @@ TEST(RISAgent, LoadRejectsAnotherLearner) {
     EXPECT_NE(std::string(e.what()).find("ckpt/a"), std::string::npos) << e.what();
     EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
   }
-  LowLevelSettings other = tiny("ris", true);
+  LowLevelSettings other = tiny_learner("ris", true);
   other.ris.high_hidden = {8};
   RISAgent ris_other(spec2d(), other, 5);
   EXPECT_THROW(ris_other.load(ris.save(), "ckpt"), Error);
   EXPECT_THROW(ris.load("garbage", "ckpt"), Error);
-  LowLevelSettings td3 = tiny("td3", true);
+  LowLevelSettings td3 = tiny_learner("td3", true);
   TD3Agent t(spec2d(), td3, 5);
   EXPECT_THROW(sac.load(t.save(), "ckpt"), Error);
   EXPECT_THROW(RISAgent(spec2d(), td3, 5), Error);  // RISAgent is only sac / ris
@@ -203,11 +190,11 @@ TEST(RISAgent, LoadRejectsAnotherLearner) {
 
 TEST(RISAgent, RisUpdateTrainsTheHighLevelPolicy) {
   pin_compute_threads();
-  LowLevelSettings s = tiny("ris", true);
+  LowLevelSettings s = tiny_learner("ris", true);
   s.ris.high_lr = 1e-3;
   RISAgent a(spec2d(), s, 3);
   EXPECT_TRUE(a.wants_candidates());
-  EXPECT_FALSE(RISAgent(spec2d(), tiny("sac", true), 3).wants_candidates());
+  EXPECT_FALSE(RISAgent(spec2d(), tiny_learner("sac", true), 3).wants_candidates());
   Rng r(1), data(2);
   Batch no_cand = random_batch(data, 16);
   no_cand.cand_obs.clear();
@@ -252,7 +239,7 @@ TEST(RISAgent, HighLevelPolicyPredictsAMidpoint) {
   spec.goal_high = {5, 5};
   spec.max_episode_steps = 50;
   spec.sparse_reward = false;
-  LowLevelSettings s = tiny("ris", false);
+  LowLevelSettings s = tiny_learner("ris", false);
   s.td3.hidden = {64, 64};
   s.td3.gamma = 0;
   s.ris.high_lr = 3e-3;
@@ -309,7 +296,7 @@ TEST(RISAgent, LearnsAOneStepReachingTask) {
   spec.sparse_reward = false;
   for (const char* algo : {"sac", "ris"}) {
     SCOPED_TRACE(algo);
-    LowLevelSettings s = tiny(algo, false);
+    LowLevelSettings s = tiny_learner(algo, false);
     s.td3.hidden = {64, 64};
     s.td3.gamma = 0;
     s.ris.sac_init_alpha = 0.05;
@@ -369,7 +356,7 @@ TEST(RISAgent, ARelativeGoalPolicyIsTheSameEverywhere) {
   sp.achieved_in_obs = 0;
   for (const Case& c : kCases) {
     SCOPED_TRACE(std::string(c.algo) + (c.bottleneck ? " bottleneck" : " flat"));
-    LowLevelSettings st = tiny(c.algo, c.bottleneck);
+    LowLevelSettings st = tiny_learner(c.algo, c.bottleneck);
     st.relative_goal = true;
     RISAgent a(sp, st, 5), b(sp, st, 5);
     Rng r(1), data(2), rb(1), datab(2);
@@ -426,7 +413,7 @@ TEST(RISAgent, ARelativeGoalPolicyIsTheSameEverywhere) {
   }
   // a flat relative policy has the shapes of a flat absolute one: loading one as the other fails
   {
-    LowLevelSettings rel = tiny("ris", false), abs_ = tiny("ris", false);
+    LowLevelSettings rel = tiny_learner("ris", false), abs_ = tiny_learner("ris", false);
     rel.relative_goal = true;
     RISAgent r(sp, rel, 1), a(sp, abs_, 1);
     EXPECT_THROW(a.load(r.save(), "rel.bin"), Error);
@@ -434,7 +421,7 @@ TEST(RISAgent, ARelativeGoalPolicyIsTheSameEverywhere) {
     EXPECT_NO_THROW(r.load(r.save(), "rel.bin"));
   }
   // an env whose observation does not hold its achieved goal cannot have it
-  LowLevelSettings st = tiny("ris", false);
+  LowLevelSettings st = tiny_learner("ris", false);
   st.relative_goal = true;
   EnvSpec none = spec2d();
   none.achieved_in_obs = -1;
@@ -442,12 +429,13 @@ TEST(RISAgent, ARelativeGoalPolicyIsTheSameEverywhere) {
 }
 
 TEST(RISAgent, MakeLowLevelDispatches) {
-  EXPECT_FALSE(make_low_level(spec2d(), tiny("sac", true), 1)->wants_candidates());
-  auto ris = make_low_level(spec2d(), tiny("ris", true), 1);
+  EXPECT_FALSE(make_low_level(spec2d(), tiny_learner("sac", true), 1)->wants_candidates());
+  auto ris = make_low_level(spec2d(), tiny_learner("ris", true), 1);
   EXPECT_TRUE(ris->wants_candidates());
   EXPECT_NE(dynamic_cast<RISAgent*>(ris.get()), nullptr);
-  EXPECT_NE(dynamic_cast<TD3Agent*>(make_low_level(spec2d(), tiny("td3", true), 1).get()), nullptr);
-  EXPECT_THROW(make_low_level(spec2d(), tiny("ppo", true), 1), Error);
+  EXPECT_NE(dynamic_cast<TD3Agent*>(make_low_level(spec2d(), tiny_learner("td3", true), 1).get()),
+            nullptr);
+  EXPECT_THROW(make_low_level(spec2d(), tiny_learner("ppo", true), 1), Error);
 }
 
 }  // namespace

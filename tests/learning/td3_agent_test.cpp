@@ -9,6 +9,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "learner_fixtures.h"
 #include "learning/threads.h"
 #include "test_util.h"
 #include "toy_batch.h"
@@ -18,21 +19,11 @@ namespace {
 
 EnvSpec spec2d() { return toy_spec2d(); }
 
-LowLevelSettings tiny(bool bottleneck) {
-  LowLevelSettings s;
-  s.bottleneck = bottleneck;
-  s.td3.hidden = {32, 32};
-  s.td3.batch_size = 16;
-  s.vq.hidden = {16};
-  s.vq.codes = 8;
-  s.vq.restart_interval = 3;
-  return s;
-}
-
 TEST(TD3Agent, SameSeedSameUpdates) {
   pin_compute_threads();
   for (bool bottleneck : {true, false}) {
-    TD3Agent a(spec2d(), tiny(bottleneck), 11), b(spec2d(), tiny(bottleneck), 11);
+    TD3Agent a(spec2d(), tiny_learner("td3", bottleneck), 11),
+        b(spec2d(), tiny_learner("td3", bottleneck), 11);
     Rng ra(1), rb(1), data(2);
     for (int i = 0; i < 5; ++i) {
       Batch batch = toy_batch(data, 16);
@@ -45,11 +36,11 @@ TEST(TD3Agent, SameSeedSameUpdates) {
 
 TEST(TD3Agent, SaveLoadContinuesBitForBit) {
   pin_compute_threads();
-  TD3Agent a(spec2d(), tiny(true), 5);
+  TD3Agent a(spec2d(), tiny_learner("td3", true), 5);
   Rng ra(1), data(2);
   for (int i = 0; i < 7; ++i) a.update(toy_batch(data, 16), ra);
   std::string img = a.save();
-  TD3Agent b(spec2d(), tiny(true), 999);  // other init, overwritten by load
+  TD3Agent b(spec2d(), tiny_learner("td3", true), 999);  // other init, overwritten by load
   b.load(img, "test");
   EXPECT_EQ(b.updates(), a.updates());
   Rng rb = ra;
@@ -71,12 +62,12 @@ TEST(TD3Agent, SaveLoadContinuesBitForBit) {
 
 TEST(TD3Agent, APolicyOnlyImageActsAndMeasuresAsTheLearner) {
   pin_compute_threads();
-  TD3Agent a(spec2d(), tiny(true), 5);
+  TD3Agent a(spec2d(), tiny_learner("td3", true), 5);
   Rng ra(1), data(2);
   for (int i = 0; i < 7; ++i) a.update(toy_batch(data, 16), ra);
   const std::string full = a.save(), policy = a.save_policy();
   EXPECT_LT(policy.size(), full.size() / 2);  // no targets, no Adam moments
-  TD3Agent b(spec2d(), tiny(true), 999);
+  TD3Agent b(spec2d(), tiny_learner("td3", true), 999);
   b.load(policy, "model");
   EXPECT_EQ(b.updates(), a.updates());
   double obs[4] = {1, 2, 0, 0}, act_a[2], act_b[2];
@@ -100,7 +91,7 @@ TEST(TD3Agent, APolicyOnlyImageActsAndMeasuresAsTheLearner) {
 
 TEST(TD3Agent, NonFiniteUpdatesAreReportedAndNotApplied) {
   pin_compute_threads();
-  TD3Agent a(spec2d(), tiny(true), 5);
+  TD3Agent a(spec2d(), tiny_learner("td3", true), 5);
   Rng ra(1), data(2);
   for (int i = 0; i < 3; ++i) EXPECT_EQ(a.update(toy_batch(data, 16), ra).nonfinite, "");
   const long long updates = a.updates();
@@ -126,8 +117,8 @@ TEST(TD3Agent, NonFiniteUpdatesAreReportedAndNotApplied) {
 }
 
 TEST(TD3Agent, LoadRejectsAnotherArchitecture) {
-  TD3Agent a(spec2d(), tiny(true), 5);
-  LowLevelSettings other = tiny(true);
+  TD3Agent a(spec2d(), tiny_learner("td3", true), 5);
+  LowLevelSettings other = tiny_learner("td3", true);
   other.td3.hidden = {64};
   TD3Agent b(spec2d(), other, 5);
   EXPECT_THROW(b.load(a.save(), "ckpt"), Error);
@@ -136,7 +127,7 @@ TEST(TD3Agent, LoadRejectsAnotherArchitecture) {
 
 TEST(TD3Agent, CodesAreStableAndPrototypesDecode) {
   pin_compute_threads();
-  TD3Agent a(spec2d(), tiny(true), 3);
+  TD3Agent a(spec2d(), tiny_learner("td3", true), 3);
   Rng r(1), data(2);
   for (int i = 0; i < 30; ++i) a.update(toy_batch(data, 16), r);
   double g[2] = {1.5, -2.0};
@@ -171,7 +162,7 @@ TEST(TD3Agent, ARelativeGoalPolicyIsTheSameEverywhere) {
   pin_compute_threads();
   EnvSpec sp = spec2d();
   sp.achieved_in_obs = 0;
-  LowLevelSettings st = tiny(false);
+  LowLevelSettings st = tiny_learner("td3", false);
   st.relative_goal = true;
   TD3Agent a(sp, st, 5);
   Rng r(1), data(2);
@@ -192,7 +183,7 @@ TEST(TD3Agent, ARelativeGoalPolicyIsTheSameEverywhere) {
 
   // with the bottleneck a goal still reaches the policy only through its code: a raw goal and
   // its code tuple as the subgoal give the same action
-  LowLevelSettings sb = tiny(true);
+  LowLevelSettings sb = tiny_learner("td3", true);
   sb.relative_goal = true;
   TD3Agent b(sp, sb, 5);
   for (int i = 0; i < 20; ++i) b.update(toy_batch(data, 16), r);
@@ -213,7 +204,7 @@ TEST(TD3Agent, ARelativeGoalPolicyIsTheSameEverywhere) {
 std::unique_ptr<TD3Agent> trained(bool bottleneck, bool relative, uint64_t seed, Rng& data) {
   EnvSpec sp = spec2d();
   sp.achieved_in_obs = 0;
-  LowLevelSettings st = tiny(bottleneck);
+  LowLevelSettings st = tiny_learner("td3", bottleneck);
   st.relative_goal = relative;
   auto a = std::make_unique<TD3Agent>(sp, st, seed);
   Rng r(1);
@@ -322,7 +313,7 @@ TEST(TD3Agent, OneRowActionIsTheBatchedOne) {
 }
 
 TEST(TD3Agent, ARelativeGoalNeedsTheAchievedGoalInTheObservation) {
-  LowLevelSettings st = tiny(true);
+  LowLevelSettings st = tiny_learner("td3", true);
   st.relative_goal = true;
   try {
     make_low_level(spec2d(), st, 1);  // spec2d() does not declare achieved_in_obs
@@ -334,7 +325,7 @@ TEST(TD3Agent, ARelativeGoalNeedsTheAchievedGoalInTheObservation) {
   {
     EnvSpec sp = spec2d();
     sp.achieved_in_obs = 0;
-    LowLevelSettings rel = tiny(false), abs_ = tiny(false);
+    LowLevelSettings rel = tiny_learner("td3", false), abs_ = tiny_learner("td3", false);
     rel.relative_goal = true;
     TD3Agent r(sp, rel, 1), a(sp, abs_, 1);
     try {
@@ -357,8 +348,8 @@ TEST(TD3Agent, ARelativeGoalNeedsTheAchievedGoalInTheObservation) {
 }
 
 TEST(TD3Agent, LoadOfAnotherConfigIsOneErrorLine) {
-  TD3Agent a(spec2d(), tiny(true), 5);
-  LowLevelSettings wide = tiny(true);
+  TD3Agent a(spec2d(), tiny_learner("td3", true), 5);
+  LowLevelSettings wide = tiny_learner("td3", true);
   wide.td3.hidden = {64, 64};
   // a policy-only archive reaches no optimizer moment, whose shapes would have told
   for (const std::string& bytes : {a.save(), a.save_policy()}) {
