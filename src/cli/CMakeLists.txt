@@ -8,9 +8,11 @@ add_executable(dgrl
   curves.cpp
   demo.cpp
   graph_export.cpp
+  graph_stats.cpp
   main.cpp
   render.cpp
   report.cpp
+  run_commands.cpp
   sweep.cpp
   sweep_slurm.cpp)
 target_link_libraries(dgrl PRIVATE dgrl::agent dgrl::viz dgrl::tuning dgrl_torch

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "agent/evaluator.h"
 #include "agent/logger.h"
 #include "core/fs.h"
 #include "viz/graph_svg.h"
@@ -66,6 +67,22 @@ std::string plot_groups_svg(const std::vector<RunGroup>& groups, const std::stri
 // 95% interval over seeds, steps to 0.5 / 0.8, path/geodesic, planning time, replans.
 int compare(const std::vector<std::string>& run_dirs, bool as_json);
 
+// dgrl train CONFIG [overrides] --out DIR | --resume DIR [total_steps=N] (run_commands.cpp): one
+// writer per run directory (wait_lock: seconds to wait for another writer's lock); SIGTERM and
+// SIGUSR1 checkpoint after the episode and exit 75.
+int cmd_train(const std::string& config, const std::vector<std::string>& overrides,
+              const std::string& out, const std::string& resume, bool help_config,
+              double wait_lock);
+// dgrl eval DIR [planner overrides]: the evaluation protocol (agent/evaluator.h), its JSON kept in
+// DIR/eval_<hl>[@protocol][~changes][+variant].json.
+int cmd_eval(const std::string& dir, const std::vector<std::string>& planner_overrides,
+             int episodes, const std::string& high_level, const EvalOptions& opts, bool json);
+// dgrl export DIR --out MODEL [--checkpoint C]
+int cmd_export(const std::string& dir, const std::string& out, const std::string& checkpoint);
+// dgrl graph stats DIR [--json] [--goal X,Y] [--goal-grid S] (graph_stats.cpp)
+int cmd_graph_stats(const std::string& dir, bool json, const std::vector<double>& goal,
+                    double grid);
+
 // dgrl sweep SWEEP.yaml [--jobs N | --backend slurm ...] (the file format is in sweep.cpp's
 // header comment).
 struct SweepOptions {
@@ -81,8 +98,7 @@ struct SweepOptions {
   bool status = false;     // print each run's state and exit
   int run_task = -1;       // internal: run task i inside a Slurm job
 };
-int sweep(const std::string& sweep_file, const SweepOptions& options,
-          const std::string& dgrl_exe);
+int sweep(const std::string& sweep_file, const SweepOptions& options, const std::string& dgrl_exe);
 int sweep(const std::string& sweep_file, int jobs, const std::string& dgrl_exe);
 
 }  // namespace dgrl::cli
