@@ -70,7 +70,6 @@ const double* ReplayBuffer::episode_obs(int i) const {
 void ReplayBuffer::sample(int n, Rng& rng, Batch* out) const {
   if (transitions_ == 0) throw Error("replay: sample from an empty buffer");
   const int od = spec_.obs_dim, gd = spec_.goal_dim, ad = spec_.act_dim;
-  const long long stored = num_episodes();
   out->n = n;
   out->obs.resize(static_cast<size_t>(n) * od);
   out->next_obs.resize(static_cast<size_t>(n) * od);
@@ -79,13 +78,7 @@ void ReplayBuffer::sample(int n, Rng& rng, Batch* out) const {
   out->reward.resize(n);
   std::vector<double> goal(gd);
   for (int i = 0; i < n; ++i) {
-    // Uniform over transitions: uniform slot and step, rejecting steps past the episode's end.
-    long long slot;
-    int t;
-    do {
-      slot = static_cast<long long>(rng.index(stored));
-      t = static_cast<int>(rng.index(T_));
-    } while (t >= lengths_[slot]);
+    const auto [slot, t] = random_transition(rng);
     const int len = lengths_[slot];
     size_t row = static_cast<size_t>(slot) * (T_ + 1);
     const double* ag = &ag_[row * gd];
@@ -113,12 +106,7 @@ void ReplayBuffer::sample(int n, Rng& rng, Batch* out) const {
                        settings_.her_random_ratio) {
       // RIS's HER.py sample_replay_buffer_states_as_goals: the achieved goal after a uniformly
       // drawn transition of the whole buffer
-      long long gs;
-      int gt;
-      do {
-        gs = static_cast<long long>(rng.index(stored));
-        gt = static_cast<int>(rng.index(T_));
-      } while (gt >= lengths_[gs]);
+      const auto [gs, gt] = random_transition(rng);
       g = &ag_[(static_cast<size_t>(gs) * (T_ + 1) + gt + 1) * gd];
     }
     for (int k = 0; k < od; ++k) {
@@ -131,6 +119,18 @@ void ReplayBuffer::sample(int n, Rng& rng, Batch* out) const {
     out->reward[i] =
         static_cast<float>(goal_reward(spec_, ag + static_cast<size_t>(t + 1) * gd, g));
   }
+}
+
+std::pair<long long, int> ReplayBuffer::random_transition(Rng& rng) const {
+  // uniform over transitions: uniform slot and step, rejecting steps past the episode's end
+  const long long stored = num_episodes();
+  long long slot;
+  int t;
+  do {
+    slot = static_cast<long long>(rng.index(stored));
+    t = static_cast<int>(rng.index(T_));
+  } while (t >= lengths_[slot]);
+  return {slot, t};
 }
 
 size_t ReplayBuffer::random_row(Rng& rng) const {

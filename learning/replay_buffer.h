@@ -5,6 +5,7 @@
 // and the agent keeps acting; the value target is r + gamma * Q(s', pi(s')).
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/goal_env.h"
@@ -84,6 +85,8 @@ class ReplayBuffer {
   long long transitions_ = 0;  // transitions currently stored
   // index of a uniformly drawn stored row (observation / achieved goal) in the flat arrays
   size_t random_row(Rng& rng) const;
+  // (episode slot, step) of a transition drawn uniformly over all stored transitions
+  std::pair<long long, int> random_transition(Rng& rng) const;
 };
 
 }  // namespace dgrl

@@ -29,20 +29,19 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
-#include <set>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "agent/settings.h"
 #include "commands.h"
-#include "sweep_slurm.h"
 #include "core/error.h"
 #include "core/fs.h"
+#include "sweep_slurm.h"
 #include "viz/plot.h"
 #include "viz/stats.h"
 
 namespace dgrl::cli {
 namespace {
-
 
 std::vector<std::string> string_list(const YAML::Node& n, const std::string& where) {
   std::vector<std::string> out;
@@ -59,26 +58,6 @@ std::string safe_name(std::string s) {
   for (char& c : s)
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '-' && c != '_') c = '-';
   return s;
-}
-
-// Starts `exe args...` with stdout and stderr appended to log; returns the child's pid.
-pid_t spawn(const std::string& exe, const std::vector<std::string>& args, const std::string& log) {
-  pid_t pid = ::fork();
-  if (pid < 0) throw Error("dgrl sweep: fork failed");
-  if (pid == 0) {
-    FILE* f = std::fopen(log.c_str(), "a");
-    if (f) {
-      ::dup2(fileno(f), STDOUT_FILENO);
-      ::dup2(fileno(f), STDERR_FILENO);
-    }
-    std::vector<char*> argv;
-    argv.push_back(const_cast<char*>(exe.c_str()));
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(exe.c_str(), argv.data());
-    std::_Exit(127);
-  }
-  return pid;
 }
 
 }  // namespace
@@ -192,7 +171,7 @@ int run_local(const SweepPlan& p, int jobs, const std::string& exe, size_t* skip
         ++next;
         continue;
       }
-      running[spawn(exe, train_args(p, p.runs[next]), log_of(p, p.runs[next]))] = next;
+      running[spawn_logged(exe, train_args(p, p.runs[next]), log_of(p, p.runs[next]))] = next;
       ++next;
     }
     if (running.empty()) break;
@@ -204,11 +183,11 @@ int run_local(const SweepPlan& p, int jobs, const std::string& exe, size_t* skip
     const size_t i = it->second;
     running.erase(it);
     const int status = WIFEXITED(ws) ? WEXITSTATUS(ws) : 128 + WTERMSIG(ws);
-    std::printf("[sweep] %s %s%s\n", status == 0 ? "ok    " : "FAILED", p.runs[i].name.c_str(),
-                status == 0 ? ""
-                            : (" (exit " + std::to_string(status) + ", see " +
-                               log_of(p, p.runs[i]) + ")")
-                                  .c_str());
+    std::printf(
+        "[sweep] %s %s%s\n", status == 0 ? "ok    " : "FAILED", p.runs[i].name.c_str(),
+        status == 0
+            ? ""
+            : (" (exit " + std::to_string(status) + ", see " + log_of(p, p.runs[i]) + ")").c_str());
     std::fflush(stdout);
   }
   return 0;
@@ -283,9 +262,9 @@ int sweep(const std::string& file, const SweepOptions& o, const std::string& exe
     throw Error("command line: --backend must be local or slurm (got '" + o.backend + "')");
   const SweepPlan p = load_plan(file);
   make_dirs(p.out);
-  if (o.run_task >= 0) return slurm_run_task(p.runs, o.run_task, exe, [&](size_t i) {
-      return train_args(p, p.runs[i]);
-    });
+  if (o.run_task >= 0)
+    return slurm_run_task(p.runs, o.run_task, exe,
+                          [&](size_t i) { return train_args(p, p.runs[i]); });
   if (o.status) return sweep_status(p.out, p.runs);
   size_t skipped = 0;
   std::string command = "dgrl sweep " + file;
@@ -300,8 +279,8 @@ int sweep(const std::string& file, const SweepOptions& o, const std::string& exe
         todo.push_back(i);
     }
     if (todo.empty() && !queued.empty())
-      std::printf("[sweep] %zu runs still queued in job %s; nothing new to submit\n",
-                  queued.size(), trim_id(read_file(p.out + "/slurm/job_id")).c_str());
+      std::printf("[sweep] %zu runs still queued in job %s; nothing new to submit\n", queued.size(),
+                  trim_id(read_file(p.out + "/slurm/job_id")).c_str());
     if (!todo.empty()) slurm_submit(file, p.out, p.runs, todo, o, exe);
     if (!o.wait) return 0;
     slurm_wait(p.out, p.runs);

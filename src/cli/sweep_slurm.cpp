@@ -76,6 +76,27 @@ void forward(int sig) {
 
 }  // namespace
 
+// Starts `exe args...` with stdout and stderr appended to log; returns the child's pid.
+pid_t spawn_logged(const std::string& exe, const std::vector<std::string>& args,
+                   const std::string& log) {
+  pid_t pid = ::fork();
+  if (pid < 0) throw Error("dgrl sweep: fork failed");
+  if (pid == 0) {
+    FILE* f = std::fopen(log.c_str(), "a");
+    if (f) {
+      ::dup2(fileno(f), STDOUT_FILENO);
+      ::dup2(fileno(f), STDERR_FILENO);
+    }
+    std::vector<char*> argv;
+    argv.push_back(const_cast<char*>(exe.c_str()));
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(exe.c_str(), argv.data());
+    std::_Exit(127);
+  }
+  return pid;
+}
+
 void slurm_submit(const std::string& sweep_file, const std::string& out,
                   const std::vector<SweepRun>& runs, const std::vector<size_t>& todo,
                   const SweepOptions& o, const std::string& exe) {
@@ -114,8 +135,7 @@ void slurm_submit(const std::string& sweep_file, const std::string& out,
   const std::string reply = trim(capture("sbatch --parsable " + quoted(script), &code));
   if (code == 127 || reply.find("not found") != std::string::npos)
     throw Error("dgrl sweep --backend slurm: sbatch is not installed or not on PATH");
-  if (code != 0)
-    throw Error("dgrl sweep --backend slurm: sbatch refused " + script + ": " + reply);
+  if (code != 0) throw Error("dgrl sweep --backend slurm: sbatch refused " + script + ": " + reply);
   const std::string job = reply.substr(0, reply.find(';'));  // "id;cluster" on federations
   write_file_atomic(dir + "/job_id", job + "\n");
   append_line(dir + "/submissions.log", job + " " + array);
@@ -141,8 +161,7 @@ int slurm_run_task(const std::vector<SweepRun>& runs, int index, const std::stri
                    const std::function<std::vector<std::string>(size_t)>& args_of) {
   if (index < 0 || static_cast<size_t>(index) >= runs.size())
     throw Error("dgrl sweep --run-task " + std::to_string(index) + ": the sweep has " +
-                std::to_string(runs.size()) + " runs (0.." + std::to_string(runs.size() - 1) +
-                ")");
+                std::to_string(runs.size()) + " runs (0.." + std::to_string(runs.size() - 1) + ")");
   const SweepRun& r = runs[index];
   if (file_exists(r.dir + "/final_eval.json")) {
     std::printf("[sweep] done   %s (skipped)\n", r.name.c_str());
@@ -153,22 +172,8 @@ int slurm_run_task(const std::vector<SweepRun>& runs, int index, const std::stri
   sa.sa_handler = forward;
   sigemptyset(&sa.sa_mask);
   for (int sig : {SIGTERM, SIGUSR1, SIGINT}) ::sigaction(sig, &sa, nullptr);
-  const pid_t pid = ::fork();
-  if (pid < 0) throw Error("dgrl sweep --run-task: fork failed");
-  if (pid == 0) {
-    for (int sig : {SIGTERM, SIGUSR1, SIGINT}) ::signal(sig, SIG_DFL);
-    FILE* f = std::fopen((r.dir + ".log").c_str(), "a");
-    if (f) {
-      ::dup2(fileno(f), STDOUT_FILENO);
-      ::dup2(fileno(f), STDERR_FILENO);
-    }
-    std::vector<char*> argv;
-    argv.push_back(const_cast<char*>(exe.c_str()));
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(exe.c_str(), argv.data());
-    std::_Exit(127);
-  }
+  // handlers do not survive exec: dgrl train gets the signals' default dispositions, then its own
+  const pid_t pid = spawn_logged(exe, args, r.dir + ".log");
   g_child = pid;
   int ws = 0;
   while (::waitpid(pid, &ws, 0) < 0 && errno == EINTR) {
@@ -191,8 +196,7 @@ int slurm_run_task(const std::vector<SweepRun>& runs, int index, const std::stri
                 code == 0 ? "ok" : trim(reply).c_str());
     return 0;
   }
-  std::printf("[sweep] FAILED %s (exit %d, see %s.log)\n", r.name.c_str(), status,
-              r.dir.c_str());
+  std::printf("[sweep] FAILED %s (exit %d, see %s.log)\n", r.name.c_str(), status, r.dir.c_str());
   return status == 0 ? 1 : status;
 }
 
@@ -225,7 +229,8 @@ int sweep_status(const std::string& out, const std::vector<SweepRun>& runs) {
     std::printf("%-40s %-12s step %s\n", r.name.c_str(), state.c_str(), step.c_str());
   }
   std::string line;
-  for (const auto& [state, n] : counts) line += (line.empty() ? "" : ", ") + std::to_string(n) + " " + state;
+  for (const auto& [state, n] : counts)
+    line += (line.empty() ? "" : ", ") + std::to_string(n) + " " + state;
   std::printf("[sweep] %zu runs: %s\n", runs.size(), line.c_str());
   return 0;
 }

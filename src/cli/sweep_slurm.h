@@ -2,6 +2,8 @@
 // dgrl sweep's Slurm backend (sweep.cpp holds the sweep file and the local backend): the job
 // array's batch script and submission, the task that runs inside it, and the sweep's status from
 // run directories and squeue.
+#include <sys/types.h>
+
 #include <functional>
 #include <set>
 #include <string>
@@ -17,6 +19,10 @@ struct SweepRun {
   std::string group;  // grid combination without the seed
   std::vector<std::string> overrides;
 };
+
+// Starts `exe args...` with stdout and stderr appended to log; returns the child's pid.
+pid_t spawn_logged(const std::string& exe, const std::vector<std::string>& args,
+                   const std::string& log);
 
 // Writes OUT/slurm/sweep.sbatch for the runs `todo` (indices into runs) and submits it with
 // sbatch; the job id goes to OUT/slurm/job_id. Throws dgrl::Error naming the command when sbatch

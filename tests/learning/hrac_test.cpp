@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 #include "core/error.h"
 #include "learning/td3_agent.h"
@@ -128,50 +129,35 @@ TEST(HRACManager, UpdatesNeedABatchAndRejectLongSegments) {
   EXPECT_THROW(m.add_segment(s), Error);
 }
 
+// Both ways of drawing an epoch's pairs separate near cells from far ones: HRAC's MetricDataset
+// (every pair of seen cells once per epoch, adj_pairs_per_epoch 0, the default) and the sampled
+// deviation (N drawn pairs, half adjacent).
 TEST(HRACManager, AdjacencyNetworkSeparatesFarCellsFromNearOnes) {
   pin_compute_threads();
-  HRACSettings h = tiny();
-  HRACManager m(spec2d(), h, 6);
-  // walks along y = 0, 0.5 per step: cells within k - 1 = 4 steps (2 units) are adjacent
-  std::vector<double> walk;
-  for (int t = 0; t <= 36; ++t) {
-    walk.push_back(-9 + 0.5 * t);
-    walk.push_back(0);
+  // {pairs per epoch, epochs}: 19 cells give 171 pairs, 3 batches an epoch, so more epochs
+  for (const auto& [pairs, epochs] : {std::pair<int, int>{1024, 20}, {0, 150}}) {
+    HRACSettings h = tiny();
+    h.adj_pairs_per_epoch = pairs;
+    h.adj_epochs = epochs;
+    HRACManager m(spec2d(), h, 6);
+    // walks along y = 0, 0.5 per step: cells within k - 1 = 4 steps (2 units) are adjacent
+    std::vector<double> walk;
+    for (int t = 0; t <= 36; ++t) {
+      walk.push_back(-9 + 0.5 * t);
+      walk.push_back(0);
+    }
+    for (int rep = 0; rep < 3; ++rep) m.add_trajectory(walk, 37);
+    EXPECT_TRUE(m.adjacency_due());
+    Rng rng(7);
+    ManagerStats st = m.train_adjacency(rng);
+    EXPECT_TRUE(st.nonfinite.empty());
+    EXPECT_TRUE(m.adjacency_trained());
+    EXPECT_FALSE(m.adjacency_due());
+    double a[4] = {-4, 0, -4, 0}, b[4] = {-3, 0, 5, 0}, d[2];
+    m.adjacency_distance(a, b, 2, d);
+    EXPECT_LT(d[0], h.adj_margin_pos + 0.1) << pairs;  // 1 unit apart: adjacent
+    EXPECT_GT(d[1], h.adj_margin_neg - 0.1) << pairs;  // 9 units apart: not
   }
-  for (int rep = 0; rep < 3; ++rep) m.add_trajectory(walk, 37);
-  EXPECT_TRUE(m.adjacency_due());
-  Rng rng(7);
-  ManagerStats st = m.train_adjacency(rng);
-  EXPECT_TRUE(st.nonfinite.empty());
-  EXPECT_TRUE(m.adjacency_trained());
-  EXPECT_FALSE(m.adjacency_due());
-  double a[4] = {-4, 0, -4, 0}, b[4] = {-3, 0, 5, 0}, d[2];
-  m.adjacency_distance(a, b, 2, d);
-  EXPECT_LT(d[0], h.adj_margin_pos + 0.1);  // 1 unit apart: adjacent
-  EXPECT_GT(d[1], h.adj_margin_neg - 0.1);  // 9 units apart: not
-}
-
-// HRAC's MetricDataset: every pair of seen cells once per epoch (adj_pairs_per_epoch 0), the
-// default; it separates the same near and far cells as the sampled deviation does.
-TEST(HRACManager, EveryPairAdjacencyTrainingSeparatesFarCellsFromNearOnes) {
-  pin_compute_threads();
-  HRACSettings h = tiny();
-  h.adj_pairs_per_epoch = 0;
-  h.adj_epochs = 150;  // 19 cells: 171 pairs, 3 batches an epoch
-  HRACManager m(spec2d(), h, 6);
-  std::vector<double> walk;
-  for (int t = 0; t <= 36; ++t) {
-    walk.push_back(-9 + 0.5 * t);
-    walk.push_back(0);
-  }
-  for (int rep = 0; rep < 3; ++rep) m.add_trajectory(walk, 37);
-  Rng rng(7);
-  ManagerStats st = m.train_adjacency(rng);
-  EXPECT_TRUE(st.nonfinite.empty());
-  double a[4] = {-4, 0, -4, 0}, b[4] = {-3, 0, 5, 0}, d[2];
-  m.adjacency_distance(a, b, 2, d);
-  EXPECT_LT(d[0], h.adj_margin_pos + 0.1);
-  EXPECT_GT(d[1], h.adj_margin_neg - 0.1);
 }
 
 // HRAC passes the adjacency network to the manager's actor from step 0: the constraint term is
