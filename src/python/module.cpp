@@ -251,9 +251,10 @@ class PyVecEnv {
   }
 
   // Gymnasium 0.29's same-step autoreset (SB3's VecEnv does the same): a copy whose episode
-  // ended is reset inside this call; the returned observation is the new episode's first, and
-  // infos["final_observation"] holds the ended episode's last (rows where
-  // infos["_final_observation"]).
+  // ended is reset inside this call; the returned observation is the new episode's first. The
+  // last dict holds per-copy arrays (the step's info values, `ended`, and `last_observation`:
+  // each copy's observation before any reset); dgrl/__init__.py's VecEnv lays them out as
+  // SyncVectorEnv's infos, which take Python objects per ended copy.
   py::tuple step(const Array& actions) {
     const EnvSpec& s = vec_->spec();
     const py::ssize_t n = vec_->num_envs();
@@ -288,23 +289,13 @@ class PyVecEnv {
       flipped.mutable_at(i) = v.result.info.flipped;
       ended.mutable_at(i) = v.reset;
     }
-    // final_info: the ended episodes' last info dicts (None for the other rows), as Gymnasium
-    // 0.29 gives them
-    py::list fi;
-    for (py::ssize_t i = 0; i < n; ++i) {
-      const VecStep& v = steps[static_cast<size_t>(i)];
-      fi.append(v.reset ? py::object(info_dict(v.result.info)) : py::object(py::none()));
-    }
-    py::object final_info = py::module_::import("numpy").attr("array")(fi, py::arg("dtype") = "O");
-    py::dict infos;
-    infos["is_success"] = success;
-    infos["distance"] = distance;
-    infos["flipped"] = flipped;
-    infos["final_observation"] = stack(last, s);
-    infos["_final_observation"] = ended;
-    infos["final_info"] = final_info;
-    infos["_final_info"] = ended;
-    return py::make_tuple(stack(next, s), reward, terminated, truncated, infos);
+    py::dict raw;
+    raw["is_success"] = success;
+    raw["distance"] = distance;
+    raw["flipped"] = flipped;
+    raw["ended"] = ended;
+    raw["last_observation"] = stack(last, s);
+    return py::make_tuple(stack(next, s), reward, terminated, truncated, raw);
   }
 
   int num_envs() const { return vec_->num_envs(); }

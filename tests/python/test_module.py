@@ -159,7 +159,9 @@ class VecEnvApi(unittest.TestCase):
             obs, reward, terminated, truncated, infos = vec.step(rng.uniform(-1, 1, (3, 2)))
             self.assertEqual((reward.shape, terminated.dtype), ((3,), np.bool_))
             done = terminated | truncated
-            np.testing.assert_array_equal(infos["_final_observation"], done)
+            # the final_* keys appear only on steps where a copy ended (SyncVectorEnv's infos)
+            np.testing.assert_array_equal(infos.get("_final_observation", np.zeros(3, bool)),
+                                          done)
             ended += int(done.sum())
             trace.append(obs["observation"].copy())
         return np.array(trace), vec, ended
@@ -185,14 +187,13 @@ class VecEnvApi(unittest.TestCase):
                 break
         done = terminated | truncated
         i = int(np.flatnonzero(done)[0])
-        final = infos["final_observation"]
-        self.assertFalse(np.array_equal(final["observation"][i], obs["observation"][i]))
+        final = infos["final_observation"][i]
+        self.assertFalse(np.array_equal(final["observation"], obs["observation"][i]))
         # the ended episode's info belongs to its final observation, not to the new episode's
-        self.assertAlmostEqual(infos["distance"][i],
-                               np.linalg.norm(final["achieved_goal"][i] - final["desired_goal"][i]))
-        self.assertEqual(infos["final_info"][i]["distance"], infos["distance"][i])
-        for j in np.flatnonzero(~done):  # rows that did not end: final = next observation
-            np.testing.assert_array_equal(final["observation"][j], obs["observation"][j])
+        self.assertAlmostEqual(infos["final_info"][i]["distance"],
+                               np.linalg.norm(final["achieved_goal"] - final["desired_goal"]))
+        for j in np.flatnonzero(~done):  # rows that did not end: no final entries
+            self.assertIsNone(infos["final_observation"][j])
             self.assertIsNone(infos["final_info"][j])
         with self.assertRaises(dgrl.Error) as e:
             vec.step(np.zeros((3, 2)))

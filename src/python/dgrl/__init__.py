@@ -85,10 +85,27 @@ def _within(spec, achieved_goal, desired_goal):
     return bool(out) if out.ndim == 0 else out
 
 
-def _reward(core, achieved_goal, desired_goal):
+def _reward(core, spec, achieved_goal, desired_goal):
+    """Rewards for goals of any leading shape, as Gymnasium-Robotics' maze envs compute them
+    (HER relabels (B, T, goal_dim) batches at once): the shapes broadcast, the last axis is the
+    goal; the result has the leading shape, a float for one goal."""
     achieved = _np.asarray(achieved_goal, dtype=_np.float64)
-    out = core.compute_reward(achieved, _np.asarray(desired_goal, dtype=_np.float64))
-    return float(out[0]) if achieved.ndim == 1 else out
+    desired = _np.asarray(desired_goal, dtype=_np.float64)
+    dim = spec["goal_dim"]
+    for what, a in (("achieved_goal", achieved), ("desired_goal", desired)):
+        if a.ndim == 0 or a.shape[-1] != dim:
+            raise Error(f"compute_reward: {what} has shape {a.shape}; its last axis must hold "
+                        f"the {dim} goal values: shape ({dim},), (n, {dim}) or (..., {dim})")
+    try:
+        achieved, desired = _np.broadcast_arrays(achieved, desired)
+    except ValueError:
+        raise Error(f"compute_reward: achieved_goal's rows {achieved.shape[:-1]} and "
+                    f"desired_goal's rows {desired.shape[:-1]} do not broadcast; pass one "
+                    "desired per achieved (or one for all)") from None
+    lead = achieved.shape[:-1]
+    # C++ takes (n, goal_dim) rows; the reshape copies only where broadcasting made views
+    out = core.compute_reward(achieved.reshape(-1, dim), desired.reshape(-1, dim))
+    return float(out[0]) if lead == () else out.reshape(lead)
 
 
 class GoalEnv(_Base):
@@ -120,14 +137,15 @@ class GoalEnv(_Base):
             super().reset(seed=seed)  # seeds self.np_random, as gymnasium.Env expects
         obs = self._core.reset(_seed(seed, not self._seeded), _mode(options, self.mode))
         self._seeded = True
-        return obs, {"is_success": False}
+        return obs, _reset_info()
 
     def step(self, action):
         return self._core.step(_np.asarray(action, dtype=_np.float64))
 
     def compute_reward(self, achieved_goal, desired_goal, info=None):
-        """Rewards of (n, goal_dim) rows (a float for one row), as the env's step gives them."""
-        return _reward(self._core, achieved_goal, desired_goal)
+        """The rewards step() gives, for goals of shape (goal_dim,) (a float), (n, goal_dim) or any
+        (..., goal_dim) (an array of the leading shape)."""
+        return _reward(self._core, self.spec_dict, achieved_goal, desired_goal)
 
     def compute_terminated(self, achieved_goal, desired_goal, info=None):
         """Success, as step()'s ``terminated``: within the task's threshold (gymnasium-robotics'
@@ -157,14 +175,46 @@ class GoalEnv(_Base):
         pass
 
 
+def _reset_info():
+    """The info reset() gives: a new episode has not reached its goal."""
+    return {"is_success": False}
+
+
+# step()'s info keys, in the order GoalEnv.step gives them (src/python/module.cpp)
+_STEP_INFO_KEYS = ("is_success", "distance", "flipped")
+
+
+def _add_info(infos, info, i, n):
+    """Gymnasium 0.29's ``VectorEnv._add_info``: env i's value of each key K into ``infos[K]``
+    (a bool/int/float array for those types, else an object array of None) and True into its
+    mask ``infos["_K"]``; a key seen first here gets arrays of the other envs' defaults."""
+    for key, value in info.items():
+        if key not in infos:
+            kind = type(value)
+            if kind in (bool, int, float) or issubclass(kind, _np.number):
+                infos[key] = _np.zeros(n, dtype=kind)
+            else:
+                infos[key] = _np.full(n, None, dtype=object)
+            infos["_" + key] = _np.zeros(n, dtype=bool)
+        infos[key][i] = value
+        infos["_" + key][i] = True
+    return infos
+
+
 class VecEnv:
     """``num_envs`` copies stepped on ``num_threads`` C++ threads. Copy i is seeded with
     ``VecEnv.env_seed(seed, i)`` (an unseeded first reset draws ``seed`` from OS entropy), so its
-    trajectory is the same for any thread count. A copy whose episode ended restarts inside
-    ``step()`` (Gymnasium 0.29's same-step autoreset): the returned observation is the new
-    episode's first; ``infos["final_observation"]`` and ``infos["final_info"]`` hold the ended
-    episode's last where ``infos["_final_observation"]``. Not a ``gymnasium.vector.VectorEnv``:
-    its spaces are the single ones (``single_observation_space``, ``single_action_space``)."""
+    trajectory is the same for any thread count. Not a ``gymnasium.vector.VectorEnv``: its
+    spaces are the single ones (``single_observation_space``, ``single_action_space``).
+
+    Autoreset and infos are Gymnasium 0.29's ``SyncVectorEnv``'s, so code written for it runs
+    unchanged: a copy whose episode ended restarts inside ``step()``; the returned observation
+    is the new episode's first, while reward, terminated and truncated are the ended step's.
+    ``infos`` holds each info key K as an array over copies with a bool mask ``infos["_K"]``
+    (which copies gave K). An ended copy's entries are its reset's info (``is_success`` False,
+    no ``distance`` or ``flipped``); its last observation and info are at
+    ``infos["final_observation"][i]`` and ``infos["final_info"][i]`` (object arrays, None for
+    copies that go on; both keys only on steps where some copy ended)."""
 
     env_seed = staticmethod(_dgrl._VecEnv.env_seed)
 
@@ -183,13 +233,39 @@ class VecEnv:
     def reset(self, *, seed=None, options=None):
         obs = self._core.reset(_seed(seed, not self._seeded), _mode(options, self.mode))
         self._seeded = True
-        return obs, {"is_success": _np.zeros(self.num_envs, dtype=bool)}
+        infos = {}
+        for i in range(self.num_envs):
+            _add_info(infos, _reset_info(), i, self.num_envs)
+        return obs, infos
 
     def step(self, actions):
-        return self._core.step(_np.asarray(actions, dtype=_np.float64))
+        obs, reward, terminated, truncated, raw = self._core.step(
+            _np.asarray(actions, dtype=_np.float64))
+        return obs, reward, terminated, truncated, self._infos(raw)
+
+    def _infos(self, raw):
+        """SyncVectorEnv.step_wait's infos from C++'s per-copy arrays (the step's values for
+        every copy, ``ended`` and ``last_observation``): the step's info for copies that go on,
+        then for each ended copy its reset's info with final_observation and final_info, added
+        as ``_add_info`` adds one env's dict (only the ended copies loop in Python)."""
+        n, ended = self.num_envs, raw["ended"]
+        going = ~ended
+        infos = {}
+        if going.any():
+            for key in _STEP_INFO_KEYS:
+                infos[key] = _np.where(going, raw[key], _np.zeros((), dtype=raw[key].dtype))
+                infos["_" + key] = going.copy()
+        last = raw["last_observation"]
+        for i in _np.flatnonzero(ended):
+            info = _reset_info()
+            info["final_observation"] = {k: last[k][i].copy() for k in last}
+            info["final_info"] = {k: raw[k][i].item() for k in _STEP_INFO_KEYS}
+            _add_info(infos, info, i, n)
+        return infos
 
     def compute_reward(self, achieved_goal, desired_goal, info=None):
-        return _reward(self._core, achieved_goal, desired_goal)
+        """As ``GoalEnv.compute_reward``: any leading shape."""
+        return _reward(self._core, self.spec_dict, achieved_goal, desired_goal)
 
     def close(self):
         pass
@@ -282,8 +358,11 @@ def make(name, **kwargs):
 
 
 def register():
-    """Registers every task with gymnasium as ``dgrl/<name>-v0`` (``gymnasium.make`` then builds
-    it, with the keyword arguments of ``GoalEnv``) and returns the ids."""
+    """Registers every task with gymnasium as ``dgrl/<name>-v0`` with its
+    ``max_episode_steps`` (the default protocol's), so ``gymnasium.make`` wraps it in the
+    TimeLimit of the task and ``env.spec.max_episode_steps`` says the limit, as for Gymnasium's
+    own envs; keyword arguments of ``gymnasium.make`` go to ``GoalEnv`` (a protocol with another
+    limit: pass ``max_episode_steps`` to ``gymnasium.make`` too). Returns the ids."""
     if _gym is None:
         raise Error("register: gymnasium is not installed; pip install gymnasium, or use "
                     "dgrl.make(name) directly")
@@ -291,6 +370,8 @@ def register():
     for name in env_names():
         env_id = f"dgrl/{name}-v0"
         if env_id not in _gym.registry:
-            _gym.register(id=env_id, entry_point=GoalEnv, kwargs={"name": name})
+            limit = _dgrl._Env(name).spec()["max_episode_steps"]
+            _gym.register(id=env_id, entry_point=GoalEnv, max_episode_steps=int(limit),
+                          kwargs={"name": name})
         ids.append(env_id)
     return ids
