@@ -45,6 +45,60 @@ std::string point_text(const std::vector<double>& p) {
   return s + ")";
 }
 
+// Caption text is laid out here, not by the viewer: SVG 1.1 text does not wrap, and the width
+// of a line depends on the font the viewer has for "sans-serif" (rsvg-convert on Debian takes
+// DejaVu Sans, wider than Arial or Helvetica). A line gets at most as many characters as fit at
+// a conservative average advance in em: DejaVu Sans's digits are 0.64 em wide, and bold text
+// runs about a tenth wider; mixed text averages below these.
+constexpr double kCharEm = 0.65, kBoldCharEm = 0.75;
+
+size_t chars_that_fit(double width_px, double font_px, double em) {
+  return static_cast<size_t>(std::max(8.0, std::floor(width_px / (font_px * em))));
+}
+
+// UTF-8 code points, the unit of chars_that_fit (a continuation byte starts no character).
+size_t code_points(const std::string& s) {
+  return static_cast<size_t>(
+      std::count_if(s.begin(), s.end(), [](char c) { return (c & 0xC0) != 0x80; }));
+}
+
+// The first n code points of s.
+std::string first_code_points(const std::string& s, size_t n) {
+  size_t i = 0, seen = 0;
+  for (; i < s.size(); ++i)
+    if ((s[i] & 0xC0) != 0x80 && seen++ == n) break;
+  return s.substr(0, i);
+}
+
+// `text` broken at spaces into lines of at most max_chars code points (a longer word is cut),
+// at most max_lines of them: what does not fit ends the last line with an ellipsis.
+std::vector<std::string> wrap(const std::string& text, size_t max_chars, size_t max_lines) {
+  std::vector<std::string> words;
+  std::istringstream in(text);
+  for (std::string w; in >> w;) {
+    while (code_points(w) > max_chars) {
+      const std::string head = first_code_points(w, max_chars);
+      words.push_back(head);
+      w.erase(0, head.size());
+    }
+    words.push_back(w);
+  }
+  std::vector<std::string> lines;
+  for (const std::string& w : words) {
+    if (!lines.empty() && code_points(lines.back()) + 1 + code_points(w) <= max_chars)
+      lines.back() += " " + w;
+    else
+      lines.push_back(w);
+  }
+  if (lines.size() > max_lines) {
+    lines.resize(max_lines);
+    std::string& last = lines.back();
+    if (code_points(last) + 1 > max_chars) last = first_code_points(last, max_chars - 1);
+    last += "\xE2\x80\xA6";  // U+2026, the ellipsis
+  }
+  return lines;
+}
+
 double gx(const GraphNode& n) { return n.mean_goal.empty() ? 0.0 : n.mean_goal[0]; }
 double gy(const GraphNode& n) { return n.mean_goal.size() < 2 ? 0.0 : n.mean_goal[1]; }
 
@@ -135,20 +189,6 @@ std::string graph_to_svg(const GoalGraph& g, const MazeSpec* maze, const SvgOpti
     return kPalette[n.code[opt.color_group] % kPaletteSize];
   };
 
-  // legend and caption go below the map; lay them out first to know the height
-  std::map<int, int> group_values;  // code[color_group] -> nodes with it
-  for (const GraphNode& n : g.nodes()) ++group_values[n.code[opt.color_group]];
-  constexpr double kRow = 16, kEntryW = 56, kCaptionRow = 18;
-  const int per_row = std::max(1, static_cast<int>((opt.width - 2 * m) / kEntryW));
-  const int entries = std::min(static_cast<int>(group_values.size()), kMaxLegendEntries);
-  const int more = static_cast<int>(group_values.size()) - entries;
-  const int legend_rows =
-      g.num_nodes() == 0 ? 0 : 1 + (entries + (more > 0) + per_row - 1) / per_row;
-  const double legend_top = m + map_h + 12;
-  const double caption_top = legend_top + legend_rows * kRow + 6;
-  const int caption_rows = 1 + !opt.title.empty();
-  const double height = caption_top + caption_rows * kCaptionRow + m / 2;
-
   // the usable edges to draw, in index order (the most observed max_edges of them)
   std::vector<int> drawn;
   for (int e = 0; e < g.num_edges(); ++e)
@@ -162,6 +202,33 @@ std::string graph_to_svg(const GoalGraph& g, const MazeSpec* maze, const SvgOpti
     drawn.resize(static_cast<size_t>(opt.max_edges));
     std::sort(drawn.begin(), drawn.end());
   }
+
+  // legend and caption go below the map; lay them out first to know the height
+  std::map<int, int> group_values;  // code[color_group] -> nodes with it
+  for (const GraphNode& n : g.nodes()) ++group_values[n.code[opt.color_group]];
+  constexpr double kRow = 16, kEntryW = 56, kCaptionRow = 18;
+  const int per_row = std::max(1, static_cast<int>((opt.width - 2 * m) / kEntryW));
+  const int entries = std::min(static_cast<int>(group_values.size()), kMaxLegendEntries);
+  const int more = static_cast<int>(group_values.size()) - entries;
+  const int legend_rows =
+      g.num_nodes() == 0 ? 0 : 1 + (entries + (more > 0) + per_row - 1) / per_row;
+  const double legend_top = m + map_h + 12;
+  const double caption_top = legend_top + legend_rows * kRow + 6;
+  // the caption: the title (bold 14 px) and the counts (11 px), each wrapped to the map's width
+  const double text_w = opt.width - 2 * m;
+  const std::vector<std::string> title_lines =
+      wrap(opt.title, chars_that_fit(text_w, 14, kBoldCharEm), 3);
+  const std::string counts =
+      std::to_string(g.num_nodes()) + " nodes, " + std::to_string(usable) + " of " +
+      std::to_string(g.num_edges()) + " edges usable" +
+      (static_cast<long long>(drawn.size()) < usable
+           ? " (the " + std::to_string(drawn.size()) + " most observed drawn)"
+           : "") +
+      (opt.plan.empty() ? "" : ", plan of " + std::to_string(opt.plan.size()) + " nodes") +
+      (maze ? ", maze " + maze->name : "");
+  const std::vector<std::string> count_lines = wrap(counts, chars_that_fit(text_w, 11, kCharEm), 3);
+  const int caption_rows = static_cast<int>(title_lines.size() + count_lines.size());
+  const double height = caption_top + caption_rows * kCaptionRow + m / 2;
 
   std::ostringstream os;
   os.imbue(std::locale::classic());  // integers too: no digit grouping from a global locale
@@ -314,19 +381,20 @@ std::string graph_to_svg(const GoalGraph& g, const MazeSpec* maze, const SvgOpti
 
   os << "<g class=\"caption\">\n";
   double cy = caption_top;
-  if (!opt.title.empty()) {
+  const auto caption_line = [&](const std::string& line, const std::string& full,
+                                const char* style) {
     cy += kCaptionRow;
-    os << "<text x=\"" << px(m) << "\" y=\"" << px(cy - 4)
-       << "\" font-size=\"14\" font-weight=\"bold\">" << xml_escape(opt.title) << "</text>\n";
-  }
-  cy += kCaptionRow;
-  os << "<text x=\"" << px(m) << "\" y=\"" << px(cy - 4) << "\" font-size=\"11\" fill=\"#555\">"
-     << g.num_nodes() << " nodes, " << usable << " of " << g.num_edges() << " edges usable"
-     << (static_cast<long long>(drawn.size()) < usable
-             ? " (the " + std::to_string(drawn.size()) + " most observed drawn)"
-             : "")
-     << (opt.plan.empty() ? "" : ", plan of " + std::to_string(opt.plan.size()) + " nodes")
-     << (maze ? ", maze " + xml_escape(maze->name) : "") << "</text>\n";
+    os << "<text x=\"" << px(m) << "\" y=\"" << px(cy - 4) << "\" " << style << ">"
+       << xml_escape(line);
+    // a line cut short keeps the whole text as its hover title
+    if (line.size() >= 3 && line.compare(line.size() - 3, 3, "\xE2\x80\xA6") == 0)
+      os << "<title>" << xml_escape(full) << "</title>";
+    os << "</text>\n";
+  };
+  for (const std::string& line : title_lines)
+    caption_line(line, opt.title, "class=\"title\" font-size=\"14\" font-weight=\"bold\"");
+  for (const std::string& line : count_lines)
+    caption_line(line, counts, "class=\"counts\" font-size=\"11\" fill=\"#555\"");
   os << "</g>\n";
   os << "</svg>\n";
   return os.str();

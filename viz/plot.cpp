@@ -414,8 +414,6 @@ std::string plot_svg(const std::vector<CurveGroup>& groups, const PlotOptions& o
       std::string points;
       for (size_t i = 0; i <= last; ++i)
         points += (i ? " " : "") + px(X(st.x[i])) + "," + px(Y(y[i]));
-      // one point: repeat it, so the round cap draws a dot
-      if (st.x.size() == 1) points += " " + points;
       return points;
     };
     const std::string at_last = "last point " + format_steps(st.x[last]) + " steps: ";
@@ -435,6 +433,13 @@ std::string plot_svg(const std::vector<CurveGroup>& groups, const PlotOptions& o
        << xml_escape(label + ": mean\n" + at_last + "mean " + num(st.mean[last]) + ci_last +
                      " over " + std::to_string(st.n[last]) + " seeds")
        << "</title></polyline>\n";
+    // one evaluation point is a polyline of zero length, which renderers draw as nothing
+    // (a round cap on a zero-length line is not drawn by every one): a filled dot instead
+    if (st.x.size() == 1) {
+      os << "<circle class=\"point\" cx=\"" << px(X(st.x[0])) << "\" cy=\"" << px(Y(st.mean[0]))
+         << "\" r=\"" << px(std::max(3.0, 1.5 * opt.line_width)) << "\" fill=\"" << color
+         << "\" stroke=\"none\"/>\n";
+    }
 
     if (static_cast<int>(st.x.size()) <= opt.max_hover_points) {
       os << "<g class=\"hover\" fill=\"#000000\" fill-opacity=\"0\">\n";

@@ -207,12 +207,28 @@ void graphs_section(std::ostringstream& os, const ReportInput& in) {
   os << "</section>\n";
 }
 
+std::string group_label(const CodebookUsage& u, size_t g) {
+  return u.group.empty() ? "group " + std::to_string(g) : u.group;
+}
+
+// Pixels an 11 px sans-serif label takes at most: code points at 0.65 em, a conservative
+// average advance for DejaVu Sans (rsvg-convert's sans-serif on Debian, wider than Arial).
+int label_px(const std::string& s) {
+  const auto chars = std::count_if(s.begin(), s.end(), [](char c) { return (c & 0xC0) != 0x80; });
+  return static_cast<int>(std::ceil(static_cast<double>(chars) * 11 * 0.65));
+}
+
 // Horizontal bars, one per group: a grey track for the group's size, the used part in colour.
+// The label column is as wide as the longest label needs: right-aligned labels ("group 3
+// (perplexity 12.41)") wider than the column would run off the picture's left edge.
 std::string codebook_svg(const std::vector<CodebookUsage>& codebook) {
-  constexpr int kRow = 18, kLabelW = 96, kBarW = 220, kTextW = 110, kTop = 4;
-  int max_used = 1;
-  for (const CodebookUsage& u : codebook) max_used = std::max(max_used, u.used);
-  const int width = kLabelW + kBarW + kTextW,
+  constexpr int kRow = 18, kBarW = 220, kTextW = 110, kTop = 4, kPad = 6;
+  int max_used = 1, label_w = 96;
+  for (size_t g = 0; g < codebook.size(); ++g) {
+    max_used = std::max(max_used, codebook[g].used);
+    label_w = std::max(label_w, kPad + label_px(group_label(codebook[g], g)) + kPad);
+  }
+  const int width = label_w + kBarW + kTextW,
             height = kTop * 2 + kRow * static_cast<int>(codebook.size());
   std::ostringstream os;
   os.imbue(std::locale::classic());
@@ -226,15 +242,14 @@ std::string codebook_svg(const std::vector<CodebookUsage>& codebook) {
         u.size > 0 ? static_cast<double>(u.used) / u.size : static_cast<double>(u.used) / max_used;
     const std::string text = u.size > 0 ? std::to_string(u.used) + " of " + std::to_string(u.size)
                                         : std::to_string(u.used) + " used";
-    os << "<g class=\"bar\"><title>"
-       << esc((u.group.empty() ? "group " + std::to_string(g) : u.group) + ": " + text +
-              " codes used")
-       << "</title><text x=\"" << kLabelW - 6 << "\" y=\"" << y + 12 << "\" text-anchor=\"end\">"
-       << esc(u.group.empty() ? "group " + std::to_string(g) : u.group) << "</text><rect x=\""
-       << kLabelW << "\" y=\"" << y + 3 << "\" width=\"" << kBarW
-       << "\" height=\"12\" fill=\"#eeeeee\"/><rect class=\"used\" x=\"" << kLabelW << "\" y=\""
+    const std::string label = group_label(u, g);
+    os << "<g class=\"bar\"><title>" << esc(label + ": " + text + " codes used")
+       << "</title><text x=\"" << label_w - kPad << "\" y=\"" << y + 12
+       << "\" text-anchor=\"end\">" << esc(label) << "</text><rect x=\""
+       << label_w << "\" y=\"" << y + 3 << "\" width=\"" << kBarW
+       << "\" height=\"12\" fill=\"#eeeeee\"/><rect class=\"used\" x=\"" << label_w << "\" y=\""
        << y + 3 << "\" width=\"" << px(kBarW * f) << "\" height=\"12\" fill=\"" << kBarColor
-       << "\"/><text x=\"" << kLabelW + kBarW + 6 << "\" y=\"" << y + 12 << "\">" << esc(text)
+       << "\"/><text x=\"" << label_w + kBarW + 6 << "\" y=\"" << y + 12 << "\">" << esc(text)
        << "</text></g>\n";
   }
   os << "</svg>";

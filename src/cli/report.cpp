@@ -39,6 +39,26 @@ void collect_media(const std::string& dir, const std::string& run, ReportInput* 
   }
 }
 
+// The caption names only the lines the picture has (graph_to_svg marks them by class). An
+// episode can have a trajectory and no plan: EpisodeTrace keeps only the paths searches found,
+// and on a young graph every search may fail. A 6k-step PointMaze-U run is one: its 500
+// evaluation searches all failed (the planner's failures equal its searches), as the part of
+// the graph around the start does not yet reach the goal's node, so its plans.jsonl holds no
+// plan. No episode is traced for a graph without nodes.
+std::string graph_caption(const std::string& svg, long long steps, int episode) {
+  const bool plan = svg.find("<polyline class=\"plan\"") != std::string::npos;
+  const bool trajectory = svg.find("<polyline class=\"trajectory\"") != std::string::npos;
+  std::string text = "goal graph at step " + std::to_string(steps) + " over the maze";
+  const std::string ep = "evaluation episode " + std::to_string(episode);
+  if (plan)
+    text += "; the pink line is the planner's first path in " + ep +
+            (trajectory ? ", the dark line the agent's trajectory" : "");
+  else if (trajectory)
+    text += "; the dark line is the agent's trajectory in " + ep +
+            ", in which the planner found no path to the goal (so no plan is drawn)";
+  return text;
+}
+
 }  // namespace
 
 int report(const ReportCommand& c) {
@@ -57,10 +77,7 @@ int report(const ReportCommand& c) {
     if (file_exists(dir + "/final_eval.json"))
       r.final_eval = nlohmann::json::parse(read_file(dir + "/final_eval.json"));
     r.graph_svg = graph_picture(*t, c.plan_episode, 0);
-    r.graph_caption = "goal graph at step " + std::to_string(t->steps()) +
-                      " over the maze; the pink line is the planner's first path in evaluation "
-                      "episode " +
-                      std::to_string(c.plan_episode) + ", the dark line the agent's trajectory";
+    r.graph_caption = graph_caption(r.graph_svg, t->steps(), c.plan_episode);
     VQStats vs = t->agent().vq_stats();
     for (size_t k = 0; k < vs.used_codes.size(); ++k)
       r.codebook.push_back(

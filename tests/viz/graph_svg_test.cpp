@@ -198,6 +198,81 @@ TEST(GraphSvg, BadOptionsAreErrors) {
   EXPECT_NE(error_of([&] { graph_to_svg(g, nullptr, start); }).find("start"), std::string::npos);
 }
 
+// Code points of a caption line and its y, for every <text> of the caption group.
+struct CaptionLine {
+  std::string text, attrs;
+  double y = 0;
+};
+std::vector<CaptionLine> caption_lines(const std::string& svg) {
+  std::vector<CaptionLine> out;
+  const std::string group = svg.substr(svg.find("<g class=\"caption\">"));
+  for (size_t at = group.find("<text "); at != std::string::npos;
+       at = group.find("<text ", at + 1)) {
+    CaptionLine c;
+    const size_t open_end = group.find('>', at);
+    c.attrs = group.substr(at, open_end - at);
+    const size_t close = group.find_first_of("<", open_end + 1);
+    c.text = group.substr(open_end + 1, close - open_end - 1);
+    const size_t y = c.attrs.find(" y=\"");
+    c.y = std::stod(c.attrs.substr(y + 4));
+    out.push_back(c);
+  }
+  return out;
+}
+
+size_t code_points(const std::string& s) {
+  size_t n = 0;
+  for (char c : s) n += (c & 0xC0) != 0x80;
+  return n;
+}
+
+TEST(GraphSvg, ALongTitleWrapsWithinThePictureWidth) {
+  // a report's title: task, step, colour group and the traced episode
+  const std::string title =
+      "pointmaze-u at step 6000, colour: code group 0; eval episode 0: failure in 300 steps "
+      "(first of 0 plans)";
+  SvgOptions opt;
+  opt.width = 600;
+  opt.title = title;
+  const GoalGraph g = maze_graph();
+  const std::string svg = graph_to_svg(g, nullptr, opt);
+  const std::vector<CaptionLine> lines = caption_lines(svg);
+  std::string joined;
+  int title_lines = 0;
+  for (const CaptionLine& c : lines) {
+    const bool bold = c.attrs.find("font-weight=\"bold\"") != std::string::npos;
+    const double font = bold ? 14 : 11;
+    // within the margins at 0.75 em (bold) or 0.65 em per character: wider than DejaVu Sans,
+    // rsvg-convert's sans-serif, sets such text
+    EXPECT_LE(code_points(c.text) * font * (bold ? 0.75 : 0.65), opt.width - 2.0 * opt.margin)
+        << c.text;
+    if (bold) joined += (title_lines++ ? " " : "") + c.text;
+  }
+  EXPECT_GE(title_lines, 2);
+  EXPECT_EQ(joined, title);  // broken at spaces, nothing lost
+  // every line inside the picture, one below the other
+  const double height = std::stod(svg.substr(svg.find("height=\"") + 8));
+  for (size_t i = 1; i < lines.size(); ++i) EXPECT_GT(lines[i].y, lines[i - 1].y);
+  EXPECT_LT(lines.back().y, height);
+  EXPECT_NE(lines.back().text.find("4 nodes, 3 of 4 edges usable"), std::string::npos);
+}
+
+TEST(GraphSvg, ATitleBeyondThreeLinesEndsInAnEllipsisWithTheWholeTextOnHover) {
+  SvgOptions opt;
+  opt.width = 300;
+  for (int k = 0; k < 40; ++k) opt.title += "word" + std::to_string(k) + " ";
+  opt.title += "a-very-long-run-directory-name-without-any-space-in-it-at-all";
+  const std::string svg = graph_to_svg(maze_graph(), nullptr, opt);
+  int bold = 0;
+  for (const CaptionLine& c : caption_lines(svg)) {
+    if (c.attrs.find("font-weight=\"bold\"") == std::string::npos) continue;
+    ++bold;
+    EXPECT_LE(code_points(c.text) * 14 * 0.75, opt.width - 2.0 * opt.margin) << c.text;
+  }
+  EXPECT_EQ(bold, 3);
+  EXPECT_NE(svg.find("\xE2\x80\xA6<title>word0 word1 "), std::string::npos) << svg;
+}
+
 TEST(GraphSvg, EmptyAndSingleNodeGraphs) {
   const std::string empty = graph_to_svg(GoalGraph(2));
   EXPECT_EQ(empty.rfind("<svg", 0), 0u);

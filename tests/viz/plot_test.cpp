@@ -211,6 +211,16 @@ TEST(PlotSvg, EmptyGroupsAndNoData) {
   // a single point still draws (a dot), and a flat curve still gets a y range
   const std::string dot = plot_svg({{"one", {{{5000}, {0.5}}}}}, {});
   EXPECT_EQ(count(dot, "class=\"mean\""), 1);
+  // a line through one point has no length: a filled dot in the group's colour marks it
+  ASSERT_EQ(count(dot, "<circle class=\"point\""), 1) << dot;
+  const size_t at = dot.find("<circle class=\"point\"");
+  const std::string point = dot.substr(at, dot.find("/>", at) - at);
+  EXPECT_NE(point.find("fill=\"#4e79a7\""), std::string::npos) << point;
+  EXPECT_NE(point.find(" r=\"3\""), std::string::npos) << point;  // 1.5 * line_width 2
+  // inside the axes (the marker is in the clipped curves group, like the lines)
+  EXPECT_LT(dot.find("<g class=\"curves\""), at);
+  // curves of two points or more are lines and get no marker
+  EXPECT_EQ(count(plot_svg(two_groups(), {}), "class=\"point\""), 0);
   EXPECT_EQ(dot.find("nan"), std::string::npos);
   EXPECT_EQ(dot.find("inf"), std::string::npos);
 }

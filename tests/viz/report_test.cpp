@@ -186,6 +186,28 @@ TEST(Report, InlinesSvgAndCharts) {
   EXPECT_NE(configs.find("<summary>config.yaml</summary><pre>env: point-u\n"), std::string::npos);
 }
 
+TEST(Report, CodebookLabelsFitTheirColumn) {
+  // the CLI's labels: right-aligned, so a column narrower than the text cuts it at the left
+  ReportInput in = sample();
+  in.runs[0].codebook = {{"group 0 (perplexity 12.34)", 12, 16},
+                         {"group 11 (perplexity 101.50)", 3, 16}};
+  const std::string codebook = section(report_html(in), "codebook");
+  for (const std::string& label :
+       {std::string("group 0 (perplexity 12.34)"), std::string("group 11 (perplexity 101.50)")}) {
+    const size_t end = codebook.find(">" + label + "</text>");
+    ASSERT_NE(end, std::string::npos) << codebook;
+    const size_t open = codebook.rfind("<text x=\"", end);
+    const double right = std::stod(codebook.substr(open + 9));
+    // 0.65 em per character at 11 px is wider than DejaVu Sans (rsvg-convert's sans-serif)
+    EXPECT_GE(right - label.size() * 11 * 0.65, 0) << label;
+    // the bars start right of the labels
+    const size_t bar = codebook.find("<rect x=\"", end);
+    EXPECT_GT(std::stod(codebook.substr(bar + 9)), right) << label;
+  }
+  // short labels keep the narrow column: the bar of 12 of 16 is still 165 px
+  EXPECT_NE(section(report_html(sample()), "codebook").find("<rect x=\"96\""), std::string::npos);
+}
+
 TEST(Report, MediaAsDataUris) {
   ReportInput in = sample();
   in.images = {{"frame <0>", "\x89PNG\r\n\x1a\n", ""}, {"a jpeg", "\xff\xd8\xff", "image/jpeg"}};
