@@ -437,7 +437,7 @@ std::string plot_svg(const std::vector<CurveGroup>& groups, const PlotOptions& o
     // (a round cap on a zero-length line is not drawn by every one): a filled dot instead
     if (st.x.size() == 1) {
       os << "<circle class=\"point\" cx=\"" << px(X(st.x[0])) << "\" cy=\"" << px(Y(st.mean[0]))
-         << "\" r=\"" << px(std::max(3.0, 1.5 * opt.line_width)) << "\" fill=\"" << color
+         << "\" r=\"" << px(std::max(4.0, 2 * opt.line_width)) << "\" fill=\"" << color
          << "\" stroke=\"none\"/>\n";
     }
 

@@ -216,7 +216,7 @@ TEST(PlotSvg, EmptyGroupsAndNoData) {
   const size_t at = dot.find("<circle class=\"point\"");
   const std::string point = dot.substr(at, dot.find("/>", at) - at);
   EXPECT_NE(point.find("fill=\"#4e79a7\""), std::string::npos) << point;
-  EXPECT_NE(point.find(" r=\"3\""), std::string::npos) << point;  // 1.5 * line_width 2
+  EXPECT_NE(point.find(" r=\"4\""), std::string::npos) << point;  // 2 * line_width 2
   // inside the axes (the marker is in the clipped curves group, like the lines)
   EXPECT_LT(dot.find("<g class=\"curves\""), at);
   // curves of two points or more are lines and get no marker
