@@ -282,8 +282,11 @@ int sweep(const std::string& file, const SweepOptions& o, const std::string& exe
       std::printf("[sweep] %zu runs still queued in job %s; nothing new to submit\n", queued.size(),
                   trim_id(read_file(p.out + "/slurm/job_id")).c_str());
     if (!todo.empty()) slurm_submit(file, p.out, p.runs, todo, o, exe);
-    if (!o.wait) return 0;
-    slurm_wait(p.out, p.runs);
+    // still in the queue: the summary comes with --wait or a call once the array is done
+    if (o.wait)
+      slurm_wait(p.out, p.runs);
+    else if (!todo.empty() || !queued.empty())
+      return 0;
     command += " --backend slurm";
   } else {
     run_local(p, o.jobs, exe, &skipped);
