@@ -26,7 +26,7 @@ double since(Clock::time_point t0) {
 LowLevelSettings effective_low(const RunConfig& cfg) {
   LowLevelSettings l = cfg.low;
   // the graph needs codes, so the quantizer is trained whenever the planner may be used
-  if (cfg.high_level == "graph") l.train_quantizer = true;
+  if (parse_high_level(cfg.high_level) == HighLevelKind::kGraph) l.train_quantizer = true;
   return l;
 }
 
@@ -34,6 +34,7 @@ LowLevelSettings effective_low(const RunConfig& cfg) {
 
 Trainer::Trainer(const RunConfig& cfg, const std::string& run_dir, bool fresh)
     : cfg_(cfg),
+      kind_(parse_high_level(cfg.high_level)),
       store_(run_dir),
       explore_rng_(derive_seed(cfg.seed, "explore")),
       sample_rng_(derive_seed(cfg.seed, "sampling")) {
@@ -43,7 +44,7 @@ Trainer::Trainer(const RunConfig& cfg, const std::string& run_dir, bool fresh)
   graph_ = std::make_unique<GraphBuilder>(cfg_, *env_);
   replay_ = std::make_unique<ReplayBuffer>(spec, cfg_.replay);
   agent_ = make_low_level(spec, effective_low(cfg_), cfg_.seed);
-  if (cfg_.high_level == "learned")
+  if (kind_ == HighLevelKind::kLearned)
     manager_ = std::make_unique<HRACManager>(spec, cfg_.hrac, cfg_.seed);
   // a throwaway planner validates the planner settings now rather than at the first episode
   GraphPlanner{graph_->graph(), cfg_.planner};
@@ -56,7 +57,7 @@ Trainer::Trainer(const RunConfig& cfg, const std::string& run_dir, bool fresh)
   s_.next_ckpt = cfg_.train.checkpoint_interval;
   s_.next_graph = std::max(cfg_.train.graph_interval, cfg_.train.warmup_steps);
   log_.set_columns(metric_columns(
-      manager_ != nullptr, cfg_.high_level == "graph" && cfg_.planner.explore_random_steps > 0,
+      manager_ != nullptr, kind_ == HighLevelKind::kGraph && cfg_.planner.explore_random_steps > 0,
       spec.can_flip));
   log_.set_run_dir(run_dir);
   log_.add_writer(std::make_unique<CsvWriter>(store_.path("metrics.csv")));
@@ -208,13 +209,13 @@ std::vector<std::string> Trainer::override_planner(const std::vector<std::string
                                   store_.dir());
 }
 
-std::unique_ptr<HighLevelController> Trainer::make_controller(const std::string& name) {
+std::unique_ptr<HighLevel> Trainer::make_controller(const std::string& name) {
   return make_high_level(name, graph(), *agent_, cfg_.planner, geometry(), manager_.get());
 }
 
-std::unique_ptr<HighLevelController> Trainer::training_controller() {
-  return make_high_level(cfg_.high_level, graph(), *agent_, cfg_.planner, geometry(),
-                         manager_.get(), &explore_rng_);
+std::unique_ptr<HighLevel> Trainer::training_controller() {
+  return make_high_level(kind_, graph(), *agent_, cfg_.planner, geometry(), manager_.get(),
+                         &explore_rng_);
 }
 
 void Trainer::eval_and_log() {
@@ -269,7 +270,7 @@ RunSummary Trainer::run(long long stop_after_steps) {
   Vec action(ad);
   auto run_t0 = Clock::now();
   double total_at_start = s_.time.total;
-  UpdateSchedule updates(cfg_, *replay_, *agent_, manager_.get(), sample_rng_, s_);
+  UpdateSchedule updates(cfg_, *replay_, *agent_, sample_rng_, s_);
 
   while (s_.step < ts.total_steps) {
     try {
@@ -325,7 +326,7 @@ RunSummary Trainer::run(long long stop_after_steps) {
         ++s_.roll_steps;
         const bool episode_end =
             (res.terminated && ts.end_on_success) || res.truncated || s_.step >= ts.total_steps;
-        hl->observe(action, res.reward, res.obs, res.terminated, episode_end);
+        hl->observe({action, res.reward, res.obs, res.terminated, episode_end});
         obs = res.obs;
         ep.actions.insert(ep.actions.end(), action.begin(), action.end());
         if (step_goals)
@@ -336,11 +337,11 @@ RunSummary Trainer::run(long long stop_after_steps) {
         success = success || res.info.is_success;
         flipped = res.info.flipped;
 
-        updates.after_step();
+        updates.after_step(*hl);
         if (episode_end) break;
       }
       replay_->add(ep);
-      updates.after_episode(ep.steps);
+      updates.after_episode(ep.steps, *hl);
       ++s_.episodes;
       ++s_.roll_episodes;
       s_.roll_successes += success;
@@ -348,7 +349,7 @@ RunSummary Trainer::run(long long stop_after_steps) {
       s_.time.total = total_at_start + since(run_t0);
 
       // periodic work happens between episodes, so a checkpoint never splits an episode
-      updates.between_episodes();
+      updates.between_episodes(*hl);
       if (s_.step >= s_.next_graph) {
         auto tg = Clock::now();
         rebuild_graph();

@@ -104,7 +104,9 @@ class Trainer {
   // manager and planner settings, as evaluate() runs it: for callers that step an env
   // themselves (the Python module's Agent). It refers to this Trainer's state, so it must not
   // outlive it; throws dgrl::Error for an unknown name or "learned" without a manager.
-  std::unique_ptr<HighLevelController> make_controller(const std::string& name);
+  std::unique_ptr<HighLevel> make_controller(const std::string& name);
+  // the high level the run trains with (config high_level, parsed once)
+  HighLevelKind high_level_kind() const { return kind_; }
 
  private:
   Trainer(const RunConfig& cfg, const std::string& run_dir, bool fresh);
@@ -121,9 +123,10 @@ class Trainer {
   // A guard saw a NaN/Inf at `step`: throws RunStopped, or rolls back to the last checkpoint.
   void recover(const std::string& what, long long step);
   // the training high level (it draws from the exploration stream)
-  std::unique_ptr<HighLevelController> training_controller();
+  std::unique_ptr<HighLevel> training_controller();
 
   RunConfig cfg_;
+  HighLevelKind kind_;  // cfg_.high_level, parsed (the config table already checked the name)
   std::vector<std::string> hash_keys_;  // config keys the checkpoints' config hash covers
   RunStore store_;
   std::unique_ptr<GoalEnv> env_;

@@ -13,35 +13,41 @@ double since(Clock::time_point t0) {
 }  // namespace
 
 UpdateSchedule::UpdateSchedule(const RunConfig& cfg, ReplayBuffer& replay, LowLevelAgent& agent,
-                               HRACManager* manager, Rng& rng, TrainState& s)
-    : cfg_(cfg), replay_(replay), agent_(agent), manager_(manager), rng_(rng), s_(s) {}
+                               Rng& rng, TrainState& s)
+    : cfg_(cfg), replay_(replay), agent_(agent), rng_(rng), s_(s) {}
 
-void UpdateSchedule::after_step() {
+void UpdateSchedule::after_step(HighLevel& hl) {
   if (cfg_.train.update_schedule == "episode" || s_.step < cfg_.train.warmup_steps ||
       replay_.transitions() == 0)
     return;
   auto tu = Clock::now();
   update_low(cfg_.train.updates_per_step);
-  if (manager_ && s_.step % cfg_.hrac.k == 0) update_manager(cfg_.hrac.updates_per_proposal);
+  UpdateTick tick;
+  tick.point = UpdateTick::kStep;
+  tick.step = s_.step;
+  update_high(hl, tick);
   s_.time.update += since(tu);
 }
 
-void UpdateSchedule::after_episode(int steps) {
+void UpdateSchedule::after_episode(int steps, HighLevel& hl) {
   if (cfg_.train.update_schedule != "episode" || s_.step < cfg_.train.warmup_steps) return;
   auto tu = Clock::now();
   update_low(cfg_.train.updates_per_step * steps);
-  if (manager_)
-    update_manager(((steps + cfg_.hrac.k - 1) / cfg_.hrac.k) * cfg_.hrac.updates_per_proposal);
+  UpdateTick tick;
+  tick.point = UpdateTick::kEpisodeEnd;
+  tick.step = s_.step;
+  tick.episode_steps = steps;
+  update_high(hl, tick);
   s_.time.update += since(tu);
 }
 
-void UpdateSchedule::between_episodes() {
-  if (!manager_ || !manager_->adjacency_due()) return;
+void UpdateSchedule::between_episodes(HighLevel& hl) {
   auto ta = Clock::now();
-  ManagerStats as = manager_->train_adjacency(rng_);
-  if (!as.nonfinite.empty()) throw NonFinite{as.nonfinite, s_.step};
-  s_.last_manager.adjacency_loss = as.adjacency_loss;
-  s_.time.update += since(ta);
+  UpdateTick tick;
+  tick.point = UpdateTick::kBetweenEpisodes;
+  tick.step = s_.step;
+  // only periodic work done counts as update time (a learned high level's adjacency training)
+  if (update_high(hl, tick).adjacency) s_.time.update += since(ta);
 }
 
 // n low-level updates, in whole updates: the fraction is carried to the next call
@@ -59,14 +65,13 @@ void UpdateSchedule::update_low(double n) {
   }
 }
 
-void UpdateSchedule::update_manager(int n) {
-  for (int u = 0; u < n; ++u) {
-    const ManagerStats ms = manager_->update(agent_, rng_);
-    if (!ms.nonfinite.empty())
-      throw NonFinite{
-          ms.nonfinite + " in manager update " + std::to_string(manager_->updates() + 1), s_.step};
-    s_.last_manager = ms;
-  }
+HighLevelUpdate UpdateSchedule::update_high(HighLevel& hl, const UpdateTick& tick) {
+  HighLevelUpdate u = hl.update(tick, rng_);
+  // the finite updates before a NaN count, as each did when it returned
+  if (u.updates > 0) s_.last_manager = u.stats;
+  if (!u.nonfinite.empty()) throw NonFinite{u.nonfinite, s_.step};
+  if (u.adjacency) s_.last_manager.adjacency_loss = u.stats.adjacency_loss;
+  return u;
 }
 
 }  // namespace dgrl
