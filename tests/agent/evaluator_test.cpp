@@ -20,23 +20,12 @@ namespace {
 
 // shorter than tiny_config(): one evaluation, at the end
 RunConfig tiny_eval_config() {
-  RunConfig c;
-  c.env = "pointmaze-u";
-  c.seed = 7;
-  c.high_level = "graph";
+  RunConfig c = tiny_config();
   c.train.total_steps = 800;
-  c.train.warmup_steps = 300;
   c.train.eval_interval = 800;
   c.train.eval_episodes = 1;
   c.train.final_eval_episodes = 1;
   c.train.checkpoint_interval = 800;
-  c.train.graph_interval = 300;
-  c.low.td3.hidden = {32, 32};
-  c.low.td3.batch_size = 32;
-  c.low.vq.hidden = {16};
-  c.low.vq.codes = 8;
-  c.planner.min_nodes = 2;
-  c.replay.capacity = 20000;
   return c;
 }
 
@@ -125,14 +114,12 @@ TEST(Evaluation, ARunKnowsWhetherItsSeedChoseItsSettings) {
 TEST(Trainer, EvaluatesUnderAnotherNamedProtocolOfTheTask) {
   pin_compute_threads();
   std::string dir = fresh_dir("ant_protocols");
-  RunConfig c = tiny_config();
+  RunConfig c = tiny_eval_config();
   c.env = "antmaze";
   c.env_protocol = "hrac";
   c.train.total_steps = 400;
   c.train.warmup_steps = 200;
   c.train.eval_interval = 400;
-  c.train.eval_episodes = 1;
-  c.train.final_eval_episodes = 1;
   c.train.checkpoint_interval = 400;
   c.train.graph_interval = 200;
   Trainer t(c, dir);
