@@ -283,7 +283,7 @@ int compare(const std::vector<std::string>& run_dirs, bool as_json) {
         s = s.substr(0, t);
       }
       if (stem != "graph" && stem != "learned" && stem != "none") continue;
-      if (stem == c.high_level && protocol.empty() && changes.empty())
+      if (stem == c.high_level && protocol.empty() && changes.empty() && variant.empty())
         continue;  // the run's own, counted above
       add(stem + changes + variant, from_eval_json(dir + "/" + f), protocol);
     }
