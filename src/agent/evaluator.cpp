@@ -4,6 +4,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "agent/clock.h"
 #include "core/build_info.h"
 #include "core/error.h"
 #include "envs/registry.h"
@@ -12,13 +13,6 @@
 #include "tuning/machine.h"
 
 namespace dgrl {
-
-namespace {
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-}  // namespace
 
 std::unique_ptr<GoalEnv> build_env(const RunConfig& cfg) {
   EnvOptions o;

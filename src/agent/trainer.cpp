@@ -7,6 +7,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
+#include "agent/clock.h"
 #include "agent/update_schedule.h"
 #include "core/build_info.h"
 #include "core/error.h"
@@ -17,11 +18,6 @@
 namespace dgrl {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 LowLevelSettings effective_low(const RunConfig& cfg) {
   LowLevelSettings l = cfg.low;

@@ -3,14 +3,9 @@
 #include <chrono>
 #include <string>
 
-namespace dgrl {
+#include "agent/clock.h"
 
-namespace {
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-}  // namespace
+namespace dgrl {
 
 UpdateSchedule::UpdateSchedule(const RunConfig& cfg, ReplayBuffer& replay, LowLevelAgent& agent,
                                Rng& rng, TrainState& s)
