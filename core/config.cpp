@@ -76,6 +76,16 @@ std::string closest_key(const std::vector<std::string>& keys, const std::string&
   return hint;
 }
 
+// A YAML document, or one error line naming the source and the line of the syntax error.
+YAML::Node parse_yaml(const std::string& text, const std::string& source) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw Error(source + ": line " + std::to_string(e.mark.line + 1) +
+                ": YAML syntax error: " + e.msg);
+  }
+}
+
 void flatten(const YAML::Node& node, const std::string& prefix,
              std::vector<std::pair<std::string, YAML::Node>>* out) {
   if (node.IsMap()) {
@@ -229,13 +239,7 @@ void ConfigSchema::set(const std::string& key, const std::string& value,
 }
 
 void ConfigSchema::load_yaml_text(const std::string& text, const std::string& source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw Error(source + ": line " + std::to_string(e.mark.line + 1) +
-                ": YAML syntax error: " + e.msg);
-  }
+  const YAML::Node root = parse_yaml(text, source);
   if (root.IsNull()) return;
   if (!root.IsMap()) throw Error(source + ": the top level must be a map of keys to values");
   std::vector<std::pair<std::string, YAML::Node>> leaves;
@@ -289,13 +293,7 @@ std::vector<std::string> ConfigSchema::keys() const { return order_; }
 
 std::vector<std::string> ConfigSchema::keys_in_yaml(const std::string& text,
                                                     const std::string& source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw Error(source + ": line " + std::to_string(e.mark.line + 1) +
-                ": YAML syntax error: " + e.msg);
-  }
+  const YAML::Node root = parse_yaml(text, source);
   std::vector<std::pair<std::string, YAML::Node>> leaves;
   if (root.IsMap()) {
     try {
