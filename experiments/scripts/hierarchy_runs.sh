@@ -107,6 +107,10 @@ run_one() {
   else
     rm -rf "$dir"
     echo "$DGRL" >"$dir.binary"
+    # a new run reads its config as the frozen binary's commit had it (lanes.sh extracts
+    # runs/bin/configs-<commit>/), so that later changes to configs/ do not reach it
+    local frozen=${DGRL%/*}/configs-${DGRL##*dgrl-}
+    [[ -d $frozen && $cfg == configs/* ]] && cfg=$frozen/${cfg#configs/}
     # shellcheck disable=SC2086
     "$DGRL" train "$cfg" $overrides --out "$dir" >>"$dir.log" 2>&1 || true
   fi

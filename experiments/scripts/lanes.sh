@@ -33,6 +33,12 @@ if [[ -z ${DGRL:-} ]]; then
   DGRL=runs/bin/dgrl-$commit
   [[ -x $DGRL ]] || cp build/bin/dgrl "$DGRL"
 fi
+# the configs as the binary's commit had them, read by every new run of the queue
+frozen=${DGRL%/*}/configs-${DGRL##*dgrl-}
+if [[ ! -d $frozen ]] && git cat-file -e "${DGRL##*dgrl-}^{commit}" 2>/dev/null; then
+  mkdir -p "$frozen.tmp" && git archive "${DGRL##*dgrl-}" configs | tar -x -C "$frozen.tmp" --strip-components=1
+  mv "$frozen.tmp" "$frozen"
+fi
 [[ -x $DGRL ]] || { echo "DGRL=$DGRL is not an executable" >&2; exit 2; }
 # The OpenBLAS kernel set that runs dgrl's updates fastest on this machine, measured (`dgrl bench
 # blas --best`, ~45 s) unless OPENBLAS_CORETYPE is set (Haswell, which one machine's environment
