@@ -1,6 +1,9 @@
 #include "core/goal_env.h"
 
 #include <cmath>
+#include <string>
+
+#include "core/error.h"
 
 namespace dgrl {
 
@@ -20,6 +23,22 @@ void GoalEnv::compute_reward(const double* achieved, const double* desired, int 
   const EnvSpec& s = spec();
   for (int i = 0; i < n; ++i)
     out[i] = goal_reward(s, achieved + i * s.goal_dim, desired + i * s.goal_dim);
+}
+
+int discrete_action(const EnvSpec& spec, const Vec& action) {
+  const std::string n = std::to_string(spec.num_actions);
+  if (action.size() != 1) {
+    throw Error(spec.name + ": a discrete action is one value (the index 0.." + n + "-1), got " +
+                std::to_string(action.size()) + " values");
+  }
+  const double a = action[0];
+  // a fractional or out-of-range index is a caller's bug (e.g. a continuous policy's output),
+  // never something to round silently
+  if (!(a >= 0) || a >= spec.num_actions || a != std::floor(a)) {
+    throw Error(spec.name + ": action " + std::to_string(a) + " is not an action index 0.." + n +
+                "-1 (pass an integral value)");
+  }
+  return static_cast<int>(a);
 }
 
 }  // namespace dgrl

@@ -17,6 +17,10 @@ struct EnvSpec {
   int obs_dim = 0;               // length of GoalObs::observation
   int goal_dim = 0;              // length of achieved_goal / desired_goal
   int act_dim = 0;               // length of the action; every component in [-1, 1]
+  // > 0: discrete actions. act_dim is then 1 and step() reads action[0] as the action's index
+  // 0..num_actions-1, an integral value (discrete_action() checks it). 0: continuous actions.
+  // The continuous learners (TD3, SAC, RIS) refuse a discrete env.
+  int num_actions = 0;
   Vec obs_scale;                 // per-component scale that maps observations to roughly [-1, 1]
   Vec obs_offset;                // normalized = (obs - offset) / scale
   Vec goal_low, goal_high;       // axis-aligned bounds of the goal space (world units)
@@ -31,6 +35,10 @@ struct EnvSpec {
   // cannot right itself, so the rest of its episode is lost: evaluations and training logs count
   // these episodes, which tells a flipped ant from a wrong route.
   bool can_flip = false;
+  // StepResult::reward is the task's own reward (KeyChest's +1 key / +5 chest, MiniGrid's
+  // 1 - 0.9 t / T, AntGather's apples - bombs), which compute_reward's goal-reaching reward does
+  // not reproduce; false: StepResult::reward equals compute_reward of the step's goals.
+  bool task_reward = false;
 };
 
 struct GoalObs {
@@ -92,5 +100,10 @@ class GoalEnv {
 
 // Reward of one (achieved, desired) pair under an EnvSpec's reward definition.
 double goal_reward(const EnvSpec& spec, const double* achieved, const double* desired);
+
+// The action index of a discrete env's action (EnvSpec::num_actions > 0): action[0] as an int.
+// Throws dgrl::Error naming the env when the action is not one integral value in
+// [0, num_actions).
+int discrete_action(const EnvSpec& spec, const Vec& action);
 
 }  // namespace dgrl

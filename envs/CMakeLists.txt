@@ -5,7 +5,10 @@ dgrl_library(envs SOURCES
   ant_tasks.cpp
   gl_context.cpp
   glyphs.cpp
+  grid_picture.cpp
+  grid_tasks.cpp
   image_obs_env.cpp
+  key_chest.cpp
   mujoco_util.cpp
   png.cpp
   point_maze.cpp

@@ -124,6 +124,7 @@ AntGatherEnv::AntGatherEnv(AntGatherSettings settings)
   spec_.max_episode_steps = s.max_episode_steps;
   spec_.success_threshold = 0;
   spec_.sparse_reward = false;
+  spec_.task_reward = true;  // apples - bombs; compute_reward gives 0 (see the header)
   spec_.achieved_in_obs = 0;
   spec_.can_flip = true;
   const int r = s.activity_range;

@@ -7,6 +7,7 @@
 #include "envs/ant_gather.h"
 #include "envs/ant_maze.h"
 #include "envs/ant_tasks.h"
+#include "envs/grid_tasks.h"
 #include "envs/point_maze.h"
 
 #ifndef DGRL_MAZE_DIR
@@ -84,6 +85,9 @@ std::unique_ptr<GoalEnv> make_ant(const std::string& name, const EnvOptions& opt
 std::unique_ptr<GoalEnv> make_env(const std::string& name, const EnvOptions& options) {
   const auto& ants = ant_task_names();
   if (std::find(ants.begin(), ants.end(), name) != ants.end()) return make_ant(name, options);
+  const auto& grids = grid_task_names();
+  if (std::find(grids.begin(), grids.end(), name) != grids.end())
+    return make_grid_task(name, options);
   if (name == "antgather") {
     // HRAC's AntGather: its walled square is generated from the activity range (no maze file)
     // and it has one protocol (envs/ant_gather.h)
@@ -106,10 +110,15 @@ std::vector<std::string> env_names() {
   const auto& ants = ant_task_names();
   names.insert(names.end(), ants.begin(), ants.end());
   names.push_back("antgather");
+  const auto& grids = grid_task_names();
+  names.insert(names.end(), grids.begin(), grids.end());
   return names;
 }
 
-std::vector<std::string> env_protocols(const std::string& name) { return ant_protocols(name); }
+std::vector<std::string> env_protocols(const std::string& name) {
+  auto grid = grid_task_protocols(name);
+  return grid.empty() ? ant_protocols(name) : grid;
+}
 
 std::string maze_dir() {
   const char* env = std::getenv("DGRL_MAZE_DIR");

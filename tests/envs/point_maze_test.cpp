@@ -362,7 +362,8 @@ TEST(Registry, NamesAndUnknown) {
   const std::vector<std::string> names = {
       "pointmaze-u",    "pointmaze-large", "antmaze",       "antmaze-sparse", "antpush",
       "antfall",        "ant-u",           "ant-s",         "ant-pi",         "ant-omega",
-      "antmaze-medium", "antmaze-large",   "antmaze-giant", "antmaze-complex", "antgather"};
+      "antmaze-medium", "antmaze-large",   "antmaze-giant", "antmaze-complex", "antgather",
+      "keychest"};
   EXPECT_EQ(env_names(), names);
   std::string valid;
   for (const auto& n : names) valid += (valid.empty() ? "" : ", ") + n;
@@ -371,8 +372,10 @@ TEST(Registry, NamesAndUnknown) {
   for (const auto& n : env_names()) {
     auto env = make_env(n);
     EXPECT_EQ(env->spec().name, n);
-    EXPECT_NE(env->maze(), nullptr);
-    EXPECT_FALSE(env->mjcf().empty());
+    // the grid tasks (envs/grid_tasks.h) have their layouts built in and no physics model
+    const bool grid = env->spec().num_actions > 0;
+    EXPECT_EQ(env->maze() != nullptr, !grid) << n;
+    EXPECT_EQ(env->mjcf().empty(), grid) << n;
     EXPECT_EQ(env->spec().protocol.rfind(n + ":", 0), 0u) << env->spec().protocol;
   }
 }
