@@ -11,9 +11,10 @@
 #   relative binary paths are taken from the directory the script is called in
 #   CONFIGS='configs/pointmaze_u.yaml configs/antmaze_dgrl_hrac.yaml' experiments/scripts/same_numbers.sh ...
 #   STEPS=6000 (default): 1000 warmup steps, then updates; a metrics row every sixth
+#   OVERRIDES='hrac.adj_interval=2000': further config overrides for both sides (space-separated)
 # Runs go to a temporary directory, removed at the end unless KEEP=1.
 set -euo pipefail
-(($# >= 1)) || { sed -n '2,14p' "$0"; exit 2; }
+(($# >= 1)) || { sed -n '2,15p' "$0"; exit 2; }
 here=$PWD
 cd "$(dirname "$0")/../.."
 # binaries given relative to where the script was called; the default one inside the repository
@@ -32,6 +33,8 @@ tmp=$(mktemp -d)
 # at half, so that the learner's archive is written as in long runs
 overrides=(total_steps="$steps" train.warmup_steps=1000 train.eval_interval="$sixth"
   train.checkpoint_interval="$half" train.eval_episodes=2 train.final_eval_episodes=3)
+read -r -a extra <<<"${OVERRIDES:-}"
+overrides+=("${extra[@]}")
 # the metrics without the time/ columns (wall clock differs between any two runs)
 numbers() {
   python3 - "$1" <<'EOF'
