@@ -9,6 +9,8 @@ dgrl_library(envs SOURCES
   grid_tasks.cpp
   image_obs_env.cpp
   key_chest.cpp
+  key_corridor.cpp
+  minigrid_world.cpp
   mujoco_util.cpp
   png.cpp
   point_maze.cpp

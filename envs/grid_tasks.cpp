@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "envs/key_chest.h"
+#include "envs/key_corridor.h"
 
 namespace dgrl {
 namespace {
@@ -15,7 +16,7 @@ std::string listed(const std::vector<std::string>& v) {
 }  // namespace
 
 const std::vector<std::string>& grid_task_names() {
-  static const std::vector<std::string> names = {"keychest"};
+  static const std::vector<std::string> names = {"keychest", "minigrid-keycorridor-s4r3"};
   return names;
 }
 
@@ -44,6 +45,7 @@ std::unique_ptr<GoalEnv> make_grid_task(const std::string& name, const EnvOption
     s.random_start = options.protocol != "fixed-start";
     return std::make_unique<KeyChestEnv>(s);
   }
+  if (name == "minigrid-keycorridor-s4r3") return std::make_unique<KeyCorridorEnv>();
   throw Error("grid task '" + name + "' is not known (valid: " + listed(grid_task_names()) + ")");
 }
 

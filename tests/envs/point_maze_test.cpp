@@ -359,11 +359,12 @@ TEST(PointMaze, MovedEnvKeepsWorking) {
 }
 
 TEST(Registry, NamesAndUnknown) {
-  const std::vector<std::string> names = {
+  std::vector<std::string> names = {
       "pointmaze-u",    "pointmaze-large", "antmaze",       "antmaze-sparse", "antpush",
       "antfall",        "ant-u",           "ant-s",         "ant-pi",         "ant-omega",
-      "antmaze-medium", "antmaze-large",   "antmaze-giant", "antmaze-complex", "antgather",
-      "keychest"};
+      "antmaze-medium", "antmaze-large",   "antmaze-giant", "antmaze-complex", "antgather"};
+  // the grid tasks (envs/grid_tasks.h) follow
+  for (const char* g : {"keychest", "minigrid-keycorridor-s4r3"}) names.push_back(g);
   EXPECT_EQ(env_names(), names);
   std::string valid;
   for (const auto& n : names) valid += (valid.empty() ? "" : ", ") + n;
