@@ -17,7 +17,8 @@ dgrl_library(envs SOURCES
   registry.cpp
   renderer.cpp
   vec_env.cpp
-  video.cpp)
+  video.cpp
+  visual_maze.cpp)
 target_link_libraries(dgrl_envs PUBLIC dgrl::core PRIVATE mujoco::mujoco)
 target_compile_definitions(dgrl_envs PRIVATE DGRL_MAZE_DIR="${PROJECT_SOURCE_DIR}/configs/mazes")
 

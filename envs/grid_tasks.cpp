@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "envs/key_chest.h"
 #include "envs/key_corridor.h"
+#include "envs/visual_maze.h"
 
 namespace dgrl {
 namespace {
@@ -16,7 +17,9 @@ std::string listed(const std::vector<std::string>& v) {
 }  // namespace
 
 const std::vector<std::string>& grid_task_names() {
-  static const std::vector<std::string> names = {"keychest", "minigrid-keycorridor-s4r3"};
+  static const std::vector<std::string> names = {"keychest",      "minigrid-keycorridor-s4r3",
+                                                 "visual-spiral", "visual-loop",
+                                                 "visual-4goal",  "visual-8goal"};
   return names;
 }
 
@@ -46,6 +49,8 @@ std::unique_ptr<GoalEnv> make_grid_task(const std::string& name, const EnvOption
     return std::make_unique<KeyChestEnv>(s);
   }
   if (name == "minigrid-keycorridor-s4r3") return std::make_unique<KeyCorridorEnv>();
+  if (name.rfind("visual-", 0) == 0)
+    return std::make_unique<VisualMazeEnv>(VisualMazeEnv::layout(name));
   throw Error("grid task '" + name + "' is not known (valid: " + listed(grid_task_names()) + ")");
 }
 

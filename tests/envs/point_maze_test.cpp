@@ -364,7 +364,9 @@ TEST(Registry, NamesAndUnknown) {
       "antfall",        "ant-u",           "ant-s",         "ant-pi",         "ant-omega",
       "antmaze-medium", "antmaze-large",   "antmaze-giant", "antmaze-complex", "antgather"};
   // the grid tasks (envs/grid_tasks.h) follow
-  for (const char* g : {"keychest", "minigrid-keycorridor-s4r3"}) names.push_back(g);
+  for (const char* g : {"keychest", "minigrid-keycorridor-s4r3", "visual-spiral", "visual-loop",
+                        "visual-4goal", "visual-8goal"})
+    names.push_back(g);
   EXPECT_EQ(env_names(), names);
   std::string valid;
   for (const auto& n : names) valid += (valid.empty() ? "" : ", ") + n;
