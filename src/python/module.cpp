@@ -9,6 +9,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -23,6 +24,7 @@
 #include "core/error.h"
 #include "core/goal_env.h"
 #include "core/rng.h"
+#include "envs/grid_picture.h"
 #include "envs/registry.h"
 #include "envs/renderer.h"
 #include "envs/vec_env.h"
@@ -101,6 +103,8 @@ py::dict spec_dict(const EnvSpec& s) {
   d["obs_dim"] = s.obs_dim;
   d["goal_dim"] = s.goal_dim;
   d["act_dim"] = s.act_dim;
+  d["num_actions"] = s.num_actions;  // > 0: discrete, the action is one index
+  d["task_reward"] = s.task_reward;
   d["goal_low"] = to_array(s.goal_low);
   d["goal_high"] = to_array(s.goal_high);
   d["max_episode_steps"] = s.max_episode_steps;
@@ -162,6 +166,8 @@ class PyEnv {
   }
 
   py::array_t<uint8_t> render(int width, int height, const std::string& camera) {
+    if (auto* grid = dynamic_cast<const GridPictureEnv*>(env_.get()))
+      return render_grid(*grid, width, height);
     RenderSettings s;
     s.width = width;
     s.height = height;
@@ -196,6 +202,22 @@ class PyEnv {
 
  private:
   std::unique_ptr<GoalEnv> env_;
+  // A grid task draws itself (no GL, envs/grid_picture.h): the largest whole cell size within
+  // width x height, so the frame may be smaller than asked.
+  py::array_t<uint8_t> render_grid(const GridPictureEnv& grid, int width, int height) {
+    Picture p;
+    {
+      Released r(mutex_);
+      if (!was_reset_)
+        throw Error(env_->spec().name + ": render() before reset() (call reset first)");
+      const Picture unit = grid.picture(1);
+      p = grid.picture(std::max(1, std::min({64, width / unit.width, height / unit.height})));
+    }
+    py::array_t<uint8_t> img({p.height, p.width, 3});
+    std::copy(p.rgb.begin(), p.rgb.end(), img.mutable_data());
+    return img;
+  }
+
   std::unique_ptr<Renderer> renderer_;
   bool was_reset_ = false;
   std::mutex mutex_;

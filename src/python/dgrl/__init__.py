@@ -78,6 +78,14 @@ def _observation_space(spec):
     )
 
 
+def _action_space(spec):
+    """Discrete(num_actions) for the grid tasks (keychest, minigrid-*, visual-*), else the
+    [-1, 1]^act_dim box."""
+    if spec["num_actions"] > 0:
+        return _spaces.Discrete(spec["num_actions"])
+    return _spaces.Box(-1.0, 1.0, shape=(spec["act_dim"],), dtype=_np.float32)
+
+
 def _within(spec, achieved_goal, desired_goal):
     d = _np.linalg.norm(_np.asarray(achieved_goal, dtype=_np.float64)
                         - _np.asarray(desired_goal, dtype=_np.float64), axis=-1)
@@ -125,8 +133,7 @@ class GoalEnv(_Base):
         self._frame = (width, height, camera)
         self._seeded = False
         self.observation_space = _observation_space(self.spec_dict)
-        self.action_space = _spaces.Box(-1.0, 1.0, shape=(self.spec_dict["act_dim"],),
-                                        dtype=_np.float32)
+        self.action_space = _action_space(self.spec_dict)
 
     @property
     def protocol(self):
@@ -140,7 +147,9 @@ class GoalEnv(_Base):
         return obs, _reset_info()
 
     def step(self, action):
-        return self._core.step(_np.asarray(action, dtype=_np.float64))
+        # a discrete task's action is one index (a scalar from Discrete.sample())
+        a = _np.asarray(action, dtype=_np.float64)
+        return self._core.step(a.reshape(1) if self.spec_dict["num_actions"] > 0 else a)
 
     def compute_reward(self, achieved_goal, desired_goal, info=None):
         """The rewards step() gives, for goals of shape (goal_dim,) (a float), (n, goal_dim) or any
@@ -226,8 +235,7 @@ class VecEnv:
         self.num_envs = self._core.num_envs
         self.num_threads = self._core.num_threads
         self.single_observation_space = _observation_space(self.spec_dict)
-        self.single_action_space = _spaces.Box(-1.0, 1.0, shape=(self.spec_dict["act_dim"],),
-                                               dtype=_np.float32)
+        self.single_action_space = _action_space(self.spec_dict)
         self._seeded = False
 
     def reset(self, *, seed=None, options=None):
@@ -239,8 +247,10 @@ class VecEnv:
         return obs, infos
 
     def step(self, actions):
-        obs, reward, terminated, truncated, raw = self._core.step(
-            _np.asarray(actions, dtype=_np.float64))
+        a = _np.asarray(actions, dtype=_np.float64)
+        if self.spec_dict["num_actions"] > 0:
+            a = a.reshape(self.num_envs, 1)  # one index per copy
+        obs, reward, terminated, truncated, raw = self._core.step(a)
         return obs, reward, terminated, truncated, self._infos(raw)
 
     def _infos(self, raw):

@@ -1,6 +1,7 @@
-"""The two spaces dgrl's envs need, for machines without gymnasium: the same constructor
-arguments and attributes as ``gymnasium.spaces.Box`` / ``Dict`` (``shape``, ``dtype``, ``low``,
-``high``, ``sample()``, ``contains()``, ``seed()``), so code written against gymnasium runs."""
+"""The spaces dgrl's envs need, for machines without gymnasium: the same constructor arguments
+and attributes as ``gymnasium.spaces.Box`` / ``Dict`` / ``Discrete`` (``shape``, ``dtype``,
+``low``, ``high``, ``n``, ``sample()``, ``contains()``, ``seed()``), so code written against
+gymnasium runs."""
 
 import numpy as np
 
@@ -31,6 +32,30 @@ class Box:
 
     def __repr__(self):
         return f"Box({self.low.min()}, {self.high.max()}, {self.shape}, {self.dtype})"
+
+
+class Discrete:
+    """{0, ..., n - 1}: the grid tasks' action indices."""
+
+    def __init__(self, n, seed=None):
+        self.n = int(n)
+        self.shape = ()
+        self.dtype = np.dtype(np.int64)
+        self.np_random = np.random.default_rng(seed)
+
+    def seed(self, seed=None):
+        self.np_random = np.random.default_rng(seed)
+        return [seed]
+
+    def sample(self):
+        return np.int64(self.np_random.integers(self.n))
+
+    def contains(self, x):
+        x = np.asarray(x)
+        return x.shape == () and x == np.floor(x) and 0 <= int(x) < self.n
+
+    def __repr__(self):
+        return f"Discrete({self.n})"
 
 
 class Dict:
