@@ -11,6 +11,7 @@ add_executable(dgrl
   graph_stats.cpp
   main.cpp
   render.cpp
+  render_grid.cpp
   report.cpp
   run_commands.cpp
   sweep.cpp

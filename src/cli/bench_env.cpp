@@ -1,5 +1,6 @@
 // dgrl bench env: env steps/s under random actions against raw mj_step on the same generated
 // model (measured in the same run, so the ratio survives a noisy machine), and VecEnv scaling.
+// The grid tasks have no physics: they get the env and VecEnv rates only.
 #include <mujoco/mujoco.h>
 
 #include <chrono>
@@ -22,6 +23,16 @@ double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+// A uniform random action into a[0..act_dim): an action index for a discrete env
+// (EnvSpec::num_actions), else every component in [-1, 1].
+void random_action(const EnvSpec& s, Rng& rng, double* a) {
+  if (s.num_actions > 0) {
+    a[0] = static_cast<double>(rng.index(s.num_actions));
+    return;
+  }
+  for (int k = 0; k < s.act_dim; ++k) a[k] = rng.uniform(-1.0, 1.0);
+}
+
 // env steps/s of one env under uniform random actions, resets included
 double env_rate(GoalEnv& env, long long steps) {
   Rng rng(0);
@@ -29,7 +40,7 @@ double env_rate(GoalEnv& env, long long steps) {
   env.reset(0, ResetMode::kTrain);
   auto t0 = Clock::now();
   for (long long i = 0; i < steps; ++i) {
-    for (auto& x : a) x = rng.uniform(-1.0, 1.0);
+    random_action(env.spec(), rng, a.data());
     StepResult r = env.step(a);
     if (r.terminated || r.truncated) env.reset(ResetMode::kTrain);
   }
@@ -68,7 +79,7 @@ double vec_rate(const std::string& name, int n, int threads, long long steps) {
   const long long rounds = std::max(1LL, steps / n);
   auto t0 = Clock::now();
   for (long long i = 0; i < rounds; ++i) {
-    for (auto& x : a) x = rng.uniform(-1.0, 1.0);
+    for (int e = 0; e < n; ++e) random_action(v.spec(), rng, a.data() + e * v.spec().act_dim);
     v.step(a);
   }
   return rounds * n / since(t0);

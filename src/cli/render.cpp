@@ -1,5 +1,6 @@
 // dgrl render and dgrl bench render: see render_command.h.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +14,7 @@
 #include "core/error.h"
 #include "core/rng.h"
 #include "envs/gl_context.h"
+#include "envs/grid_tasks.h"
 #include "envs/png.h"
 #include "envs/registry.h"
 #include "envs/renderer.h"
@@ -123,6 +125,10 @@ int render(const RenderCommand& c) {
     throw Error(c.target +
                 ": no such run directory (a task name has no '/'; dgrl envs lists them)");
   }
+  // the grid tasks draw themselves in plain C++, with no GL context
+  const auto& grids = grid_task_names();
+  if (!is_dir && std::find(grids.begin(), grids.end(), c.target) != grids.end())
+    return render_grid(c);
   RenderSettings rs;
   rs.width = c.width;
   rs.height = c.height;

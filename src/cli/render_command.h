@@ -30,6 +30,10 @@ struct RenderCommand {
   std::string high_level;  // RUN_DIR only: graph | none; empty: the run's
 };
 int render(const RenderCommand& c);
+// render() for a grid task (envs/grid_tasks.h, e.g. keychest): the same episodes and random
+// policy (a uniform action index), pictures drawn in plain C++ (envs/grid_picture.h) at the
+// largest whole cell size within --width x --height; --camera must be top.
+int render_grid(const RenderCommand& c);
 
 // dgrl bench render [--env antmaze] [--camera top] [--width 84 --height 84] [--frames 200]
 // [--json]: frames/s of Renderer::render (envs/renderer.h measure_render_fps), with the backend.
