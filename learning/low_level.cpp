@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "core/error.h"
 #include "learning/ris_agent.h"
@@ -24,6 +25,11 @@ double value_to_steps(double v, double gamma, bool sparse) {
 
 std::unique_ptr<LowLevelAgent> make_low_level(const EnvSpec& spec, const LowLevelSettings& settings,
                                               uint64_t seed) {
+  // TD3, SAC and RIS act in [-1, 1]^act_dim; a discrete env reads an action index instead
+  if (spec.num_actions > 0)
+    throw Error("env: " + spec.name + " has " + std::to_string(spec.num_actions) +
+                " discrete actions; the continuous low-level learners (low.algo td3, sac, ris) "
+                "cannot act in it (use a continuous-action env)");
   if (settings.relative_goal && settings.vq.critic_grad)
     throw Error(
         "low.vq.critic_grad: the relative goal input does not train the encoder; set "
