@@ -17,10 +17,6 @@ struct EnvSpec {
   int obs_dim = 0;               // length of GoalObs::observation
   int goal_dim = 0;              // length of achieved_goal / desired_goal
   int act_dim = 0;               // length of the action; every component in [-1, 1]
-  // > 0: discrete actions. act_dim is then 1 and step() reads action[0] as the action's index
-  // 0..num_actions-1, an integral value (discrete_action() checks it). 0: continuous actions.
-  // The continuous learners (TD3, SAC, RIS) refuse a discrete env.
-  int num_actions = 0;
   Vec obs_scale;                 // per-component scale that maps observations to roughly [-1, 1]
   Vec obs_offset;                // normalized = (obs - offset) / scale
   Vec goal_low, goal_high;       // axis-aligned bounds of the goal space (world units)
@@ -28,6 +24,10 @@ struct EnvSpec {
   double success_threshold = 0;  // success iff ||achieved - desired||_2 <= threshold
   bool sparse_reward = true;  // sparse: 0 on success, -1 otherwise; dense: -||achieved - desired||
   std::string protocol;       // one line describing start/goal distributions and the above
+  // > 0: discrete actions. act_dim is then 1 and step() reads action[0] as the action's index
+  // 0..num_actions-1, an integral value (discrete_action() checks it). 0: continuous actions.
+  // The continuous learners (TD3, SAC, RIS) refuse a discrete env.
+  int num_actions = 0;
   // observation[k .. k + goal_dim) is the achieved goal (e.g. the ant's torso x, y at k = 0), or
   // -1 when the observation does not hold it; low.relative_goal needs it.
   int achieved_in_obs = -1;
