@@ -193,6 +193,21 @@ void ConfigSchema::add(const std::string& key, std::string* field, const std::st
                [=] { return *field; }});
 }
 
+void ConfigSchema::add_choice(const std::string& key, const std::string& doc,
+                              std::vector<std::string> words, std::function<void(size_t)> set,
+                              std::function<size_t()> get) {
+  std::string type = "one of {";
+  for (size_t i = 0; i < words.size(); ++i) type += (i ? ", " : "") + words[i];
+  type += "}";
+  insert(key, {type, doc,
+               [=](const std::string& v, const std::string& where) {
+                 for (size_t i = 0; i < words.size(); ++i)
+                   if (words[i] == v) return set(i);
+                 bad(where, key, v, type);
+               },
+               [=] { return words[get()]; }});
+}
+
 void ConfigSchema::add(const std::string& key, std::vector<int>* field, const std::string& doc,
                        int lo, bool allow_empty) {
   std::string type = lo > 0 ? "a comma-separated list of positive integers, e.g. 256,256"
@@ -226,11 +241,38 @@ void ConfigSchema::add(const std::string& key, std::vector<int>* field, const st
                }});
 }
 
+void ConfigSchema::retire(const std::string& key, const std::string& kept, const std::string& why) {
+  if (fields_.count(key) || retired_.count(key))
+    throw Error("config schema: key '" + key + "' registered twice");
+  retired_[key] = {kept, why};
+}
+
+const std::string* ConfigSchema::retired_value(const std::string& key) const {
+  auto it = retired_.find(key);
+  return it == retired_.end() ? nullptr : &it->second.kept;
+}
+
 void ConfigSchema::set(const std::string& key, const std::string& value,
                        const std::string& source) {
-  auto it = fields_.find(key);
+  if (auto r = retired_.find(key); r != retired_.end()) {
+    // the kept value in any spelling the key's type accepted: 2, 2.0 and 2e0; false, False, 0
+    auto same = [&](const std::string& v) {
+      if (v == r->second.kept) return true;
+      if (r->second.kept == "true") return v == "True" || v == "1";
+      if (r->second.kept == "false") return v == "False" || v == "0";
+      char* end = nullptr;
+      const double d = std::strtod(v.c_str(), &end);
+      return !v.empty() && *end == '\0' && d == std::strtod(r->second.kept.c_str(), nullptr);
+    };
+    if (same(value)) return;
+    throw Error(source + ": " + key + ": " + r->second.why + "; it is accepted only at " +
+                r->second.kept + " (and ignored), not at '" + value +
+                "': delete the key, or run a dgrl built before its removal");
+  }
+  auto it = fields_.find(resolve(key));
   if (it == fields_.end()) {
-    std::string hint = closest_key(order_, key);
+    // a typo under an older name is told the new name it meant
+    std::string hint = closest_key(order_, resolve(key));
     throw Error(source + ": unknown key '" + key + "'" +
                 (hint.empty() ? std::string(" (see `dgrl train --help-config` for valid keys)")
                               : " (did you mean " + hint + "?)"));
@@ -248,8 +290,13 @@ void ConfigSchema::load_yaml_text(const std::string& text, const std::string& so
   } catch (const Error& e) {
     throw Error(source + ": " + e.what());
   }
+  std::map<std::string, std::string> spelled;  // each key set so far, by the name it was set as
   for (auto& [key, node] : leaves) {
     std::string where = source + ":" + std::to_string(node.Mark().line + 1);
+    auto [first, fresh] = spelled.emplace(resolve(key), key);
+    if (!fresh && first->second != key)
+      throw Error(where + ": " + key + ": " + first->second + " sets it too (one is an older " +
+                  "name of " + first->first + "); keep only " + first->first);
     std::string value;
     if (node.IsScalar()) {
       value = node.as<std::string>();
@@ -283,8 +330,18 @@ void ConfigSchema::apply_overrides(const std::vector<std::string>& overrides,
   }
 }
 
+void ConfigSchema::alias(const std::string& old_prefix, const std::string& new_prefix) {
+  aliases_.emplace_back(old_prefix + ".", new_prefix + ".");
+}
+
+std::string ConfigSchema::resolve(const std::string& key) const {
+  for (const auto& [from, to] : aliases_)
+    if (key.compare(0, from.size(), from) == 0) return to + key.substr(from.size());
+  return key;
+}
+
 std::string ConfigSchema::get(const std::string& key) const {
-  auto it = fields_.find(key);
+  auto it = fields_.find(resolve(key));
   if (it == fields_.end()) throw Error("config: unknown key '" + key + "'");
   return it->second.get();
 }

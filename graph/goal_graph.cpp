@@ -14,8 +14,6 @@ namespace dgrl {
 namespace {
 
 using graph_detail::edge_key;
-using graph_detail::kEdgeCostChoices;
-using graph_detail::known_edge_cost;
 using graph_detail::printable;
 
 double distance(const std::vector<double>& a, const std::vector<double>& b) {
@@ -45,10 +43,6 @@ GoalGraph::GoalGraph(int goal_dim, GraphSettings settings)
   if (settings_.min_edge_count < 0) {
     throw Error("graph.min_edge_count: " + std::to_string(settings_.min_edge_count) +
                 " (expected an integer >= 0)");
-  }
-  if (!known_edge_cost(settings_.edge_cost)) {
-    throw Error("graph.edge_cost: unknown value '" + printable(settings_.edge_cost) +
-                "' (expected " + kEdgeCostChoices + ")");
   }
 }
 
@@ -106,8 +100,8 @@ void GoalGraph::visit(int node, const double* goal) {
 }
 
 double GoalGraph::base_cost(const GraphEdge& e) const {
-  if (settings_.edge_cost == "min_steps") return e.min_steps;
-  if (settings_.edge_cost == "unit") return 1.0;
+  if (settings_.edge_cost == EdgeCost::kMinSteps) return e.min_steps;
+  if (settings_.edge_cost == EdgeCost::kUnit) return 1.0;
   return e.mean_steps;
 }
 

@@ -5,14 +5,14 @@
 //   edges: a -> b when, within one episode, the agent's code was a at step t and b != a at some
 //          step t + j with 1 <= j <= window (only the first time b appears in that window counts);
 //          an edge keeps its count and its min and mean step gap j.
-// Edge cost (what search minimises) is chosen by GraphSettings::edge_cost:
-//   "mean_steps": the mean observed gap (default; robust to one lucky transition),
-//   "min_steps":  the smallest observed gap,
-//   "unit":       1 per edge (hop count),
-//   "critic":     SoRB's learned distance: the trainer replaces each edge's cost, after every
-//                 rebuild, by the low-level critic's steps-to-go estimate from a stored
-//                 observation of the source node to the target node's prototype
-//                 (LowLevelAgent::distance_batch); mean_steps until then.
+// Edge cost (what search minimises) is chosen by GraphSettings::edge_cost (graph.edge_cost):
+//   mean_steps: the mean observed gap (default; robust to one lucky transition),
+//   min_steps:  the smallest observed gap,
+//   unit:       1 per edge (hop count),
+//   critic:     SoRB's learned distance: the trainer replaces each edge's cost, after every
+//               rebuild, by the low-level critic's steps-to-go estimate from a stored
+//               observation of the source node to the target node's prototype
+//               (LowLevelAgent::distance_batch); mean_steps until then.
 // set_edge_cost() lets a caller replace a cost, e.g. by a learned distance (SoRB-style -V).
 // The graph is built from plain records (code tuples, doubles), never tensors.
 #include <string>
@@ -20,13 +20,24 @@
 #include <vector>
 
 #include "core/code_tuple.h"
+#include "core/enum_names.h"
 
 namespace dgrl {
 
+enum class EdgeCost { kMeanSteps, kMinSteps, kUnit, kCritic };
+// the names table of graph.edge_cost (also the word the graph's JSON keeps)
+inline const EnumNames<EdgeCost>& edge_cost_names() {
+  static const EnumNames<EdgeCost> names = {{EdgeCost::kMeanSteps, "mean_steps", "mean steps"},
+                                            {EdgeCost::kMinSteps, "min_steps", "min steps"},
+                                            {EdgeCost::kUnit, "unit", "unit"},
+                                            {EdgeCost::kCritic, "critic", "critic (SoRB)"}};
+  return names;
+}
+
 struct GraphSettings {
-  int window = 5;                        // k: max step gap that makes an edge
-  std::string edge_cost = "mean_steps";  // mean_steps | min_steps | unit | critic
-  int min_edge_count = 1;                // edges seen fewer times are ignored by search
+  int window = 5;                             // k: max step gap that makes an edge
+  EdgeCost edge_cost = EdgeCost::kMeanSteps;  // mean_steps | min_steps | unit | critic
+  int min_edge_count = 1;                     // edges seen fewer times are ignored by search
 };
 
 struct GraphNode {

@@ -11,10 +11,6 @@ constexpr const char* kFormat = "dgrl-goal-graph";
 constexpr int kVersion = 1;
 constexpr const char* kEdgeCostChoices = "one of {mean_steps, min_steps, unit, critic}";
 
-inline bool known_edge_cost(const std::string& s) {
-  return s == "mean_steps" || s == "min_steps" || s == "unit" || s == "critic";
-}
-
 // A user-supplied string shown inside an error message: control characters escaped and long
 // values cut, so the message stays one readable line whatever the input held.
 inline std::string printable(const std::string& s, size_t max_len = 40) {

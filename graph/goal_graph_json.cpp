@@ -16,7 +16,6 @@ using json = nlohmann::json;
 using graph_detail::edge_key;
 using graph_detail::kEdgeCostChoices;
 using graph_detail::kFormat;
-using graph_detail::known_edge_cost;
 using graph_detail::kVersion;
 using graph_detail::printable;
 
@@ -147,7 +146,7 @@ std::string GoalGraph::to_json() const {
   }
   out += "],\"settings\":" +
          json{{"window", settings_.window},
-              {"edge_cost", settings_.edge_cost},
+              {"edge_cost", enum_name(edge_cost_names(), settings_.edge_cost)},
               {"min_edge_count", settings_.min_edge_count}}
              .dump() +
          ",\"version\":" + std::to_string(kVersion) + "}\n";
@@ -231,9 +230,9 @@ GoalGraph GoalGraph::from_json(const std::string& text, const std::string& sourc
     const json& cost_kind = member(js, "edge_cost", source, "settings", kEdgeCostChoices);
     if (!cost_kind.is_string())
       fail(source, "settings.edge_cost", describe(cost_kind), kEdgeCostChoices);
-    settings.edge_cost = cost_kind.get<std::string>();
-    if (!known_edge_cost(settings.edge_cost)) {
-      fail(source, "settings.edge_cost", "unknown value '" + printable(settings.edge_cost) + "'",
+    const std::string cost_word = cost_kind.get<std::string>();
+    if (!find_enum(edge_cost_names(), cost_word, &settings.edge_cost)) {
+      fail(source, "settings.edge_cost", "unknown value '" + printable(cost_word) + "'",
            kEdgeCostChoices);
     }
     settings.min_edge_count = static_cast<int>(

@@ -21,7 +21,7 @@ GoalGraph episode_graph(int window, const std::vector<CodeTuple>& codes,
                         const std::string& edge_cost = "mean_steps") {
   GraphSettings s;
   s.window = window;
-  s.edge_cost = edge_cost;
+  s.edge_cost = parse_enum(edge_cost_names(), "graph.edge_cost", edge_cost);
   GoalGraph g(1, s);
   std::vector<double> achieved(codes.size());
   for (size_t t = 0; t < codes.size(); ++t) achieved[t] = static_cast<double>(t);
@@ -129,10 +129,9 @@ TEST(GoalGraph, EdgeCostModes) {
 }
 
 TEST(GoalGraph, UnknownEdgeCostThrows) {
-  GraphSettings s;
-  s.edge_cost = "euclid";
+  // the config's word is parsed once, through the names table
   try {
-    GoalGraph g(2, s);
+    parse_enum(edge_cost_names(), "graph.edge_cost", "euclid");
     FAIL() << "expected dgrl::Error";
   } catch (const Error& e) {
     EXPECT_STREQ(e.what(),
@@ -276,7 +275,7 @@ TEST(GoalGraph, HeuristicScaleOnKnownGraph) {
 GoalGraph sample_graph() {
   GraphSettings s;
   s.window = 4;
-  s.edge_cost = "min_steps";
+  s.edge_cost = EdgeCost::kMinSteps;
   s.min_edge_count = 1;
   GoalGraph g(2, s);
   std::mt19937 rng(7);
@@ -305,7 +304,7 @@ TEST(GoalGraphJson, RoundTripIsIdentical) {
   GoalGraph h = GoalGraph::from_json(text, "sample.json");
   EXPECT_EQ(h.goal_dim(), g.goal_dim());
   EXPECT_EQ(h.settings().window, 4);
-  EXPECT_EQ(h.settings().edge_cost, "min_steps");
+  EXPECT_EQ(h.settings().edge_cost, EdgeCost::kMinSteps);
   EXPECT_EQ(h.settings().min_edge_count, 1);
   ASSERT_EQ(h.num_nodes(), g.num_nodes());
   ASSERT_EQ(h.num_edges(), g.num_edges());

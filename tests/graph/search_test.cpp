@@ -257,7 +257,7 @@ TEST(Search, AStarOnEpisodeGraphWithUnitCosts) {
   // cells at a time.
   GraphSettings s;
   s.window = 2;
-  s.edge_cost = "unit";
+  s.edge_cost = EdgeCost::kUnit;
   GoalGraph g(2, s);
   std::vector<CodeTuple> codes;
   std::vector<double> goals;
