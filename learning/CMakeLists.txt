@@ -8,6 +8,7 @@ dgrl_library(learning SOURCES
   factor_autoencoder.cpp
   goal_autoencoder.cpp
   goal_features.cpp
+  goal_quantizer.cpp
   hrac.cpp
   low_level.cpp
   nets.cpp

@@ -1,5 +1,7 @@
 #include "learning/actor_critic.h"
 
+#include "core/error.h"
+
 namespace dgrl {
 
 void ActorCritic::make_critics(int in, const std::vector<int>& hidden) {
@@ -57,16 +59,24 @@ bool guarded_step(FusedAdam& opt, const torch::Tensor& loss, const std::string& 
 }
 
 torch::Tensor td_target(const torch::Tensor& reward, const torch::Tensor& next_value,
-                        const TD3Settings& t, bool sparse_reward) {
+                        const ActorCriticSettings& t, bool sparse_reward) {
   auto y = reward + t.gamma * next_value;
   if (t.clip_target && sparse_reward) y = y.clamp(-1.0 / (1.0 - t.gamma), 0.0);
   return y;
 }
 
-ActorCriticAgent::Parts::Parts(const EnvSpec& sp, const LowLevelSettings& st, uint64_t seed)
+ActorCriticAgent::Parts::Parts(const EnvSpec& sp, const LowLevelSettings& st,
+                               GoalQuantizer& quantizer)
     : spec(sp), s(st), od(sp.obs_dim), gd(sp.goal_dim), ad(sp.act_dim) {
-  torch::manual_seed(derive_seed(seed, "networks"));
-  goals = std::make_unique<GoalFeatures>(spec, s);
+  TorchGoalQuantizer& q = torch_quantizer(quantizer, "low-level learner");
+  const VQSettings &have = q.settings(), &want = s.vq;
+  if (q.goal_dim() != gd || have.groups != want.groups || have.codes != want.codes ||
+      have.group_dim != want.group_dim || have.hidden != want.hidden)
+    throw Error(
+        "low.vq: the goal quantizer was built for other codes than the learner's settings "
+        "(groups, codes, group_dim, hidden or the goal's size differ); build both from one low.vq");
+  q.continue_stream();
+  goals = std::make_unique<GoalFeatures>(spec, s, q.autoencoder());
 }
 
 bool ActorCriticAgent::Parts::tensors_of(const Batch& batch, BatchTensors* b, UpdateStats* st) {
@@ -137,7 +147,7 @@ void ActorCriticAgent::Parts::steps_of(const torch::Tensor& v, int n, float* out
   auto c = v.view({n}).contiguous();
   const float* p = c.data_ptr<float>();
   for (int i = 0; i < n; ++i)
-    out[i] = static_cast<float>(value_to_steps(p[i], s.td3.gamma, spec.sparse_reward));
+    out[i] = static_cast<float>(value_to_steps(p[i], s.actor_critic.gamma, spec.sparse_reward));
 }
 
 void ActorCriticAgent::Parts::save(torch::serialize::OutputArchive& ar, bool policy_only) const {

@@ -5,8 +5,8 @@
 //   ActorCritic: an actor, twin critics, their target networks and optimizers.
 //   guarded_step: one optimizer step that a non-finite loss or gradient skips.
 //   ActorCriticAgent::Parts: what the two low-level learners hold beside their own networks:
-//     the goal-feature pipeline, an ActorCritic, the update counters, and the update's and the
-//     archive's shared steps.
+//     the goal-feature pipeline over the agent's quantizer, an ActorCritic, the update counters,
+//     and the update's and the archive's shared steps.
 #include <torch/torch.h>
 
 #include <memory>
@@ -61,16 +61,17 @@ bool guarded_step(FusedAdam& opt, const torch::Tensor& loss, const std::string& 
                   std::string* nonfinite);
 
 // TD target r + gamma * next_value, clipped to [-1/(1-gamma), 0] under sparse rewards when
-// TD3Settings::clip_target asks for it
+// ActorCriticSettings::clip_target asks for it
 torch::Tensor td_target(const torch::Tensor& reward, const torch::Tensor& next_value,
-                        const TD3Settings& t, bool sparse_reward);
+                        const ActorCriticSettings& t, bool sparse_reward);
 
 struct ActorCriticAgent::Parts {
-  // Seeds torch's generator from the learner's seed (its "networks" stream) and builds the goal
-  // features (the autoencoder draws first); the learner builds `ac` after. Nothing after
-  // construction draws from torch's generator (noise comes from dgrl::Rng), so a checkpoint
-  // need not save it.
-  Parts(const EnvSpec& spec, const LowLevelSettings& settings, uint64_t seed);
+  // Over the agent's quantizer (a TorchGoalQuantizer, which must outlive the learner): sets
+  // torch's generator to the stream right after the quantizer's draws (continue_stream) and
+  // builds the goal features; the learner builds `ac` after, so its networks are the ones a seed
+  // has always drawn. Nothing after construction draws from torch's generator (noise comes from
+  // dgrl::Rng), so a checkpoint need not save it.
+  Parts(const EnvSpec& spec, const LowLevelSettings& settings, GoalQuantizer& quantizer);
   virtual ~Parts() = default;
   Parts(const Parts&) = delete;
   Parts& operator=(const Parts&) = delete;
@@ -101,7 +102,7 @@ struct ActorCriticAgent::Parts {
   // (q1 at the batch's actions gives q_mean).
   void finish(const torch::Tensor& critic_loss, const torch::Tensor& q1,
               const GoalFeatures::Pass& p, Rng& rng, UpdateStats* st);
-  // state values (n) to steps-to-go (value_to_steps, the discount low.td3.gamma)
+  // state values (n) to steps-to-go (value_to_steps, the discount low.actor_critic.gamma)
   void steps_of(const torch::Tensor& v, int n, float* out) const;
 
   // The learner's archive, in this order: the learner's tag (save_tag), the policy-only tag,

@@ -6,14 +6,6 @@ namespace dgrl {
 
 const LowLevelSettings& ActorCriticAgent::settings() const { return parts().s; }
 
-void ActorCriticAgent::encode_batch(const double* goals, int n, std::vector<CodeTuple>* out) const {
-  parts().goals->encode(goals, n, out);
-}
-
-Vec ActorCriticAgent::decode(const CodeTuple& code) const { return parts().goals->decode(code); }
-
-VQStats ActorCriticAgent::vq_stats() const { return parts().goals->stats(); }
-
 long long ActorCriticAgent::updates() const { return parts().updates; }
 
 std::string ActorCriticAgent::save() const {

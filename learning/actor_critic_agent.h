@@ -1,8 +1,8 @@
 #pragma once
 // ActorCriticAgent: the base of the goal-conditioned actor-critic learners, TD3Agent (algo "td3")
 // and RISAgent ("sac", "ris"). It answers the half of LowLevelAgent that they answer alike from
-// the parts they share (ActorCriticAgent::Parts, learning/actor_critic.h: the goal features and
-// their autoencoder, the actor and twin critics, the counters, the archive); a learner
+// the parts they share (ActorCriticAgent::Parts, learning/actor_critic.h: the goal features over
+// the agent's quantizer, the actor and twin critics, the counters, the archive); a learner
 // implements acting and its update. Torch-free, like low_level.h: each learner's Impl is its
 // Parts (with what it adds of its own), and parts() hands them to this base.
 #include <string>
@@ -21,9 +21,6 @@ class ActorCriticAgent : public LowLevelAgent {
   ActorCriticAgent& operator=(const ActorCriticAgent&) = delete;
 
   const LowLevelSettings& settings() const final;
-  void encode_batch(const double* goals, int n, std::vector<CodeTuple>* out) const final;
-  Vec decode(const CodeTuple& code) const final;
-  VQStats vq_stats() const final;
   long long updates() const final;
   std::string save() const final;
   std::string save_policy() const final;

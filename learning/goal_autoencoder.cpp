@@ -1,7 +1,9 @@
 #include "learning/goal_autoencoder.h"
 
 #include <algorithm>
+#include <mutex>
 
+#include "core/error.h"
 #include "learning/nets.h"
 
 namespace dgrl {
@@ -95,6 +97,68 @@ void GoalAutoencoder::load(torch::serialize::InputArchive& ar) {
   load_module(ar, "encoder", *encoder);
   load_module(ar, "decoder", *decoder);
   load_module(ar, "vq", *vq);
+}
+
+TorchGoalQuantizer::TorchGoalQuantizer(const EnvSpec& spec, const VQSettings& settings,
+                                       uint64_t seed)
+    : s_(settings), gd_(spec.goal_dim) {
+  torch::Tensor obs_offset, obs_scale;
+  spec_normalizers(spec, &center_, &half_, &obs_offset, &obs_scale);
+  torch::manual_seed(derive_seed(seed, "networks"));
+  ae_ = std::make_unique<GoalAutoencoder>(gd_, s_);
+  at::Generator gen = at::globalContext().defaultGenerator(at::kCPU);
+  std::lock_guard<std::mutex> lock(gen.mutex());
+  stream_ = gen.get_state();
+}
+
+void TorchGoalQuantizer::continue_stream() const {
+  at::Generator gen = at::globalContext().defaultGenerator(at::kCPU);
+  std::lock_guard<std::mutex> lock(gen.mutex());
+  gen.set_state(stream_);
+}
+
+void TorchGoalQuantizer::encode_batch(const double* goals, int n,
+                                      std::vector<CodeTuple>* out) const {
+  ae_->encode(center_, half_, goals, n, out);
+}
+
+torch::Tensor TorchGoalQuantizer::indices(const std::vector<CodeTuple>& codes) const {
+  std::vector<int64_t> idx;
+  idx.reserve(codes.size() * static_cast<size_t>(s_.groups));
+  for (const CodeTuple& c : codes) {
+    if (static_cast<int>(c.size()) != s_.groups)
+      throw Error("goal quantizer: code " + to_string(c) + " has " + std::to_string(c.size()) +
+                  " codes; the quantizer has " + std::to_string(s_.groups) + " groups");
+    for (int32_t k : c) {
+      if (k < 0 || k >= s_.codes)
+        throw Error("goal quantizer: code " + to_string(c) + ": " + std::to_string(k) +
+                    " is not in 0.." + std::to_string(s_.codes - 1));
+      idx.push_back(k);
+    }
+  }
+  return torch::tensor(idx, torch::kLong).view({static_cast<int64_t>(codes.size()), s_.groups});
+}
+
+Vec TorchGoalQuantizer::decode(const CodeTuple& code) const {
+  indices({code});  // the check; decode itself is the single-row path the planner has used
+  return ae_->decode(center_, half_, code);
+}
+
+std::vector<double> TorchGoalQuantizer::prototypes(const std::vector<CodeTuple>& codes) const {
+  if (codes.empty()) return {};
+  torch::NoGradGuard no_grad;
+  auto g = (ae_->decoder->forward(ae_->vq->embed(indices(codes))) * half_ + center_).contiguous();
+  const float* p = g.data_ptr<float>();
+  return std::vector<double>(p, p + g.numel());
+}
+
+TorchGoalQuantizer& torch_quantizer(GoalQuantizer& q, const std::string& who) {
+  auto* t = dynamic_cast<TorchGoalQuantizer*>(&q);
+  if (!t)
+    throw Error(who +
+                ": the goal quantizer is not a TorchGoalQuantizer, so this learner cannot train "
+                "it (build it with make_goal_quantizer)");
+  return *t;
 }
 
 }  // namespace dgrl

@@ -1,6 +1,7 @@
 #pragma once
-// GoalAutoencoder: DGRL's goal bottleneck as the low-level learners (TD3Agent, RISAgent) hold and
-// train it. Torch header: included by learning/*.cpp and tests only.
+// GoalAutoencoder: DGRL's goal bottleneck, and TorchGoalQuantizer, the GoalQuantizer
+// (learning/goal_quantizer.h) over it that the agent owns and the low-level learners (TD3Agent,
+// RISAgent) train. Torch header: included by learning/*.cpp and tests only.
 //
 // Goals in world units are normalized to gn = (g - center) / half by the learner; the encoder
 // (an MLP) maps gn to z in R^{G*d}, the FactorizedVQ quantizes z group by group, and the decoder
@@ -10,12 +11,14 @@
 #include <torch/torch.h>
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "core/code_tuple.h"
+#include "core/goal_env.h"
 #include "core/rng.h"
 #include "learning/adam.h"
-#include "learning/low_level.h"
+#include "learning/goal_quantizer.h"
 #include "learning/settings.h"
 #include "learning/vq.h"
 
@@ -65,5 +68,44 @@ class GoalAutoencoder {
   void save(torch::serialize::OutputArchive& ar) const;
   void load(torch::serialize::InputArchive& ar);
 };
+
+// The GoalQuantizer of a run: a GoalAutoencoder over the spec's goal bounds. The learner that
+// trains it reaches the autoencoder through autoencoder() and keeps its archive entries in its
+// own archive (the checkpoint's "learner" section holds them, as it did before the quantizer was
+// a part of its own, so older checkpoints and exported models still load).
+class TorchGoalQuantizer final : public GoalQuantizer {
+ public:
+  // Seeds torch's generator from derive_seed(seed, "networks") and draws the autoencoder.
+  TorchGoalQuantizer(const EnvSpec& spec, const VQSettings& settings, uint64_t seed);
+
+  const VQSettings& settings() const override { return s_; }
+  int goal_dim() const override { return gd_; }
+  void encode_batch(const double* goals, int n, std::vector<CodeTuple>* out) const override;
+  Vec decode(const CodeTuple& code) const override;
+  std::vector<double> prototypes(const std::vector<CodeTuple>& codes) const override;
+  VQStats stats() const override { return ae_->stats(); }
+
+  GoalAutoencoder& autoencoder() { return *ae_; }
+  const GoalAutoencoder& autoencoder() const { return *ae_; }
+  // Sets torch's generator to where this quantizer's construction left it, so the learner
+  // built over it draws its networks from the stream right after the quantizer's, whatever was
+  // built in between (another quantizer, in tests).
+  void continue_stream() const;
+
+ private:
+  // n code tuples as an n x G index tensor; a tuple that does not fit is a dgrl::Error
+  torch::Tensor indices(const std::vector<CodeTuple>& codes) const;
+
+  VQSettings s_;
+  int gd_;
+  torch::Tensor center_, half_;  // 1 x goal_dim: goals are normalized as (g - center) / half
+  // a pointer, since encoding runs the encoder, which torch does not call const
+  std::unique_ptr<GoalAutoencoder> ae_;
+  torch::Tensor stream_;  // torch's generator state after the autoencoder's draws
+};
+
+// The torch implementation behind q, for the learner that trains it (`who` names the learner
+// in the one-line dgrl::Error for another implementation).
+TorchGoalQuantizer& torch_quantizer(GoalQuantizer& q, const std::string& who);
 
 }  // namespace dgrl

@@ -7,9 +7,10 @@
 
 namespace dgrl {
 
-GoalFeatures::GoalFeatures(const EnvSpec& spec, const LowLevelSettings& s)
+GoalFeatures::GoalFeatures(const EnvSpec& spec, const LowLevelSettings& s,
+                           GoalAutoencoder& autoencoder)
     : obs_mask(relative_obs_mask(spec, s.relative_goal)),
-      ae(spec.goal_dim, s.vq),
+      ae(autoencoder),
       spec_(spec),
       vq_(s.vq),
       bottleneck_(s.bottleneck),
@@ -131,11 +132,5 @@ GoalFeatures::BatchFeatures GoalFeatures::batch_features(const torch::Tensor& gn
   f.at_d = f.at.detach();
   return f;
 }
-
-void GoalFeatures::encode(const double* goals, int n, std::vector<CodeTuple>* out) {
-  ae.encode(goal_center, goal_half, goals, n, out);
-}
-
-Vec GoalFeatures::decode(const CodeTuple& code) { return ae.decode(goal_center, goal_half, code); }
 
 }  // namespace dgrl

@@ -12,8 +12,9 @@
 //                           achieved goal (HIRO's goal transition g' = s + g - s' when one target
 //                           is seen from two states), else nothing
 // The policy's and critics' input is cat(view_obs(o), seen_from(goal_part(g), o)), feature_dim
-// goal entries wide. GoalFeatures also owns the goal autoencoder (encoder, FactorizedVQ,
-// decoder) whose codes are the goal graph's nodes, and runs its share of an update.
+// goal entries wide. GoalFeatures also runs the update's share of the goal autoencoder (encoder,
+// FactorizedVQ, decoder) whose codes are the goal graph's nodes: the agent's GoalQuantizer
+// (learning/goal_quantizer.h), which it trains but does not own.
 #include <torch/torch.h>
 
 #include <string>
@@ -29,10 +30,10 @@ namespace dgrl {
 
 class GoalFeatures {
  public:
-  // Builds the autoencoder, which draws from torch's generator: a learner builds this first,
-  // right after seeding the generator, and its own networks after it. Throws dgrl::Error for
-  // relative_goal on a spec without the achieved goal in its observation.
-  GoalFeatures(const EnvSpec& spec, const LowLevelSettings& s);
+  // Over the autoencoder of the agent's quantizer, which must outlive it; draws nothing from
+  // torch's generator. Throws dgrl::Error for relative_goal on a spec without the achieved goal
+  // in its observation.
+  GoalFeatures(const EnvSpec& spec, const LowLevelSettings& s, GoalAutoencoder& ae);
 
   // goal entries of the policy's input: G * group_dim (z_q) with the bottleneck and without
   // relative_goal, else goal_dim
@@ -96,16 +97,10 @@ class GoalFeatures {
   BatchFeatures batch_features(const torch::Tensor& gn, const Pass& p, const torch::Tensor& obs_raw,
                                const torch::Tensor& next_obs_raw);
 
-  // codes of goals in world units and a code's prototype in world units (no EMA step)
-  void encode(const double* goals, int n, std::vector<CodeTuple>* out);
-  Vec decode(const CodeTuple& code);
-  VQStats stats() const { return ae.stats(); }
-
-  // (declared in the order they are built: the mask's check comes before the autoencoder draws)
   torch::Tensor goal_center, goal_half;  // 1 x goal_dim
   torch::Tensor obs_offset, obs_scale;   // 1 x obs_dim
   torch::Tensor obs_mask;  // 1 x obs_dim: 0 on the achieved goal's x, y (relative_goal), else 1
-  GoalAutoencoder ae;
+  GoalAutoencoder& ae;     // the agent's quantizer's (TorchGoalQuantizer::autoencoder)
 
  private:
   EnvSpec spec_;

@@ -10,12 +10,6 @@
 
 namespace dgrl {
 
-CodeTuple LowLevelAgent::encode(const double* goal) const {
-  std::vector<CodeTuple> out;
-  encode_batch(goal, 1, &out);
-  return out[0];
-}
-
 double value_to_steps(double v, double gamma, bool sparse) {
   if (!sparse) return std::max(0.0, -v * (1.0 - gamma));
   double x = 1.0 + std::min(0.0, v) * (1.0 - gamma);  // gamma^d
@@ -24,7 +18,7 @@ double value_to_steps(double v, double gamma, bool sparse) {
 }
 
 std::unique_ptr<LowLevelAgent> make_low_level(const EnvSpec& spec, const LowLevelSettings& settings,
-                                              uint64_t seed) {
+                                              GoalQuantizer& quantizer) {
   // TD3, SAC and RIS act in [-1, 1]^act_dim; a discrete env reads an action index instead
   if (spec.num_actions > 0)
     throw Error("env: " + spec.name + " has " + std::to_string(spec.num_actions) +
@@ -34,11 +28,15 @@ std::unique_ptr<LowLevelAgent> make_low_level(const EnvSpec& spec, const LowLeve
     throw Error(
         "low.vq.critic_grad: the relative goal input does not train the encoder; set "
         "low.vq.critic_grad: false or low.relative_goal: false");
-  if (settings.algo == "td3") return std::make_unique<TD3Agent>(spec, settings, seed);
-  if (settings.algo == "sac" || settings.algo == "ris")
-    return std::make_unique<RISAgent>(spec, settings, seed);
-  throw Error("low.algo: unknown learner '" + settings.algo +
-              "' (expected one of {td3, sac, ris})");
+  switch (settings.algo) {
+    case LowLevelAlgo::kTD3:
+      return std::make_unique<TD3Agent>(spec, settings, quantizer);
+    case LowLevelAlgo::kSAC:
+    case LowLevelAlgo::kRIS:
+      return std::make_unique<RISAgent>(spec, settings, quantizer);
+  }
+  throw Error("low.algo: unknown learner " + std::to_string(static_cast<int>(settings.algo)) +
+              " (expected one of {" + enum_choices(low_level_algos()) + "})");
 }
 
 }  // namespace dgrl

@@ -1,23 +1,36 @@
 #pragma once
 // The DGRL low level: a goal-conditioned learner whose goal input is the quantized embedding z_q
 // of the goal (bottleneck = true), or the normalized goal itself (bottleneck = false: the plain
-// +HER baselines). The goal encoder and FactorizedVQ are trained as an autoencoder
-// (reconstruction + commitment loss) on the goals of each batch, and optionally through the
-// critic (VQSettings::critic_grad).
+// +HER baselines). The goal encoder and FactorizedVQ, the agent's GoalQuantizer
+// (learning/goal_quantizer.h), are trained by the learner as an autoencoder (reconstruction +
+// commitment loss) on the goals of each batch, and optionally through the critic
+// (VQSettings::critic_grad).
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "core/code_tuple.h"
+#include "core/enum_names.h"
 #include "core/goal_env.h"
 #include "core/rng.h"
+#include "learning/goal_quantizer.h"
 #include "learning/replay_buffer.h"
 #include "learning/settings.h"
 
 namespace dgrl {
 
+// low.algo: the low-level learner (make_low_level)
+enum class LowLevelAlgo { kTD3, kSAC, kRIS };
+// the names table: td3 | sac | ris, shown as "TD3", "SAC", "RIS"
+inline const EnumNames<LowLevelAlgo>& low_level_algos() {
+  static const EnumNames<LowLevelAlgo> names = {{LowLevelAlgo::kTD3, "td3", "TD3"},
+                                                {LowLevelAlgo::kSAC, "sac", "SAC"},
+                                                {LowLevelAlgo::kRIS, "ris", "RIS"}};
+  return names;
+}
+
 struct LowLevelSettings {
-  std::string algo = "td3";     // td3 | sac | ris (see make_low_level)
+  LowLevelAlgo algo = LowLevelAlgo::kTD3;  // td3 | sac | ris (see make_low_level)
   bool bottleneck = true;       // condition the policy on z_q (DGRL) rather than the raw goal
   bool train_quantizer = true;  // train encoder + VQ in update(); must be true when bottleneck
   // HRAC's controller input (its no_xy): the goal relative to the achieved goal, in world units,
@@ -28,7 +41,7 @@ struct LowLevelSettings {
   // through its code. Every learner (td3, sac, ris; for ris, pi_H still sees the whole
   // observation: it places subgoals); the env must declare EnvSpec::achieved_in_obs.
   bool relative_goal = false;
-  TD3Settings td3;
+  ActorCriticSettings actor_critic;
   VQSettings vq;
   RISSettings ris;
 };
@@ -53,15 +66,12 @@ struct UpdateStats {
   std::string nonfinite;
 };
 
-struct VQStats {
-  std::vector<int> used_codes;     // per group
-  std::vector<double> perplexity;  // per group
-};
-
 // The low-level learner behind every high level: a goal-conditioned policy over raw
-// observations and goals in world units, plus the goal encoder + FactorizedVQ whose codes are the
-// goal graph's nodes. Implementations: TD3Agent (learning/td3_agent.h, algo "td3") and RISAgent
-// (learning/ris_agent.h, algos "sac" and "ris"). Torch-free: callers pass plain arrays.
+// observations and goals in world units. It trains the agent's GoalQuantizer, whose codes are
+// the goal graph's nodes, inside its update, and keeps the quantizer's networks in its archive;
+// codes and prototypes are the quantizer's to answer. Implementations: TD3Agent
+// (learning/td3_agent.h, algo "td3") and RISAgent (learning/ris_agent.h, algos "sac" and "ris").
+// Torch-free: callers pass plain arrays.
 class LowLevelAgent {
  public:
   virtual ~LowLevelAgent() = default;
@@ -78,12 +88,6 @@ class LowLevelAgent {
   // Deterministic actions for n raw observations (n x obs_dim) and n goals in world units
   // (n x goal_dim) into actions (n x act_dim): HIRO's off-policy correction asks for many at once.
   virtual void act_batch(const float* obs, const float* goals, int n, float* actions) const = 0;
-  // Code tuples of n goals (row-major n x goal_dim). The quantizer is always trained, so this
-  // works with and without the bottleneck.
-  virtual void encode_batch(const double* goals, int n, std::vector<CodeTuple>* out) const = 0;
-  CodeTuple encode(const double* goal) const;
-  // Decoder's goal-space prototype of a code tuple (world units).
-  virtual Vec decode(const CodeTuple& code) const = 0;
   // Estimated steps from each of n observations to its goal, from the critic: for a sparse
   // 0/-1 reward V = -(1 - gamma^d) / (1 - gamma) is inverted to d; for a dense -distance reward
   // -V * (1 - gamma) is the distance's discounted average. SoRB-style graph edge costs use it.
@@ -92,10 +96,10 @@ class LowLevelAgent {
   virtual UpdateStats update(const Batch& batch, Rng& rng) = 0;
   // true when update() needs Batch::cand_obs / cand_goal (ReplayBuffer::sample_candidates)
   virtual bool wants_candidates() const { return false; }
-  virtual VQStats vq_stats() const = 0;
   virtual long long updates() const = 0;
 
-  // Exact learner state (networks, target networks, optimizer moments, codebooks, counters).
+  // Exact learner state (networks, target networks, optimizer moments, the quantizer's networks
+  // and codebooks, counters).
   // Optimizer options (learning rates) come from the settings, which the run directory keeps,
   // since libtorch does not restore them from an archive.
   virtual std::string save() const = 0;
@@ -114,8 +118,10 @@ class LowLevelAgent {
 // distance, in world units rather than steps).
 double value_to_steps(double v, double gamma, bool sparse);
 
-// The learner named by settings.algo; throws dgrl::Error for an unknown name.
+// The learner named by settings.algo over the agent's quantizer (make_goal_quantizer with
+// settings.vq and the run's seed, built just before; it must outlive the learner). Throws
+// dgrl::Error for an unknown name.
 std::unique_ptr<LowLevelAgent> make_low_level(const EnvSpec& spec, const LowLevelSettings& settings,
-                                              uint64_t seed);
+                                              GoalQuantizer& quantizer);
 
 }  // namespace dgrl

@@ -51,10 +51,11 @@ struct Gaussian {
 
 // The spec and settings, checked before anything is built.
 const EnvSpec& checked(const EnvSpec& spec, const LowLevelSettings& s) {
-  if (s.algo != "sac" && s.algo != "ris")
-    throw Error("RISAgent: low.algo '" + s.algo + "' is not one of {sac, ris}");
+  if (s.algo != LowLevelAlgo::kSAC && s.algo != LowLevelAlgo::kRIS)
+    throw Error("RISAgent: low.algo '" + std::string(enum_name(low_level_algos(), s.algo)) +
+                "' is not one of {sac, ris}");
   const int od = spec.obs_dim, gd = spec.goal_dim, at = std::max(0, spec.achieved_in_obs);
-  if (s.algo == "ris" && at + gd > od)
+  if (s.algo == LowLevelAlgo::kRIS && at + gd > od)
     throw Error("RISAgent: ris needs the achieved goal in the observation (obs_dim " +
                 std::to_string(od) + ", goal_dim " + std::to_string(gd) + " at " +
                 std::to_string(at) + ")");
@@ -73,20 +74,21 @@ struct RISAgent::Impl : ActorCriticAgent::Parts {
   std::unique_ptr<FusedAdam> alpha_opt, high_opt;
   RISStats last;
 
-  Impl(const EnvSpec& sp, const LowLevelSettings& st, uint64_t seed)
-      : Parts(checked(sp, st), st, seed), ris(st.algo == "ris") {
+  Impl(const EnvSpec& sp, const LowLevelSettings& st, GoalQuantizer& q)
+      : Parts(checked(sp, st), st, q), ris(st.algo == LowLevelAlgo::kRIS) {
     actor_target = ris;
     const int in = od + goals->feature_dim();
     // torch's generator draws in this order: actor, the critics, then RIS's actor_t and pi_H
-    ac.actor = make_mlp(in, s.td3.hidden, 2 * ad);
-    ac.make_critics(in + ad, s.td3.hidden);
+    ac.actor = make_mlp(in, s.actor_critic.hidden, 2 * ad);
+    ac.make_critics(in + ad, s.actor_critic.hidden);
     // Targets only move by Polyak steps; frozen, the prior policy's backward pass (which needs
     // the gradient with respect to the action only) does not fill gradients nobody reads.
     freeze(*ac.q1_t);
     freeze(*ac.q2_t);
-    ac.make_optimizers(s.td3.actor_lr, s.td3.critic_lr, /*critic_weight_decay=*/0.0);
+    ac.make_optimizers(s.actor_critic.actor_lr, s.actor_critic.critic_lr,
+                       s.actor_critic.critic_weight_decay);
     if (ris) {
-      ac.actor_t = make_mlp(in, s.td3.hidden, 2 * ad);
+      ac.actor_t = make_mlp(in, s.actor_critic.hidden, 2 * ad);
       hard_update(*ac.actor_t, *ac.actor);
       freeze(*ac.actor_t);
       high = make_mlp(od + gd, s.ris.high_hidden, 2 * gd);
@@ -96,7 +98,7 @@ struct RISAgent::Impl : ActorCriticAgent::Parts {
       log_alpha.set_requires_grad(true);
       // SAC's reference code learns the temperature at the actor's learning rate
       alpha_opt = std::make_unique<FusedAdam>(std::vector<torch::Tensor>{log_alpha},
-                                              adam_settings(s.td3.actor_lr));
+                                              adam_settings(s.actor_critic.actor_lr));
     }
   }
 
@@ -127,7 +129,7 @@ struct RISAgent::Impl : ActorCriticAgent::Parts {
     const bool was_ris = tag.item<int64_t>() == 1;
     if (was_ris != ris)
       throw Error(source + ": learner state is for low.algo=" + (was_ris ? "ris" : "sac") +
-                  ", not " + s.algo);
+                  ", not " + enum_name(low_level_algos(), s.algo));
   }
   void save_own(torch::serialize::OutputArchive& ar, bool policy_only) const override {
     if (ris) {
@@ -159,8 +161,8 @@ struct RISAgent::Impl : ActorCriticAgent::Parts {
   }
 };
 
-RISAgent::RISAgent(const EnvSpec& spec, const LowLevelSettings& settings, uint64_t seed)
-    : impl_(std::make_unique<Impl>(spec, settings, seed)) {}
+RISAgent::RISAgent(const EnvSpec& spec, const LowLevelSettings& settings, GoalQuantizer& quantizer)
+    : impl_(std::make_unique<Impl>(spec, settings, quantizer)) {}
 RISAgent::~RISAgent() = default;
 
 ActorCriticAgent::Parts& RISAgent::parts() const { return *impl_; }
@@ -223,7 +225,7 @@ Vec RISAgent::predict_subgoal(const double* obs, const double* goal) const {
 UpdateStats RISAgent::update(const Batch& batch, Rng& rng) {
   Impl& m = *impl_;
   GoalFeatures& gf = *m.goals;
-  const TD3Settings& t = m.s.td3;
+  const ActorCriticSettings& t = m.s.actor_critic;
   const RISSettings& r = m.s.ris;
   const int n = batch.n;
   const int K = r.n_ensemble;
@@ -305,7 +307,8 @@ UpdateStats RISAgent::update(const Batch& batch, Rng& rng) {
     if (!m.ris) qt = qt - alpha * (normal_log_prob(u, np.mean, np.log_std) - tanh_log_det(u));
     y = td_target(b.rew, qt, t, m.spec.sparse_reward);
   }
-  const auto critic = m.ac.regress(torch::cat({obs, feat.at, b.act}, 1), y, /*huber=*/false);
+  const auto critic =
+      m.ac.regress(torch::cat({obs, feat.at, b.act}, 1), y, t.critic_loss == CriticLoss::kHuber);
   if (!m.step_critic(critic.loss, pass, &st)) return st;
 
   // Actor, every update (SAC and RIS have no policy delay), on a reparameterized a ~ pi(s, g).

@@ -29,11 +29,13 @@ struct RISStats {
   double rep_commit = 0;  // ris + bottleneck: commitment of candidate, goal and subgoal encodings
 };
 
-class RISAgent final : public ActorCriticAgent {
+// Not final: the tests pair a learner with its quantizer in one object.
+class RISAgent : public ActorCriticAgent {
  public:
   // Throws dgrl::Error unless settings.algo is "sac" or "ris" (or for "ris" when the
   // observation is shorter than the goal, see above).
-  RISAgent(const EnvSpec& spec, const LowLevelSettings& settings, uint64_t seed);
+  // Over the agent's quantizer, which must outlive it (ActorCriticAgent::Parts).
+  RISAgent(const EnvSpec& spec, const LowLevelSettings& settings, GoalQuantizer& quantizer);
   ~RISAgent() override;
 
   void act(const double* obs, const Subgoal& subgoal, double* action) const override;

@@ -4,7 +4,35 @@
 #include <string>
 #include <vector>
 
+#include "core/enum_names.h"
+
 namespace dgrl {
+
+// low.actor_critic.critic_loss: the critics' regression loss
+enum class CriticLoss { kMSE, kHuber };
+inline const EnumNames<CriticLoss>& critic_loss_names() {
+  static const EnumNames<CriticLoss> names = {{CriticLoss::kMSE, "mse", "MSE"},
+                                              {CriticLoss::kHuber, "huber", "Huber"}};
+  return names;
+}
+
+// replay.her_strategy: which achieved goal relabels a sampled transition
+enum class HerStrategy { kNone, kFuture, kFinal, kEpisode };
+inline const EnumNames<HerStrategy>& her_strategy_names() {
+  static const EnumNames<HerStrategy> names = {{HerStrategy::kFuture, "future", "HER future"},
+                                               {HerStrategy::kFinal, "final", "HER final"},
+                                               {HerStrategy::kEpisode, "episode", "HER episode"},
+                                               {HerStrategy::kNone, "none", "no HER"}};
+  return names;
+}
+
+// replay.goal_source: the goal a transition keeps when it is not relabelled
+enum class GoalSource { kEpisode, kSubgoal };
+inline const EnumNames<GoalSource>& goal_source_names() {
+  static const EnumNames<GoalSource> names = {{GoalSource::kEpisode, "episode", "episode goal"},
+                                              {GoalSource::kSubgoal, "subgoal", "subgoal replay"}};
+  return names;
+}
 
 struct VQSettings {
   int groups = 2;            // G: code groups; the encoder output is split into G segments
@@ -20,25 +48,30 @@ struct VQSettings {
   bool critic_grad = false;  // also train the encoder through the critic loss (straight-through)
 };
 
-struct TD3Settings {
+// The actor-critic of every low-level learner (config section low.actor_critic, once low.td3).
+// Every learner (td3, sac, ris) reads hidden through clip_target and critic_loss,
+// critic_weight_decay; policy_delay, target_noise, target_noise_clip and action_l2 are TD3's
+// alone, and a config that sets one of them away from its default for sac or ris is an error
+// (src/agent/settings.cpp's validate).
+struct ActorCriticSettings {
   std::vector<int> hidden{256, 256};  // actor and critic hidden sizes
-  double actor_lr = 1e-3;             // Adam learning rate of the actor
+  double actor_lr = 1e-3;             // Adam learning rate of the actor (and of SAC's temperature)
   double critic_lr = 1e-3;            // Adam learning rate of the twin critics
   double gamma = 0.98;                // discount
   double tau = 0.005;                 // Polyak factor of the target networks
   int batch_size = 256;               // transitions per update
-  int policy_delay = 2;               // critic updates per actor/target update
-  double target_noise = 0.2;          // std of the target policy smoothing noise
-  double target_noise_clip = 0.5;     // clip of that noise
-  double action_l2 = 1.0;   // weight of the actor's action-magnitude penalty (HER's action_l2)
+  int policy_delay = 2;               // td3: critic updates per actor/target update
+  double target_noise = 0.2;          // td3: std of the target policy smoothing noise
+  double target_noise_clip = 0.5;     // td3: clip of that noise
+  double action_l2 = 1.0;   // td3: weight of the actor's action-magnitude penalty (HER's action_l2)
   bool clip_target = true;  // clip TD targets to [-1/(1-gamma), 0] under sparse rewards
-  std::string critic_loss = "mse";  // mse | huber (SmoothL1 with beta 1, HRAC's controller)
-  double critic_weight_decay = 0;   // L2 weight decay of the critics' Adam (HRAC: 1e-4)
+  CriticLoss critic_loss = CriticLoss::kMSE;  // mse | huber (SmoothL1, beta 1: HRAC's controller)
+  double critic_weight_decay = 0;             // L2 weight decay of the critics' Adam (HRAC: 1e-4)
 };
 
 struct ReplaySettings {
-  long long capacity = 1000000;         // transitions kept (oldest episodes are dropped first)
-  std::string her_strategy = "future";  // future | final | episode | none
+  long long capacity = 1000000;  // transitions kept (oldest episodes are dropped first)
+  HerStrategy her_strategy = HerStrategy::kFuture;  // future | final | episode | none
   double her_ratio = 0.8;  // probability that a sampled transition's goal is relabelled
   // Probability that a sampled transition's goal is the achieved goal after a uniformly drawn
   // transition of the whole buffer (RIS's replay-buffer goals: 0.4, with her_ratio 0.4 future
@@ -49,10 +82,10 @@ struct ReplaySettings {
   // steps ahead learns from goals at that range instead of ones hundreds of steps away (the
   // mean of an unbounded future draw in a 500-step episode). 0: up to the episode's end (HER).
   int her_future_steps = 0;
-  // The goal a transition keeps when it is not relabelled: "episode", the episode's goal, or
-  // "subgoal", the goal the high level set at that step (HRAC's controller learns to reach the
+  // The goal a transition keeps when it is not relabelled: episode, the episode's goal, or
+  // subgoal, the goal the high level set at that step (HRAC's controller learns to reach the
   // manager's subgoals, rewarded by the task's reward against them).
-  std::string goal_source = "episode";
+  GoalSource goal_source = GoalSource::kEpisode;
 };
 
 // Sizes of one low-level problem.
@@ -62,9 +95,8 @@ struct AgentDims {
   int act_dim = 0;
 };
 
-// RISAgent (learning/ris_agent.h, algos "sac" and "ris"). The actor/critic hidden sizes, their
-// learning rates, gamma, tau, batch size and clip_target come from TD3Settings, which both
-// learners share; policy_delay, target_noise and action_l2 are TD3-only.
+// RISAgent (learning/ris_agent.h, algos "sac" and "ris"). Its actor-critic settings are
+// ActorCriticSettings, which every learner shares; these are its own.
 struct RISSettings {
   double alpha = 0.1;      // ris: weight of KL(pi || prior policy) in the actor loss (RIS: 0.1)
   double lambda = 0.1;     // ris: temperature of the subgoal advantage weights softmax(A / lambda)

@@ -9,14 +9,15 @@
 namespace dgrl {
 
 struct TD3Agent::Impl : ActorCriticAgent::Parts {
-  Impl(const EnvSpec& sp, const LowLevelSettings& st, uint64_t seed) : Parts(sp, st, seed) {
+  Impl(const EnvSpec& sp, const LowLevelSettings& st, GoalQuantizer& q) : Parts(sp, st, q) {
     const int in = od + goals->feature_dim();
     // torch's generator draws in this order: actor, actor_t, then the critics
-    ac.actor = make_mlp(in, s.td3.hidden, ad);
-    ac.actor_t = make_mlp(in, s.td3.hidden, ad);
-    ac.make_critics(in + ad, s.td3.hidden);
+    ac.actor = make_mlp(in, s.actor_critic.hidden, ad);
+    ac.actor_t = make_mlp(in, s.actor_critic.hidden, ad);
+    ac.make_critics(in + ad, s.actor_critic.hidden);
     hard_update(*ac.actor_t, *ac.actor);
-    ac.make_optimizers(s.td3.actor_lr, s.td3.critic_lr, s.td3.critic_weight_decay);
+    ac.make_optimizers(s.actor_critic.actor_lr, s.actor_critic.critic_lr,
+                       s.actor_critic.critic_weight_decay);
   }
 
   // the deterministic policy tanh(actor(o, f)) at the policy's view of the observation
@@ -25,8 +26,8 @@ struct TD3Agent::Impl : ActorCriticAgent::Parts {
   }
 };
 
-TD3Agent::TD3Agent(const EnvSpec& spec, const LowLevelSettings& settings, uint64_t seed)
-    : impl_(std::make_unique<Impl>(spec, settings, seed)) {}
+TD3Agent::TD3Agent(const EnvSpec& spec, const LowLevelSettings& settings, GoalQuantizer& quantizer)
+    : impl_(std::make_unique<Impl>(spec, settings, quantizer)) {}
 TD3Agent::~TD3Agent() = default;
 
 ActorCriticAgent::Parts& TD3Agent::parts() const { return *impl_; }
@@ -91,7 +92,7 @@ void TD3Agent::distance_batch(const float* obs, const float* goals, int n, float
 UpdateStats TD3Agent::update(const Batch& batch, Rng& rng) {
   Impl& m = *impl_;
   GoalFeatures& gf = *m.goals;
-  const TD3Settings& t = m.s.td3;
+  const ActorCriticSettings& t = m.s.actor_critic;
   const int n = batch.n;
   UpdateStats st;
   ActorCriticAgent::Parts::BatchTensors b;
@@ -116,7 +117,7 @@ UpdateStats TD3Agent::update(const Batch& batch, Rng& rng) {
   }
   // HRAC's controller regresses with SmoothL1; plain TD3 with MSE
   const auto critic =
-      m.ac.regress(torch::cat({b.obs, feat.at, b.act}, 1), y, t.critic_loss == "huber");
+      m.ac.regress(torch::cat({b.obs, feat.at, b.act}, 1), y, t.critic_loss == CriticLoss::kHuber);
   if (!m.step_critic(critic.loss, pass, &st)) return st;
 
   if (m.updates % t.policy_delay == 0) {

@@ -10,9 +10,11 @@
 
 namespace dgrl {
 
-class TD3Agent final : public ActorCriticAgent {
+// Not final: the tests pair a learner with its quantizer in one object.
+class TD3Agent : public ActorCriticAgent {
  public:
-  TD3Agent(const EnvSpec& spec, const LowLevelSettings& settings, uint64_t seed);
+  // over the agent's quantizer, which must outlive it (ActorCriticAgent::Parts)
+  TD3Agent(const EnvSpec& spec, const LowLevelSettings& settings, GoalQuantizer& quantizer);
   ~TD3Agent() override;
 
   void act(const double* obs, const Subgoal& subgoal, double* action) const override;

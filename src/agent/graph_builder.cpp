@@ -9,8 +9,9 @@
 
 namespace dgrl {
 
-GraphBuilder::GraphBuilder(const RunConfig& cfg, const GoalEnv& env)
-    : cfg_(cfg), env_(env), graph_(env.spec().goal_dim, cfg.graph) {}
+GraphBuilder::GraphBuilder(const RunConfig& cfg, const GoalEnv& env,
+                           const GoalQuantizer& quantizer)
+    : cfg_(cfg), env_(env), quantizer_(quantizer), graph_(env.spec().goal_dim, cfg.graph) {}
 
 void GraphBuilder::save(Checkpoint& ck) const {
   ck.sections["graph"] = graph_.to_json();
@@ -48,7 +49,8 @@ std::vector<std::string> GraphBuilder::override_planner(RunConfig& cfg,
     // compared in the schema's own text form, so "1", "1.0" and "true" read alike
     const std::string before = schema.has(key) ? schema.get(key) : "";
     schema.set(key, o.substr(eq + 1), "command line");
-    if (schema.get(key) == before) unchanged.push_back(o);
+    // a retired key is accepted only at the value it always had (ConfigSchema::retire)
+    if (!schema.has(key) || schema.get(key) == before) unchanged.push_back(o);
   }
   GraphPlanner{graph_, c.planner};  // validates the new settings
   const bool learn_map = uses_octomap(c.planner.geometry) && occupancy_.nx == 0;
@@ -61,13 +63,7 @@ std::vector<std::string> GraphBuilder::override_planner(RunConfig& cfg,
   // an occupancy map asked for only now is learned from this checkpoint's replay
   if (learn_map) occupancy_from_replay(*replay);
   refresh_geometry();
-  bridge();
   return unchanged;
-}
-
-void GraphBuilder::bridge() {
-  if (geometry_ && cfg_.planner.bridge_distance > 0)
-    bridge_components(graph_, *geometry_, cfg_.planner.bridge_distance, cfg_.graph.window);
 }
 
 void GraphBuilder::rebuild(const ReplayBuffer& replay, const LowLevelAgent& agent) {
@@ -75,13 +71,13 @@ void GraphBuilder::rebuild(const ReplayBuffer& replay, const LowLevelAgent& agen
   std::vector<CodeTuple> codes;
   std::vector<double> visited;
   const int gd = env_.spec().goal_dim;
-  const bool critic = cfg_.graph.edge_cost == "critic";
+  const bool critic = cfg_.graph.edge_cost == EdgeCost::kCritic;
   const int od = env_.spec().obs_dim;
   std::vector<float> node_obs;  // critic costs: one stored observation per node (its last visit)
   for (int i = 0; i < replay.num_episodes(); ++i) {
     int T = replay.episode_steps(i);
     const double* ag = replay.episode_achieved(i);
-    agent.encode_batch(ag, T + 1, &codes);
+    quantizer_.encode_batch(ag, T + 1, &codes);
     graph_.observe_episode(codes, ag);
     if (uses_octomap(cfg_.planner.geometry)) visited.insert(visited.end(), ag, ag + (T + 1) * gd);
     if (critic) {
@@ -116,8 +112,6 @@ void GraphBuilder::rebuild(const ReplayBuffer& replay, const LowLevelAgent& agen
     set_occupancy(visited);
     refresh_geometry();
   }
-  // the geometry proposes edges between components the replay never connected
-  bridge();
 }
 
 OccupancySettings GraphBuilder::occupancy_settings() const {

@@ -1,8 +1,8 @@
 #pragma once
 // The goal graph a run plans over, and what is learned beside it from the same replay: the
 // codes of every achieved goal, the graph's nodes and observed edges, SoRB edge costs from the
-// critic (graph.edge_cost=critic), the occupancy map (planner.geometry=octomap), the geometry
-// the planner checks edges with, and the bridges it proposes between components.
+// critic (graph.edge_cost=critic), the occupancy map (planner.geometry=octomap) and the geometry
+// the planner checks edges with.
 #include <memory>
 #include <string>
 #include <vector>
@@ -11,6 +11,7 @@
 #include "core/checkpoint.h"
 #include "core/goal_env.h"
 #include "graph/goal_graph.h"
+#include "learning/goal_quantizer.h"
 #include "learning/low_level.h"
 #include "learning/replay_buffer.h"
 #include "planning/geometry.h"
@@ -19,23 +20,23 @@ namespace dgrl {
 
 class GraphBuilder {
  public:
-  // cfg is the run's (its planner settings may change for an evaluation) and env the run's env
-  // (its maze and goal bounds); both must outlive the builder.
-  GraphBuilder(const RunConfig& cfg, const GoalEnv& env);
+  // cfg is the run's (its planner settings may change for an evaluation), env the run's env
+  // (its maze and goal bounds) and quantizer the run's (the codes of the graph's nodes); all
+  // must outlive the builder.
+  GraphBuilder(const RunConfig& cfg, const GoalEnv& env, const GoalQuantizer& quantizer);
 
   const GoalGraph& graph() const { return graph_; }
   const Geometry* geometry() const { return geometry_.get(); }
   const OccupancyGrid& occupancy() const { return occupancy_; }
 
-  // The graph from every achieved goal in replay with the agent's current encoder, its edge
-  // costs, the occupancy map (rebuilt from the same replay) and the bridges.
+  // The graph from every achieved goal in replay with the quantizer's current codes, its edge
+  // costs and the occupancy map (rebuilt from the same replay).
+  // agent: the low level whose critic gives graph.edge_cost=critic's costs
   void rebuild(const ReplayBuffer& replay, const LowLevelAgent& agent);
   // the occupancy map from every achieved goal in replay (a checkpoint that kept none)
   void occupancy_from_replay(const ReplayBuffer& replay);
   // the geometry from planner.geometry (and the occupancy map)
   void refresh_geometry();
-  // the geometry's edges between components the replay never connected (planner.bridge_distance)
-  void bridge();
 
   // The checkpoint's "graph" and "occupancy" sections
   void save(Checkpoint& ck) const;
@@ -57,6 +58,7 @@ class GraphBuilder {
 
   const RunConfig& cfg_;
   const GoalEnv& env_;
+  const GoalQuantizer& quantizer_;
   GoalGraph graph_;
   std::unique_ptr<Geometry> geometry_;  // planner.geometry (null for none)
   OccupancyGrid occupancy_;             // geometry=octomap: the cells replay freed (nx 0: none)

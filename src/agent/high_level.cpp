@@ -1,30 +1,16 @@
 #include "agent/high_level.h"
 
+#include <cmath>
+
 #include "core/error.h"
 
 namespace dgrl {
 
-const std::array<std::pair<HighLevelKind, const char*>, 3>& high_level_kinds() {
-  static const std::array<std::pair<HighLevelKind, const char*>, 3> kinds = {
-      {{HighLevelKind::kGraph, "graph"},
-       {HighLevelKind::kLearned, "learned"},
-       {HighLevelKind::kNone, "none"}}};
-  return kinds;
-}
-
-const char* high_level_name(HighLevelKind kind) {
-  for (const auto& [k, name] : high_level_kinds())
-    if (k == kind) return name;
-  throw Error("high_level: no name for kind " + std::to_string(static_cast<int>(kind)));
-}
-
-HighLevelKind parse_high_level(const std::string& name) {
-  std::string valid;
-  for (const auto& [k, n] : high_level_kinds()) {
-    if (name == n) return k;
-    valid += (valid.empty() ? "" : ", ") + std::string(n);
-  }
-  throw Error("high_level: unknown value '" + name + "' (expected one of {" + valid + "})");
+std::unique_ptr<HighLevel> HighLevel::for_evaluation(const HighLevelParts& parts) const {
+  // a kind that learns nothing is built anew: over the planner settings and geometry of now
+  HighLevelParts p = parts;
+  p.explore = nullptr;
+  return make_high_level(kind(), p);
 }
 
 Subgoal FlatController::subgoal(const GoalObs& obs) {
@@ -33,21 +19,26 @@ Subgoal FlatController::subgoal(const GoalObs& obs) {
   return s;
 }
 
-GraphController::GraphController(const GoalGraph& graph, const LowLevelAgent& agent,
-                                 PlannerSettings settings, const Geometry* geometry, Rng* explore)
-    : graph_(graph), agent_(agent), planner_(graph, std::move(settings)), explore_(explore) {
-  planner_.set_geometry(geometry);
+GraphController::GraphController(const GoalGraph& graph, const GoalQuantizer& quantizer,
+                                 PlannerSettings settings, const Geometry* geometry)
+    : graph_(graph), quantizer_(quantizer) {
+  planner_.emplace(graph, std::move(settings));
+  planner_->set_geometry(geometry);
+}
+
+void GraphController::restart(const HighLevelParts& parts) {
+  planner_.reset();  // the old planner refers to graph_, which is rebuilt in place
+  planner_.emplace(graph_, *parts.planner);
+  planner_->set_geometry(parts.geometry);
 }
 
 void GraphController::reset(const GoalObs& obs) {
-  random_ = false;
-  planner_.reset(agent_.encode(obs.desired_goal.data()), obs.desired_goal.data(), explore_);
+  planner_->reset(quantizer_.encode(obs.desired_goal.data()), obs.desired_goal.data());
 }
 
 Subgoal GraphController::subgoal(const GoalObs& obs) {
   PlannerDecision d =
-      planner_.step(agent_.encode(obs.achieved_goal.data()), obs.achieved_goal.data());
-  random_ = d.random;
+      planner_->step(quantizer_.encode(obs.achieved_goal.data()), obs.achieved_goal.data());
   Subgoal s;
   if (d.use_goal) {
     s.goal = obs.desired_goal;
@@ -61,16 +52,37 @@ Subgoal GraphController::subgoal(const GoalObs& obs) {
 }
 
 std::vector<std::pair<std::string, double>> GraphController::metrics() const {
-  const PlannerStats& p = planner_.stats();
+  const PlannerStats& p = planner_->stats();
   return {{"plan/searches", static_cast<double>(p.searches)},
           {"plan/replans", static_cast<double>(p.replans)},
           {"plan/failures", static_cast<double>(p.failures)},
-          {"plan/edges_blocked", static_cast<double>(p.edges_blocked)},
-          {"plan/random_steps", static_cast<double>(p.random_steps)}};
+          {"plan/edges_blocked", static_cast<double>(p.edges_blocked)}};
 }
 
-LearnedController::LearnedController(HRACManager& manager, const LowLevelAgent& low, Rng* explore)
-    : manager_(manager), low_(low), explore_(explore) {}
+LearnedController::LearnedController(std::unique_ptr<HRACManager> manager, const LowLevelAgent& low,
+                                     Rng* explore)
+    : owned_(std::move(manager)), manager_(*owned_), low_(low), explore_(explore) {}
+
+// const_cast: a view has no explore_, and every method that changes the manager is behind it
+LearnedController::LearnedController(const HRACManager& manager, const LowLevelAgent& low)
+    : manager_(const_cast<HRACManager&>(manager)), low_(low), explore_(nullptr) {}
+
+void LearnedController::save(Checkpoint& ck) const { ck.sections["manager"] = manager_.save(); }
+
+void LearnedController::save_policy(Checkpoint& ck) const {
+  ck.sections["manager"] = manager_.save_policy();
+}
+
+void LearnedController::load(const Checkpoint& ck, const std::string& path) {
+  auto it = ck.sections.find("manager");
+  if (it == ck.sections.end())
+    throw Error(path + ": checkpoint has no 'manager' section (high_level=learned)");
+  manager_.load(it->second, path);
+}
+
+std::unique_ptr<HighLevel> LearnedController::for_evaluation(const HighLevelParts&) const {
+  return std::make_unique<LearnedController>(manager_, low_);
+}
 
 void LearnedController::reset(const GoalObs& obs) {
   t_ = 0;
@@ -168,33 +180,84 @@ std::vector<std::pair<std::string, double>> LearnedController::metrics() const {
           {"hl/adjacency_loss", last_.adjacency_loss}};
 }
 
-std::unique_ptr<HighLevel> make_high_level(HighLevelKind kind, const GoalGraph& graph,
-                                           const LowLevelAgent& agent,
-                                           const PlannerSettings& settings,
-                                           const Geometry* geometry, HRACManager* manager,
-                                           Rng* explore) {
+RISHighLevel::RISHighLevel(const LowLevelAgent& low)
+    : ris_([&]() -> const RISAgent& {
+        const auto* r = dynamic_cast<const RISAgent*>(&low);
+        if (!r || low.settings().algo != LowLevelAlgo::kRIS)
+          throw Error(
+              "high level 'ris': it reports RIS's subgoal policy, and this run's low level is " +
+              std::string(enum_name(low_level_algos(), low.settings().algo)) +
+              " (train one with low.algo=ris, or evaluate with --high-level none)");
+        return *r;
+      }()) {}
+
+void RISHighLevel::reset(const GoalObs&) {
+  imagined_.clear();
+  last_distance_ = sum_distance_ = 0;
+  steps_ = 0;
+}
+
+Subgoal RISHighLevel::subgoal(const GoalObs& obs) {
+  imagined_ = ris_.predict_subgoal(obs.observation.data(), obs.desired_goal.data());
+  double d2 = 0;
+  for (size_t i = 0; i < imagined_.size(); ++i) {
+    const double d = imagined_[i] - obs.achieved_goal[i];
+    d2 += d * d;
+  }
+  last_distance_ = std::sqrt(d2);
+  sum_distance_ += last_distance_;
+  ++steps_;
+  Subgoal s;
+  s.goal = obs.desired_goal;  // RIS acts on the goal; pi_H only shapes its actor's loss
+  return s;
+}
+
+std::vector<std::pair<std::string, double>> RISHighLevel::metrics() const {
+  return {{"ris/subgoal_distance", last_distance_},
+          {"ris/subgoal_distance_mean", steps_ > 0 ? sum_distance_ / steps_ : 0.0}};
+}
+
+namespace {
+void need(const void* part, const char* what, HighLevelKind kind) {
+  if (!part)
+    throw Error(std::string("high level '") + high_level_name(kind) + "': built without " + what);
+}
+}  // namespace
+
+std::unique_ptr<HighLevel> make_high_level(HighLevelKind kind, const HighLevelParts& parts) {
+  need(parts.agent, "a low level", kind);
   switch (kind) {
     case HighLevelKind::kNone:
       return std::make_unique<FlatController>();
     case HighLevelKind::kGraph:
-      return std::make_unique<GraphController>(graph, agent, settings, geometry, explore);
+      need(parts.graph, "a goal graph", kind);
+      need(parts.planner, "planner settings", kind);
+      need(parts.quantizer, "a goal quantizer", kind);
+      return std::make_unique<GraphController>(*parts.graph, *parts.quantizer, *parts.planner,
+                                               parts.geometry);
     case HighLevelKind::kLearned:
-      if (!manager)
-        throw Error(
-            "high level 'learned': this run has no learned high level (it was trained with "
-            "another high_level; train one with high_level=learned)");
-      return std::make_unique<LearnedController>(*manager, agent, explore);
+      need(parts.spec, "an env spec", kind);
+      need(parts.hrac, "hrac settings", kind);
+      return std::make_unique<LearnedController>(
+          std::make_unique<HRACManager>(*parts.spec, *parts.hrac, parts.seed), *parts.agent,
+          parts.explore);
+    case HighLevelKind::kRIS:
+      return std::make_unique<RISHighLevel>(*parts.agent);
   }
   throw Error("high_level: unknown kind " + std::to_string(static_cast<int>(kind)));
 }
 
-std::unique_ptr<HighLevel> make_high_level(const std::string& name, const GoalGraph& graph,
-                                           const LowLevelAgent& agent,
-                                           const PlannerSettings& settings,
-                                           const Geometry* geometry, HRACManager* manager,
-                                           Rng* explore) {
-  return make_high_level(parse_high_level(name), graph, agent, settings, geometry, manager,
-                         explore);
+std::unique_ptr<HighLevel> make_evaluation_high_level(HighLevelKind kind,
+                                                      const HighLevelParts& parts,
+                                                      const HighLevel* trained) {
+  HighLevelParts p = parts;
+  p.explore = nullptr;
+  if (trained && trained->kind() == kind) return trained->for_evaluation(p);
+  if (kind == HighLevelKind::kLearned)
+    throw Error(
+        "high level 'learned': this run has no learned high level (it was trained with "
+        "another high_level; train one with high_level=learned)");
+  return make_high_level(kind, p);
 }
 
 }  // namespace dgrl

@@ -3,6 +3,83 @@
 #include "core/error.h"
 
 namespace dgrl {
+namespace {
+
+// Keys of earlier versions, at the value every kept run has them: the run records under
+// experiments/runs/ (and any run an older dgrl wrote) list them, and must still load for eval,
+// report and compare; any other value is an error (ConfigSchema::retire). The planner's
+// exploration and recovery options never moved a kept result (experiments/planner/README.md,
+// experiments/antmaze_explore/README.md).
+struct RetiredKey {
+  const char* key;
+  const char* kept;
+  const char* why;
+};
+constexpr const char* kNoResult =
+    "removed on 2026-12-22: it never moved a kept result (experiments/planner/README.md)";
+constexpr RetiredKey kRetiredKeys[] = {
+    {"planner.explore_frontier", "0", kNoResult},
+    {"planner.frontier_radius", "2", kNoResult},
+    {"planner.frontier_stay", "false", kNoResult},
+    {"planner.frontier_reach", "4", kNoResult},
+    {"planner.explore_random_steps", "0", kNoResult},
+    {"planner.recover_steps", "0", kNoResult},
+    {"planner.reach_goal_node", "false", kNoResult},
+    {"planner.bridge_distance", "0", kNoResult},
+    {"planner.line_of_sight", "true",
+     "removed on 2026-12-22: with a geometry the waypoint is always the farthest in sight, as "
+     "in every kept result"},
+};
+
+// Keys of low.actor_critic that only TD3 reads: SAC and RIS have no policy delay or target
+// smoothing (their targets take a sampled action) and no action penalty. A config that sets one
+// away from its default for them would train something other than it says, so it is refused;
+// at the default it is accepted, since every saved config.yaml lists every key.
+void check_td3_only(const RunConfig& c, const std::string& src) {
+  if (c.low.algo == LowLevelAlgo::kTD3) return;
+  const ActorCriticSettings& a = c.low.actor_critic;
+  const ActorCriticSettings d;
+  const char* key = a.policy_delay != d.policy_delay             ? "policy_delay"
+                    : a.target_noise != d.target_noise           ? "target_noise"
+                    : a.target_noise_clip != d.target_noise_clip ? "target_noise_clip"
+                    : a.action_l2 != d.action_l2                 ? "action_l2"
+                                                                 : nullptr;
+  if (key)
+    throw Error(src + ": low.actor_critic." + key +
+                ": only low.algo=td3 reads it, and low.algo is " +
+                enum_name(low_level_algos(), c.low.algo) + "; remove it or set low.algo=td3");
+}
+
+}  // namespace
+
+const EnumNames<HighLevelKind>& high_level_kinds() {
+  static const EnumNames<HighLevelKind> names = {{HighLevelKind::kGraph, "graph", "Graph"},
+                                                 {HighLevelKind::kLearned, "learned", "HRAC"},
+                                                 {HighLevelKind::kNone, "none", "Flat"},
+                                                 {HighLevelKind::kRIS, "ris", "RIS"}};
+  return names;
+}
+const char* high_level_name(HighLevelKind kind) { return enum_name(high_level_kinds(), kind); }
+const char* high_level_display(HighLevelKind kind) {
+  return enum_display(high_level_kinds(), kind);
+}
+HighLevelKind parse_high_level(const std::string& name) {
+  return parse_enum(high_level_kinds(), "high_level", name);
+}
+
+const EnumNames<UpdateScheduleKind>& update_schedule_names() {
+  static const EnumNames<UpdateScheduleKind> names = {
+      {UpdateScheduleKind::kStep, "step", "per step"},
+      {UpdateScheduleKind::kEpisode, "episode", "per episode"}};
+  return names;
+}
+
+const EnumNames<NonFiniteAction>& on_nonfinite_names() {
+  static const EnumNames<NonFiniteAction> names = {
+      {NonFiniteAction::kStop, "stop", "stop"},
+      {NonFiniteAction::kRollback, "rollback", "rollback"}};
+  return names;
+}
 
 ConfigSchema make_schema(RunConfig* c) {
   ConfigSchema s;
@@ -14,8 +91,9 @@ ConfigSchema make_schema(RunConfig* c) {
   s.add("tuning_seeds", &c->tuning_seeds,
         "training seeds this config's settings were chosen on (a run on another is a test run)",
         0, true);
-  s.add("high_level", &c->high_level, "high level over the same low level",
-        {"graph", "learned", "none"});
+  s.add("high_level", &c->high_level,
+        "high level over the same low level (ris: the episode goal, reporting RIS's subgoals)",
+        high_level_kinds());
 
   TrainSettings& t = c->train;
   s.add("total_steps", &t.total_steps, "environment steps of the whole run", 1, 1LL << 40);
@@ -35,21 +113,21 @@ ConfigSchema make_schema(RunConfig* c) {
         "evaluation samples a stochastic low level's actions (RIS's protocol)");
   s.add("train.update_schedule", &t.update_schedule,
         "updates interleaved with env steps, or all at each episode's end (HRAC)",
-        {"step", "episode"});
+        update_schedule_names());
   s.add("train.checkpoint_interval", &t.checkpoint_interval, "env steps between checkpoints", 1,
         1LL << 40);
   s.add("train.keep_checkpoints", &t.keep_checkpoints, "newest checkpoints kept", 1, 1000);
   s.add("train.graph_interval", &t.graph_interval, "env steps between goal-graph rebuilds", 1,
         1LL << 40);
   s.add("train.on_nonfinite", &t.on_nonfinite, "NaN/Inf in an observation, loss or gradient",
-        {"stop", "rollback"});
+        on_nonfinite_names());
   s.add("train.max_rollbacks", &t.max_rollbacks, "rollbacks per run before stopping", 0, 1000);
   s.add("train.fault_nan_step", &t.fault_nan_step, "testing aid: NaN observation at this step", 0,
         1LL << 40);
 
   LowLevelSettings& l = c->low;
   s.add("low.algo", &l.algo, "low-level learner: TD3+HER, SAC+HER, or RIS's imagined subgoals",
-        {"td3", "sac", "ris"});
+        low_level_algos());
   s.add("low.bottleneck", &l.bottleneck,
         "condition the low level on z_q (DGRL) instead of the goal");
   s.add("low.train_quantizer", &l.train_quantizer,
@@ -58,22 +136,32 @@ ConfigSchema make_schema(RunConfig* c) {
   s.add("low.relative_goal", &l.relative_goal,
         "the policy and critics see the goal (with the bottleneck: its code's decoded prototype) "
         "minus the achieved goal, and not their own achieved goal (HRAC's no_xy); td3, sac, ris");
-  TD3Settings& d = l.td3;
-  s.add("low.td3.hidden", &d.hidden, "actor and critic hidden sizes");
-  s.add("low.td3.actor_lr", &d.actor_lr, "actor Adam learning rate", 1e-7, 1);
-  s.add("low.td3.critic_lr", &d.critic_lr, "critic Adam learning rate", 1e-7, 1);
-  s.add("low.td3.gamma", &d.gamma, "discount", 0, 0.9999);
-  s.add("low.td3.tau", &d.tau, "target network Polyak factor", 0, 1);
-  s.add("low.td3.batch_size", &d.batch_size, "transitions per update", 1, 1 << 16);
-  s.add("low.td3.policy_delay", &d.policy_delay, "critic updates per actor update", 1, 100);
-  s.add("low.td3.target_noise", &d.target_noise, "target smoothing noise std", 0, 10);
-  s.add("low.td3.target_noise_clip", &d.target_noise_clip, "target smoothing noise clip", 0, 10);
-  s.add("low.td3.action_l2", &d.action_l2, "actor action-magnitude penalty", 0, 100);
-  s.add("low.td3.critic_loss", &d.critic_loss, "critic regression loss (HRAC: huber)",
-        {"mse", "huber"});
-  s.add("low.td3.critic_weight_decay", &d.critic_weight_decay,
+  // The actor-critic of every learner (td3, sac, ris). Marked "td3:" where only TD3 reads a key;
+  // validate() refuses such a key away from its default for sac and ris.
+  ActorCriticSettings& d = l.actor_critic;
+  s.add("low.actor_critic.hidden", &d.hidden, "actor and critic hidden sizes");
+  s.add("low.actor_critic.actor_lr", &d.actor_lr,
+        "actor Adam learning rate (sac: also its temperature's)", 1e-7, 1);
+  s.add("low.actor_critic.critic_lr", &d.critic_lr, "critic Adam learning rate", 1e-7, 1);
+  s.add("low.actor_critic.gamma", &d.gamma, "discount", 0, 0.9999);
+  s.add("low.actor_critic.tau", &d.tau, "target network Polyak factor", 0, 1);
+  s.add("low.actor_critic.batch_size", &d.batch_size, "transitions per update", 1, 1 << 16);
+  s.add("low.actor_critic.policy_delay", &d.policy_delay, "td3: critic updates per actor update", 1,
+        100);
+  s.add("low.actor_critic.target_noise", &d.target_noise, "td3: target smoothing noise std", 0, 10);
+  s.add("low.actor_critic.target_noise_clip", &d.target_noise_clip,
+        "td3: target smoothing noise clip", 0, 10);
+  s.add("low.actor_critic.action_l2", &d.action_l2, "td3: actor action-magnitude penalty", 0, 100);
+  s.add("low.actor_critic.critic_loss", &d.critic_loss, "critic regression loss (HRAC: huber)",
+        critic_loss_names());
+  s.add("low.actor_critic.critic_weight_decay", &d.critic_weight_decay,
         "L2 weight decay of the critics' Adam (HRAC: 1e-4)", 0, 1);
-  s.add("low.td3.clip_target", &d.clip_target, "clip TD targets to [-1/(1-gamma), 0] (sparse)");
+  s.add("low.actor_critic.clip_target", &d.clip_target,
+        "clip TD targets to [-1/(1-gamma), 0] (sparse)");
+  // The section's name until the quantizer became a part of its own: run directories keep the
+  // config.yaml of the dgrl that wrote them (experiments/runs/*/*, older runs' checkpoints), and
+  // they must still evaluate and resume, with the config hash they were written with.
+  s.alias("low.td3", "low.actor_critic");
   VQSettings& v = l.vq;
   s.add("low.vq.groups", &v.groups, "G: code groups", 1, 64);
   s.add("low.vq.codes", &v.codes, "L: codes per group", 2, 4096);
@@ -106,8 +194,7 @@ ConfigSchema make_schema(RunConfig* c) {
 
   ReplaySettings& r = c->replay;
   s.add("replay.capacity", &r.capacity, "transitions kept", 1000, 1LL << 34);
-  s.add("replay.her_strategy", &r.her_strategy, "HER goal relabelling",
-        {"future", "final", "episode", "none"});
+  s.add("replay.her_strategy", &r.her_strategy, "HER goal relabelling", her_strategy_names());
   s.add("replay.her_ratio", &r.her_ratio, "probability of relabelling a sampled goal", 0, 1);
   s.add("replay.her_random_ratio", &c->replay.her_random_ratio,
         "share of goals drawn from random buffer states (RIS: 0.4)", 0, 1);
@@ -117,12 +204,11 @@ ConfigSchema make_schema(RunConfig* c) {
   s.add("replay.goal_source", &r.goal_source,
         "goal of a transition that is not relabelled: the episode's, or the high level's subgoal "
         "at that step (HRAC's controller)",
-        {"episode", "subgoal"});
+        goal_source_names());
 
   GraphSettings& g = c->graph;
   s.add("graph.window", &g.window, "max step gap that makes an edge between codes", 1, 10000);
-  s.add("graph.edge_cost", &g.edge_cost, "edge cost used by search",
-        {"mean_steps", "min_steps", "unit", "critic"});
+  s.add("graph.edge_cost", &g.edge_cost, "edge cost used by search", edge_cost_names());
   s.add("graph.min_edge_count", &g.min_edge_count, "observations an edge needs to be searched", 1,
         1 << 30);
 
@@ -138,8 +224,8 @@ ConfigSchema make_schema(RunConfig* c) {
   s.add("planner.time_limit_ms", &p.time_limit_ms, "wall time per search (0: no limit)", 0, 1e7);
   s.add("planner.geometry", &p.geometry,
         "check planned edges: map (FCL on the task's walls: privileged), octomap (FCL on an "
-        "OctoMap learned from replay); maze / occupancy are older names of the two",
-        {"none", "map", "octomap", "maze", "occupancy"});
+        "OctoMap learned from replay); with one, waypoints are also the farthest in sight",
+        {"none", "map", "octomap"});
   s.add("planner.geometry_radius", &p.geometry_radius, "disc radius of the geometry check", 0, 100);
   s.add("planner.occupancy_resolution", &p.occupancy_resolution,
         "OctoMap voxel size for geometry=octomap", 0.01, 100);
@@ -151,42 +237,12 @@ ConfigSchema make_schema(RunConfig* c) {
         1e5);
   s.add("planner.max_geometry_replans", &p.max_geometry_replans,
         "searches per plan with blocked edges", 0, 10000);
-  s.add("planner.line_of_sight", &p.line_of_sight,
-        "with a geometry: hand out the farthest waypoint within the horizon whose straight sweep "
-        "from the agent is free");
   s.add("planner.prune_after", &p.prune_after,
         "failed traversals that prune an edge (SGM; 0: never)", 0, 1 << 20);
-  s.add("planner.bridge_distance", &p.bridge_distance,
-        "join graph components closer than this where the geometry's sweep is free (0: off)", 0,
-        1e6);
-  s.add("planner.explore_frontier", &p.explore_frontier,
-        "training: share of episodes that first go to a frontier node (drawn by 1 / visits "
-        "within planner.frontier_radius), then chase their goal (0: off)",
-        0, 1);
-  s.add("planner.frontier_stay", &p.frontier_stay,
-        "training: a frontier episode that reaches its node goes on to another frontier node "
-        "within planner.frontier_reach, instead of chasing its goal");
-  s.add("planner.frontier_reach", &p.frontier_reach,
-        "world units: how far the next frontier node may be (frontier_stay)", 1e-6, 1e9);
-  s.add("planner.explore_random_steps", &p.explore_random_steps,
-        "training: random steps, once per episode, on arriving within planner.frontier_radius of "
-        "the edge of the graph (a frontier node, or the node of a goal beyond the graph; 0: off)",
-        0, 1 << 20);
-  s.add("planner.recover_steps", &p.recover_steps,
-        "on a stall along a path (planner.stuck_steps without progress), act at random for "
-        "this many steps before replanning, once per stall (training and evaluation; 0: off)",
-        0, 1 << 20);
   s.add("planner.reach_radius", &p.reach_radius,
         "world units: a path node also counts as reached within this distance of its prototype "
         "(0: only by its code)",
         0, 1e9);
-  s.add("planner.reach_goal_node", &p.reach_goal_node,
-        "a goal beyond the graph (farther than planner.frontier_radius from its node's "
-        "prototype) is chased only once the agent has been at that node (its code, or within "
-        "planner.frontier_radius of its prototype)");
-  s.add("planner.frontier_radius", &p.frontier_radius,
-        "world units: nodes within it count towards a node's visit density (explore_frontier)",
-        1e-6, 1e9);
 
   HRACSettings& h = c->hrac;
   s.add("hrac.k", &h.k, "env steps per manager subgoal (manager_propose_freq)", 1, 10000);
@@ -233,12 +289,19 @@ ConfigSchema make_schema(RunConfig* c) {
         1e6);
   s.add("hrac.adj_wait_for_training", &h.adj_wait_for_training,
         "deviation: constrain the manager only after the first adjacency training (HRAC: false)");
+  for (const RetiredKey& r : kRetiredKeys) s.retire(r.key, r.kept, r.why);
   return s;
 }
 
 void validate(const RunConfig& c, const std::string& src) {
-  if (c.low.td3.hidden.empty()) throw Error(src + ": low.td3.hidden: must list at least one size");
+  if (c.low.actor_critic.hidden.empty())
+    throw Error(src + ": low.actor_critic.hidden: must list at least one size");
+  check_td3_only(c, src);
   if (c.hrac.hidden.empty()) throw Error(src + ": hrac.hidden: must list at least one size");
+  if (c.high_level == HighLevelKind::kRIS && c.low.algo != LowLevelAlgo::kRIS)
+    throw Error(src + ": high_level: ris reports RIS's subgoal policy, which low.algo=" +
+                enum_name(low_level_algos(), c.low.algo) +
+                " has none; set low.algo: ris, or another high_level");
   if (c.train.final_eval_episodes <= 0)
     throw Error(src + ": train.final_eval_episodes: must be > 0");
   if (c.replay.her_ratio + c.replay.her_random_ratio > 1 + 1e-12)

@@ -22,7 +22,7 @@ namespace {
 LowLevelSettings effective_low(const RunConfig& cfg) {
   LowLevelSettings l = cfg.low;
   // the graph needs codes, so the quantizer is trained whenever the planner may be used
-  if (parse_high_level(cfg.high_level) == HighLevelKind::kGraph) l.train_quantizer = true;
+  if (cfg.high_level == HighLevelKind::kGraph) l.train_quantizer = true;
   return l;
 }
 
@@ -30,31 +30,33 @@ LowLevelSettings effective_low(const RunConfig& cfg) {
 
 Trainer::Trainer(const RunConfig& cfg, const std::string& run_dir, bool fresh)
     : cfg_(cfg),
-      kind_(parse_high_level(cfg.high_level)),
       store_(run_dir),
       explore_rng_(derive_seed(cfg.seed, "explore")),
       sample_rng_(derive_seed(cfg.seed, "sampling")) {
   hash_keys_ = all_config_keys(cfg_);  // a new run's config.yaml sets every key; open() narrows it
   env_ = build_env(cfg_);
   const EnvSpec& spec = env_->spec();
-  graph_ = std::make_unique<GraphBuilder>(cfg_, *env_);
+  // the quantizer draws its networks first from the run's networks stream, the learner its own
+  // right after them (make_goal_quantizer): the networks a seed has always had
+  quantizer_ = make_goal_quantizer(spec, cfg_.low.vq, static_cast<uint64_t>(cfg_.seed));
+  graph_ = std::make_unique<GraphBuilder>(cfg_, *env_, *quantizer_);
   replay_ = std::make_unique<ReplayBuffer>(spec, cfg_.replay);
-  agent_ = make_low_level(spec, effective_low(cfg_), cfg_.seed);
-  if (kind_ == HighLevelKind::kLearned)
-    manager_ = std::make_unique<HRACManager>(spec, cfg_.hrac, cfg_.seed);
+  agent_ = make_low_level(spec, effective_low(cfg_), *quantizer_);
+  // the training high level, owning what it learns (HRAC: its manager); restarted below once
+  // the geometry is built
+  high_ = make_high_level(cfg_.high_level, high_level_parts(&explore_rng_));
   // a throwaway planner validates the planner settings now rather than at the first episode
   GraphPlanner{graph_->graph(), cfg_.planner};
   set_motion_seed(derive_seed(cfg_.seed, "motion"));  // OMPL's process-wide seed (first wins)
   graph_->refresh_geometry();  // the map now; an occupancy map once replay holds visits
+  high_->restart(high_level_parts(&explore_rng_));
   env_->reset(derive_seed(cfg_.seed, "env"), ResetMode::kTrain);
   evaluator_ = std::make_unique<Evaluator>(
       cfg_, spec, *agent_, [this](const std::string& name) { return make_controller(name); });
   s_.next_eval = cfg_.train.eval_interval;
   s_.next_ckpt = cfg_.train.checkpoint_interval;
   s_.next_graph = std::max(cfg_.train.graph_interval, cfg_.train.warmup_steps);
-  log_.set_columns(metric_columns(
-      manager_ != nullptr, kind_ == HighLevelKind::kGraph && cfg_.planner.explore_random_steps > 0,
-      spec.can_flip));
+  log_.set_columns(metric_columns(cfg_.high_level == HighLevelKind::kLearned, spec.can_flip));
   log_.set_run_dir(run_dir);
   log_.add_writer(std::make_unique<CsvWriter>(store_.path("metrics.csv")));
   log_.add_writer(std::make_unique<ProgressWriter>(cfg_.env, cfg_.train.total_steps));
@@ -114,8 +116,7 @@ void Trainer::truncate_logs() {
 void Trainer::load_latest(const std::string& chosen) {
   std::string path;
   Checkpoint ck = store_.read_checkpoint(chosen, &path);
-  if (ck.config_hash != config_hash(cfg_, hash_keys_) &&
-      ck.config_hash != legacy_config_hash(cfg_, hash_keys_))
+  if (ck.config_hash != config_hash(cfg_, hash_keys_))
     throw Error(path + ": checkpoint was written with another config than " +
                 store_.path("config.yaml") +
                 " (was config.yaml edited after the run started? restore it, or start a new run "
@@ -128,11 +129,7 @@ void Trainer::load_latest(const std::string& chosen) {
   checkpoint_file_ = path.substr(path.rfind('/') + 1);
   loaded_hash_ = ck.config_hash;
   agent_->load(ck.sections["learner"], path);
-  if (manager_) {
-    if (!ck.sections.count("manager"))
-      throw Error(path + ": checkpoint has no 'manager' section (high_level=learned)");
-    manager_->load(ck.sections["manager"], path);
-  }
+  high_->load(ck, path);
   // each large section is dropped once read, so a load holds the checkpoint about once
   if (!exported_) replay_->deserialize(ck.sections["replay"], path);
   ck.sections.erase("replay");
@@ -167,7 +164,7 @@ void Trainer::checkpoint() {
   ck.step = s_.step;
   ck.config_hash = config_hash(cfg_, hash_keys_);
   ck.sections["learner"] = agent_->save();
-  if (manager_) ck.sections["manager"] = manager_->save();
+  high_->save(ck);
   ck.sections["replay"] = replay_->serialize();
   graph_->save(ck);
   ck.sections["state"] = state_section();
@@ -181,7 +178,7 @@ void Trainer::export_model(const std::string& out_dir) const {
   // the hash the loaded checkpoint was checked against: the export copies config.yaml as it is
   ck.config_hash = loaded_hash_.empty() ? config_hash(cfg_, hash_keys_) : loaded_hash_;
   ck.sections["learner"] = agent_->save_policy();
-  if (manager_) ck.sections["manager"] = manager_->save_policy();
+  high_->save_policy(ck);
   graph_->save(ck);
   ck.sections["state"] = state_section();
   const nlohmann::json model = {{"source", store_.dir()},
@@ -205,20 +202,29 @@ std::vector<std::string> Trainer::override_planner(const std::vector<std::string
                                   store_.dir());
 }
 
-std::unique_ptr<HighLevel> Trainer::make_controller(const std::string& name) {
-  return make_high_level(name, graph(), *agent_, cfg_.planner, geometry(), manager_.get());
+HighLevelParts Trainer::high_level_parts(Rng* explore) const {
+  HighLevelParts p;
+  p.spec = &env_->spec();
+  p.graph = &graph();
+  p.agent = agent_.get();
+  p.quantizer = quantizer_.get();
+  p.planner = &cfg_.planner;
+  p.geometry = geometry();
+  p.hrac = &cfg_.hrac;
+  p.seed = static_cast<uint64_t>(cfg_.seed);
+  p.explore = explore;
+  return p;
 }
 
-std::unique_ptr<HighLevel> Trainer::training_controller() {
-  return make_high_level(kind_, graph(), *agent_, cfg_.planner, geometry(), manager_.get(),
-                         &explore_rng_);
+std::unique_ptr<HighLevel> Trainer::make_controller(const std::string& name) {
+  return make_evaluation_high_level(parse_high_level(name), high_level_parts(nullptr), high_.get());
 }
 
 void Trainer::eval_and_log() {
   auto t0 = Clock::now();
-  EvalResult r = evaluate(cfg_.high_level, cfg_.train.eval_episodes);
+  EvalResult r = evaluate(high_level_name(cfg_.high_level), cfg_.train.eval_episodes);
   s_.time.eval += since(t0);
-  record_metrics(log_, s_, r, agent_->vq_stats(), graph());
+  record_metrics(log_, s_, r, quantizer_->stats(), graph());
 }
 
 void Trainer::recover(const std::string& what, long long step) {
@@ -227,7 +233,7 @@ void Trainer::recover(const std::string& what, long long step) {
   std::string msg = dir + ": step " + std::to_string(step) + ": non-finite " + what;
   store_.append_guard_log(msg);
   const std::string resume = "; fix the cause and `dgrl train --resume " + dir + "`";
-  if (ts.on_nonfinite == "stop")
+  if (ts.on_nonfinite == NonFiniteAction::kStop)
     throw RunStopped(msg +
                      "; training stopped (train.on_nonfinite=stop), the last checkpoint is "
                      "intact" +
@@ -259,7 +265,9 @@ RunSummary Trainer::run(long long stop_after_steps) {
   const TrainSettings& ts = cfg_.train;
   const EnvSpec& spec = env_->spec();
   const int ad = spec.act_dim;
-  auto hl = training_controller();
+  // the graph and geometry may have been loaded since the high level was built
+  high_->restart(high_level_parts(&explore_rng_));
+  HighLevel* hl = high_.get();
   const long long started_at = s_.step;
   if (s_.step < ts.total_steps) store_.record_history(s_.step == 0 ? "start" : "resume", s_.step);
   EpisodeRecord ep;
@@ -278,7 +286,7 @@ RunSummary Trainer::run(long long stop_after_steps) {
       ep.obs.insert(ep.obs.end(), obs.observation.begin(), obs.observation.end());
       ep.achieved.insert(ep.achieved.end(), obs.achieved_goal.begin(), obs.achieved_goal.end());
       bool success = false, flipped = false;  // flipped: where the episode ended
-      const bool step_goals = cfg_.replay.goal_source == "subgoal";
+      const bool step_goals = cfg_.replay.goal_source == GoalSource::kSubgoal;
       Vec step_goal;  // the goal the low level is asked to reach (stored with goal_source=subgoal)
       while (true) {
         step_goal = obs.desired_goal;  // same size every step: no allocation after the first
@@ -291,23 +299,16 @@ RunSummary Trainer::run(long long stop_after_steps) {
           Subgoal sg = hl->subgoal(obs);
           step_goal = sg.goal;
           s_.time.plan += since(tp);
-          if (hl->act_at_random()) {
-            // the planner's explore phase at the edge of the graph (planner.explore_random_steps)
-            // or its recovery from a stall (planner.recover_steps); train/random_share counts both
+          // a stochastic learner (SAC, RIS) explores by sampling its own policy; a deterministic
+          // one (TD3) with Gaussian noise
+          const bool sampled =
+              agent_->act_sample(obs.observation.data(), sg, explore_rng_, action.data());
+          if (!sampled) agent_->act(obs.observation.data(), sg, action.data());
+          if (explore_rng_.uniform() < ts.random_eps) {
             for (auto& a : action) a = explore_rng_.uniform(-1.0, 1.0);
-            ++s_.roll_random_steps;
-          } else {
-            // a stochastic learner (SAC, RIS) explores by sampling its own policy; a deterministic
-            // one (TD3) with Gaussian noise
-            const bool sampled =
-                agent_->act_sample(obs.observation.data(), sg, explore_rng_, action.data());
-            if (!sampled) agent_->act(obs.observation.data(), sg, action.data());
-            if (explore_rng_.uniform() < ts.random_eps) {
-              for (auto& a : action) a = explore_rng_.uniform(-1.0, 1.0);
-            } else if (!sampled) {
-              for (auto& a : action)
-                a = std::clamp(a + ts.explore_noise * explore_rng_.normal(), -1.0, 1.0);
-            }
+          } else if (!sampled) {
+            for (auto& a : action)
+              a = std::clamp(a + ts.explore_noise * explore_rng_.normal(), -1.0, 1.0);
           }
         }
         auto te = Clock::now();
@@ -349,8 +350,8 @@ RunSummary Trainer::run(long long stop_after_steps) {
       if (s_.step >= s_.next_graph) {
         auto tg = Clock::now();
         rebuild_graph();
-        // a rebuilt occupancy map replaces the geometry the controller points to
-        hl = training_controller();
+        // a rebuilt occupancy map replaces the geometry the planner points to
+        high_->restart(high_level_parts(&explore_rng_));
         s_.time.graph += since(tg);
         while (s_.next_graph <= s_.step) s_.next_graph += ts.graph_interval;
       }
@@ -375,7 +376,7 @@ RunSummary Trainer::run(long long stop_after_steps) {
       }
     } catch (const NonFinite& nf) {
       recover(nf.what, nf.step);
-      hl = training_controller();
+      high_->restart(high_level_parts(&explore_rng_));
       total_at_start = s_.time.total;
       run_t0 = Clock::now();
     }
@@ -384,7 +385,7 @@ RunSummary Trainer::run(long long stop_after_steps) {
   RunSummary s;
   s.steps = s_.step;
   std::vector<EpisodeTrace> traces;
-  s.final_eval = evaluate(cfg_.high_level, ts.final_eval_episodes, &traces);
+  s.final_eval = evaluate(high_level_name(cfg_.high_level), ts.final_eval_episodes, &traces);
   write_file_atomic(store_.path("plans.jsonl"), plans_jsonl(traces));
   s_.time.total = total_at_start + since(run_t0);
   s.wall_seconds = s_.time.total;

@@ -22,7 +22,6 @@
 #include "core/goal_env.h"
 #include "core/rng.h"
 #include "graph/goal_graph.h"
-#include "learning/hrac.h"
 #include "learning/low_level.h"
 #include "learning/replay_buffer.h"
 #include "planning/geometry.h"
@@ -73,6 +72,8 @@ class Trainer {
   const RunConfig& config() const { return cfg_; }
   const GoalGraph& graph() const { return graph_->graph(); }
   const LowLevelAgent& agent() const { return *agent_; }
+  // the run's goal quantizer: codes of goals, prototypes of codes, codebook statistics
+  const GoalQuantizer& quantizer() const { return *quantizer_; }
   const GoalEnv& env() const { return *env_; }
   long long steps() const { return s_.step; }
   TimeSplit time_split() const { return s_.time; }
@@ -98,15 +99,17 @@ class Trainer {
   // asked for here by a run trained without it is learned from the checkpoint's replay.
   // Returns the overrides that changed nothing (the run's own value already), for a note.
   std::vector<std::string> override_planner(const std::vector<std::string>& overrides);
-  // the learned high level, or null when the run was trained with another high level
-  const HRACManager* manager() const { return manager_.get(); }
-  // The high level `name` (graph | learned | none) over this run's graph, low level, geometry,
-  // manager and planner settings, as evaluate() runs it: for callers that step an env
-  // themselves (the Python module's Agent). It refers to this Trainer's state, so it must not
-  // outlive it; throws dgrl::Error for an unknown name or "learned" without a manager.
+  // the high level the run trains with, which owns what it learned (HRAC: its manager)
+  const HighLevel& high_level() const { return *high_; }
+  // The high level `name` (graph | learned | none | ris) for an evaluation over this run's
+  // graph, low level, geometry and planner settings, and the training high level's learned state
+  // when it is of that kind (make_evaluation_high_level), as evaluate() runs it: for callers that
+  // step an env themselves (the Python module's Agent). It refers to this Trainer's state, so it
+  // must not outlive it; throws dgrl::Error for an unknown name or "learned" in a run trained
+  // without it.
   std::unique_ptr<HighLevel> make_controller(const std::string& name);
-  // the high level the run trains with (config high_level, parsed once)
-  HighLevelKind high_level_kind() const { return kind_; }
+  // its kind (config high_level, parsed once)
+  HighLevelKind high_level_kind() const { return cfg_.high_level; }
 
  private:
   Trainer(const RunConfig& cfg, const std::string& run_dir, bool fresh);
@@ -122,18 +125,22 @@ class Trainer {
   void truncate_logs();
   // A guard saw a NaN/Inf at `step`: throws RunStopped, or rolls back to the last checkpoint.
   void recover(const std::string& what, long long step);
-  // the training high level (it draws from the exploration stream)
-  std::unique_ptr<HighLevel> training_controller();
+  // the parts a high level is built over, as of now; explore: the training stream, or null
+  HighLevelParts high_level_parts(Rng* explore) const;
 
   RunConfig cfg_;
-  HighLevelKind kind_;  // cfg_.high_level, parsed (the config table already checked the name)
   std::vector<std::string> hash_keys_;  // config keys the checkpoints' config hash covers
   RunStore store_;
   std::unique_ptr<GoalEnv> env_;
   std::unique_ptr<ReplayBuffer> replay_;
+  // The goal quantizer: owned here, trained by agent_ inside its update (its networks are in
+  // the learner's checkpoint section), read by graph_ and the graph controller. Declared before
+  // them, so it outlives every part that holds it.
+  std::unique_ptr<GoalQuantizer> quantizer_;
   std::unique_ptr<LowLevelAgent> agent_;
-  std::unique_ptr<GraphBuilder> graph_;   // the goal graph, occupancy map and geometry
-  std::unique_ptr<HRACManager> manager_;  // the learned high level (high_level: learned)
+  std::unique_ptr<GraphBuilder> graph_;  // the goal graph, occupancy map and geometry
+  // the one training high level: the trainer reaches it only through HighLevel
+  std::unique_ptr<HighLevel> high_;
   std::unique_ptr<Evaluator> evaluator_;
   Logger log_;
   Rng explore_rng_, sample_rng_;

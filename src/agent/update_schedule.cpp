@@ -12,8 +12,8 @@ UpdateSchedule::UpdateSchedule(const RunConfig& cfg, ReplayBuffer& replay, LowLe
     : cfg_(cfg), replay_(replay), agent_(agent), rng_(rng), s_(s) {}
 
 void UpdateSchedule::after_step(HighLevel& hl) {
-  if (cfg_.train.update_schedule == "episode" || s_.step < cfg_.train.warmup_steps ||
-      replay_.transitions() == 0)
+  if (cfg_.train.update_schedule == UpdateScheduleKind::kEpisode ||
+      s_.step < cfg_.train.warmup_steps || replay_.transitions() == 0)
     return;
   auto tu = Clock::now();
   update_low(cfg_.train.updates_per_step);
@@ -25,7 +25,9 @@ void UpdateSchedule::after_step(HighLevel& hl) {
 }
 
 void UpdateSchedule::after_episode(int steps, HighLevel& hl) {
-  if (cfg_.train.update_schedule != "episode" || s_.step < cfg_.train.warmup_steps) return;
+  if (cfg_.train.update_schedule != UpdateScheduleKind::kEpisode ||
+      s_.step < cfg_.train.warmup_steps)
+    return;
   auto tu = Clock::now();
   update_low(cfg_.train.updates_per_step * steps);
   UpdateTick tick;
@@ -49,7 +51,7 @@ void UpdateSchedule::between_episodes(HighLevel& hl) {
 void UpdateSchedule::update_low(double n) {
   s_.update_credit += n;
   while (s_.update_credit >= 1.0) {
-    replay_.sample(cfg_.low.td3.batch_size, rng_, &batch_);
+    replay_.sample(cfg_.low.actor_critic.batch_size, rng_, &batch_);
     if (agent_.wants_candidates()) replay_.sample_candidates(rng_, &batch_);
     s_.last_update = agent_.update(batch_, rng_);
     if (!s_.last_update.nonfinite.empty())

@@ -51,9 +51,10 @@ double td3_update_seconds(const UpdateShape& shape, int iters, bool cpu_time) {
   LowLevelSettings s;
   s.bottleneck = shape.bottleneck;
   s.train_quantizer = shape.bottleneck;
-  s.td3.hidden = shape.hidden;
-  s.td3.batch_size = shape.batch;
-  TD3Agent agent(spec, s, 0);
+  s.actor_critic.hidden = shape.hidden;
+  s.actor_critic.batch_size = shape.batch;
+  auto quantizer = make_goal_quantizer(spec, s.vq, 0);
+  TD3Agent agent(spec, s, *quantizer);
   Rng rng(0);
   Batch b;
   b.n = shape.batch;

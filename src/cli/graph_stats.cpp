@@ -63,8 +63,8 @@ nlohmann::json goal_grid_stats(const Trainer& t, double spacing) {
     for (double x = b.x_min + spacing / 2; x < b.x_max; x += spacing) {
       if (maze && !maze->point_free(x, y)) continue;
       const double g[2] = {x, y};
-      const CodeTuple code = t.agent().encode(g);
-      const Vec p = t.agent().decode(code);
+      const CodeTuple code = t.quantizer().encode(g);
+      const Vec p = t.quantizer().decode(code);
       codes.insert(code);
       dist.push_back(std::hypot(p[0] - x, p[1] - y));
       where.push_back({x, y});
@@ -97,7 +97,7 @@ int cmd_graph_stats(const std::string& dir, bool json, const std::vector<double>
                     double grid) {
   auto t = Trainer::open(dir);
   const GoalGraph& g = t->graph();
-  VQStats vs = t->agent().vq_stats();
+  VQStats vs = t->quantizer().stats();
   int usable = 0;
   for (int e = 0; e < g.num_edges(); ++e) usable += g.usable(e);
   nlohmann::json j = {{"nodes", g.num_nodes()},
@@ -106,8 +106,8 @@ int cmd_graph_stats(const std::string& dir, bool json, const std::vector<double>
                       {"components", g.connected_components()},
                       {"step", t->steps()},
                       {"codebook",
-                       {{"groups", t->agent().settings().vq.groups},
-                        {"codes_per_group", t->agent().settings().vq.codes},
+                       {{"groups", t->quantizer().settings().groups},
+                        {"codes_per_group", t->quantizer().settings().codes},
                         {"used_codes", vs.used_codes},
                         {"perplexity", vs.perplexity}}}};
   // --goal: the code a goal quantizes to and that code's decoded prototype, i.e. the goal a DGRL
@@ -118,8 +118,8 @@ int cmd_graph_stats(const std::string& dir, bool json, const std::vector<double>
       throw Error("graph stats --goal: " + std::to_string(goal.size()) + " values for a " +
                   std::to_string(gd) + "-d goal; pass " + std::to_string(gd) +
                   " comma-separated values");
-    const CodeTuple code = t->agent().encode(goal.data());
-    const Vec proto = t->agent().decode(code);
+    const CodeTuple code = t->quantizer().encode(goal.data());
+    const Vec proto = t->quantizer().decode(code);
     double d2 = 0;
     for (int k = 0; k < gd; ++k) d2 += (proto[k] - goal[k]) * (proto[k] - goal[k]);
     j["goal"] = {{"goal", goal}, {"code", code}, {"prototype", proto}, {"distance", std::sqrt(d2)}};
@@ -132,7 +132,7 @@ int cmd_graph_stats(const std::string& dir, bool json, const std::vector<double>
                 g.num_edges(), usable, g.connected_components(), t->steps());
     for (size_t k = 0; k < vs.used_codes.size(); ++k)
       std::printf("group %zu: %d/%d codes used, perplexity %.2f\n", k, vs.used_codes[k],
-                  t->agent().settings().vq.codes, vs.perplexity[k]);
+                  t->quantizer().settings().codes, vs.perplexity[k]);
     if (j.contains("goal"))
       std::printf("goal %s -> code %s -> prototype %s (distance %.3f)\n",
                   j["goal"]["goal"].dump().c_str(), j["goal"]["code"].dump().c_str(),

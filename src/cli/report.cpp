@@ -78,11 +78,11 @@ int report(const ReportCommand& c) {
       r.final_eval = nlohmann::json::parse(read_file(dir + "/final_eval.json"));
     r.graph_svg = graph_picture(*t, c.plan_episode, 0);
     r.graph_caption = graph_caption(r.graph_svg, t->steps(), c.plan_episode);
-    VQStats vs = t->agent().vq_stats();
+    VQStats vs = t->quantizer().stats();
     for (size_t k = 0; k < vs.used_codes.size(); ++k)
       r.codebook.push_back(
           {"group " + std::to_string(k) + " (perplexity " + fmt2(vs.perplexity[k]) + ")",
-           vs.used_codes[k], t->agent().settings().vq.codes});
+           vs.used_codes[k], t->quantizer().settings().codes});
     in.runs.push_back(std::move(r));
     collect_media(dir, in.runs.back().name, &in);
   }
