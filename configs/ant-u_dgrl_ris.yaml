@@ -26,7 +26,7 @@ train:
 low:
   algo: ris
   bottleneck: true
-  td3:                      # shared actor-critic settings (RIS: 256-256, Q lr 1e-3, pi lr 1e-3)
+  actor_critic:                      # shared actor-critic settings (RIS: 256-256, Q lr 1e-3, pi lr 1e-3)
     hidden: [256, 256]
     batch_size: 256
     gamma: 0.99

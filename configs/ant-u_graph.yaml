@@ -19,7 +19,7 @@ train:
 low:
   bottleneck: true
   relative_goal: true       # the code's decoded prototype minus x, y, and no x, y (HRAC's controller input)
-  td3:
+  actor_critic:
     hidden: [300, 300]
     batch_size: 128
     gamma: 0.98

@@ -23,7 +23,7 @@ train:
 low:
   bottleneck: false
   relative_goal: true       # HRAC's controller: the subgoal relative to x, y, which it does not see (no_xy)
-  td3:
+  actor_critic:
     hidden: [300, 300]      # models.py
     batch_size: 128         # main.py ctrl_batch_size
     gamma: 0.95             # main.py ctrl_discount

@@ -18,7 +18,7 @@ train:
   graph_interval: 10000
 low:
   bottleneck: true
-  td3:
+  actor_critic:
     hidden: [300, 300]
     batch_size: 128
     gamma: 0.95

@@ -18,7 +18,7 @@ train:
 low:
   algo: sac
   bottleneck: false
-  td3:
+  actor_critic:
     hidden: [300, 300]
     batch_size: 128
     gamma: 0.95

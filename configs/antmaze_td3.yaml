@@ -17,7 +17,7 @@ train:
   graph_interval: 10000
 low:
   bottleneck: false
-  td3:
+  actor_critic:
     hidden: [300, 300]
     batch_size: 128
     gamma: 0.95

@@ -14,7 +14,7 @@ train:
   updates_per_step: 0.5
 low:
   bottleneck: true
-  td3:
+  actor_critic:
     hidden: [256, 256]
     batch_size: 256
     gamma: 0.98

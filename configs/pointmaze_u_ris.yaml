@@ -23,7 +23,7 @@ train:
 low:
   algo: ris
   bottleneck: false
-  td3:
+  actor_critic:
     hidden: [256, 256]
     batch_size: 256
     gamma: 0.99

@@ -7,7 +7,7 @@ dgrl=${1:-build/bin/dgrl}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cfg=configs/pointmaze_u.yaml
-printf 'env: pointmaze-u\nlow:\n  td3:\n    gamma: 2.0\n' >"$tmp/range.yaml"
+printf 'env: pointmaze-u\nlow:\n  actor_critic:\n    gamma: 2.0\n' >"$tmp/range.yaml"
 printf 'trian:\n  warmup_steps: 5\n' >"$tmp/typo.yaml"
 printf 'env: [unclosed\n' >"$tmp/syntax.yaml"
 printf 'seed: abc\n' >"$tmp/type.yaml"
@@ -19,7 +19,7 @@ mkdir -p "$tmp/notrun"
 # a real tiny run, then damaged copies of it
 tiny="total_steps=600 train.warmup_steps=200 train.eval_interval=300 train.eval_episodes=1
   train.final_eval_episodes=1 train.checkpoint_interval=300 train.graph_interval=200
-  low.td3.hidden=16 low.td3.batch_size=16 planner.min_nodes=2 replay.capacity=5000"
+  low.actor_critic.hidden=16 low.actor_critic.batch_size=16 planner.min_nodes=2 replay.capacity=5000"
 # shellcheck disable=SC2086
 $dgrl train $cfg $tiny train.keep_checkpoints=1 --out "$tmp/run" >/dev/null 2>&1
 for d in trunc flipped edited version header; do cp -r "$tmp/run" "$tmp/$d"; done
@@ -30,16 +30,16 @@ printf '\x00' | dd of="$(ck "$tmp/flipped")" bs=1 seek=3000 conv=notrunc status=
 sed -i 's/^seed: 0/seed: 5/' "$tmp/edited/config.yaml"
 printf '\x09' | dd of="$(ck "$tmp/version")" bs=1 seek=8 conv=notrunc status=none
 sed -i '1s/$/,eval\/made_up/' "$tmp/header/metrics.csv"
-printf 'config: %s\nout: %s/sw\nseeds: [0]\ngrid:\n  low.td3.gama: [0.9]\n' "$cfg" "$tmp" \
+printf 'config: %s\nout: %s/sw\nseeds: [0]\ngrid:\n  low.actor_critic.gama: [0.9]\n' "$cfg" "$tmp" \
   >"$tmp/sweep.yaml"
 printf 'config: %s\nseeds: [0]\nworkers: 2\n' "$cfg" >"$tmp/sweep_key.yaml"
 cases=(
   "train $cfg nosuch.key=1 --out $tmp/r"
-  "train $cfg low.td3.gamma=abc --out $tmp/r"
+  "train $cfg low.actor_critic.gamma=abc --out $tmp/r"
   "train $cfg low.vq.groups=0 --out $tmp/r"
   "train $cfg high_level=bogus --out $tmp/r"
   "train $cfg total_steps=1.5 --out $tmp/r"
-  "train $cfg low.td3.hidden=256,-1 --out $tmp/r"
+  "train $cfg low.actor_critic.hidden=256,-1 --out $tmp/r"
   "train $tmp/range.yaml --out $tmp/r"
   "train $tmp/typo.yaml --out $tmp/r"
   "train $tmp/syntax.yaml --out $tmp/r"
@@ -85,12 +85,12 @@ cases=(
   "compare $tmp/notrun"
   "bench agents /nonexistent.yaml"
   "train $cfg replay.goal_source=subgoals --out $tmp/r"
-  "train $cfg planner.explore_frontier=2 --out $tmp/r"
+  "train $cfg planner.explore_frontier=0.5 --out $tmp/r"
   "train --resume $tmp/header"
-  "eval $tmp/run low.td3.gamma=0.5 --episodes 1"
+  "eval $tmp/run low.actor_critic.gamma=0.5 --episodes 1"
   "eval $tmp/run planner.horizon=ten --episodes 1"
-  "eval $tmp/run planner.explore_frontier=0.5 planner.frontier_radius=0 --episodes 1"
-  "train $cfg planner.explore_random_steps=-5 --out $tmp/r"
+  "eval $tmp/run planner.recover_steps=30 --episodes 1"
+  "train $cfg planner.geometry=maze --out $tmp/r"
   "export /nonexistent_run --out $tmp/m"
   "export $tmp/run --out $tmp/model"
   "export $tmp/run --checkpoint 123 --out $tmp/m"
