@@ -8,16 +8,11 @@
 namespace dgrl {
 
 HerStrategy parse_her_strategy(const std::string& s) {
-  if (s == "future") return HerStrategy::kFuture;
-  if (s == "final") return HerStrategy::kFinal;
-  if (s == "episode") return HerStrategy::kEpisode;
-  if (s == "none") return HerStrategy::kNone;
-  throw Error("replay.her_strategy: unknown value '" + s +
-              "' (expected one of {future, final, episode, none})");
+  return parse_enum(her_strategy_names(), "replay.her_strategy", s);
 }
 
 ReplayBuffer::ReplayBuffer(const EnvSpec& spec, const ReplaySettings& settings)
-    : spec_(spec), settings_(settings), strategy_(parse_her_strategy(settings.her_strategy)) {
+    : spec_(spec), settings_(settings), strategy_(settings.her_strategy) {
   T_ = spec.max_episode_steps;
   if (T_ <= 0) throw Error("replay: env spec has no time limit (max_episode_steps <= 0)");
   slots_ = std::max<long long>(1, settings.capacity / T_);
@@ -25,10 +20,7 @@ ReplayBuffer::ReplayBuffer(const EnvSpec& spec, const ReplaySettings& settings)
   obs_.assign(rows * spec.obs_dim, 0.0);
   ag_.assign(rows * spec.goal_dim, 0.0);
   act_.assign(static_cast<size_t>(slots_) * T_ * spec.act_dim, 0.0);
-  if (settings.goal_source != "episode" && settings.goal_source != "subgoal")
-    throw Error("replay.goal_source: unknown value '" + settings.goal_source +
-                "' (expected one of {episode, subgoal})");
-  goals_per_slot_ = settings.goal_source == "subgoal" ? T_ : 1;
+  goals_per_slot_ = settings.goal_source == GoalSource::kSubgoal ? T_ : 1;
   dg_.assign(static_cast<size_t>(slots_) * goals_per_slot_ * spec.goal_dim, 0.0);
   lengths_.assign(slots_, 0);
 }

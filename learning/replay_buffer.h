@@ -14,8 +14,8 @@
 
 namespace dgrl {
 
-enum class HerStrategy { kNone, kFuture, kFinal, kEpisode };
-HerStrategy parse_her_strategy(const std::string& s);  // throws dgrl::Error on unknown names
+// HerStrategy's word (replay.her_strategy); throws dgrl::Error on unknown names
+HerStrategy parse_her_strategy(const std::string& s);
 
 // One finished episode as the rollout wrote it.
 struct EpisodeRecord {

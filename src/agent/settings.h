@@ -5,12 +5,31 @@
 #include <string>
 
 #include "core/config.h"
+#include "core/enum_names.h"
 #include "graph/goal_graph.h"
 #include "learning/hrac.h"
 #include "learning/low_level.h"
 #include "planning/graph_planner.h"
 
 namespace dgrl {
+
+// The settings that pick behaviour, parsed from their YAML words once at config load (the names
+// tables below, also the `dgrl eval --high-level` words); product code compares the values.
+// high_level: what the low level is asked to reach (agent/high_level.h)
+enum class HighLevelKind { kGraph, kLearned, kNone, kRIS };
+const EnumNames<HighLevelKind>& high_level_kinds();
+const char* high_level_name(HighLevelKind kind);
+// the label tables show: "Graph", "HRAC", "Flat", "RIS"
+const char* high_level_display(HighLevelKind kind);
+// throws dgrl::Error "high_level: unknown value 'x' (expected one of {graph, learned, none, ris})"
+HighLevelKind parse_high_level(const std::string& name);
+
+// train.update_schedule (see TrainSettings)
+enum class UpdateScheduleKind { kStep, kEpisode };
+const EnumNames<UpdateScheduleKind>& update_schedule_names();
+// train.on_nonfinite (see TrainSettings)
+enum class NonFiniteAction { kStop, kRollback };
+const EnumNames<NonFiniteAction>& on_nonfinite_names();
 
 struct TrainSettings {
   long long total_steps = 100000;  // environment steps of the whole run
@@ -32,7 +51,7 @@ struct TrainSettings {
   // (updates_per_step after each; the manager every hrac.k steps), or "episode", all at the end of
   // each training episode (updates_per_step x its steps; the manager ceil(steps / k) x
   // updates_per_proposal times), as HRAC's train.py does.
-  std::string update_schedule = "step";
+  UpdateScheduleKind update_schedule = UpdateScheduleKind::kStep;
   long long checkpoint_interval = 10000;  // environment steps between checkpoints
   int keep_checkpoints = 2;               // newest checkpoints kept; older ones are deleted
   long long graph_interval = 2000;  // environment steps between goal-graph rebuilds from replay
@@ -41,7 +60,7 @@ struct TrainSettings {
   // last checkpoint as it was; "rollback" reloads the last checkpoint, reseeds the exploration
   // and sampling streams (so the same data does not come back) and goes on, at most
   // max_rollbacks times per run, then stops.
-  std::string on_nonfinite = "stop";
+  NonFiniteAction on_nonfinite = NonFiniteAction::kStop;
   int max_rollbacks = 3;
   // Testing aid: poison the observation of this env step with a NaN, once per process (0: off).
   // It exercises the guard above with a real training loop.
@@ -60,7 +79,8 @@ struct RunConfig {
   // The training seeds on which this config's settings were chosen (tuned); a run whose seed is
   // among them is a tuning run, any other a test run (`dgrl compare` labels each). Empty: unknown.
   std::vector<int> tuning_seeds;
-  std::string high_level = "graph";  // graph | learned (HRAC's manager) | none
+  // graph | learned (HRAC's manager) | none | ris (the episode goal, reporting RIS's pi_H)
+  HighLevelKind high_level = HighLevelKind::kGraph;
   TrainSettings train;
   LowLevelSettings low;
   ReplaySettings replay;

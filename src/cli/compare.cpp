@@ -61,14 +61,17 @@ struct Row {
 // "DGRL+TD3 [trained: graph]": the learner, the bottleneck and the high level it was trained
 // with
 std::string agent_label(const RunConfig& c) {
-  std::string algo = c.low.algo == "td3" ? "TD3" : c.low.algo == "sac" ? "SAC" : "RIS";
-  std::string name = (c.low.bottleneck ? "DGRL+" : "") + algo;
-  if (c.high_level == "learned") name = (c.low.bottleneck ? "DGRL+HRAC" : "HRAC");
+  const bool learned = c.high_level == HighLevelKind::kLearned,
+             graph = c.high_level == HighLevelKind::kGraph;
+  // "TD3", or for HRAC's learned high level "HRAC" (its manager over whichever learner)
+  std::string name =
+      std::string(c.low.bottleneck ? "DGRL+" : "") +
+      (learned ? high_level_display(c.high_level) : enum_display(low_level_algos(), c.low.algo));
   // a low level trained on nearer HER goals is another learner, never pooled with HER's own
-  if (c.replay.her_future_steps > 0 && c.replay.her_strategy == "future")
+  if (c.replay.her_future_steps > 0 && c.replay.her_strategy == HerStrategy::kFuture)
     name += " (HER future <= " + std::to_string(c.replay.her_future_steps) + ")";
   // HRAC's controller always learns from its subgoals; for the graph planner it is a variant
-  if (c.replay.goal_source == "subgoal" && c.high_level != "learned") name += " (subgoal replay)";
+  if (c.replay.goal_source == GoalSource::kSubgoal && !learned) name += " (subgoal replay)";
   // HRAC's controller input (goal relative to x, y, no x, y) is another low level, as above
   if (c.low.relative_goal) name += " (relative goal)";
   // another number of code groups (the seed's ablation over G) is another agent, never pooled
@@ -76,17 +79,11 @@ std::string agent_label(const RunConfig& c) {
   if (c.low.bottleneck && c.low.vq.groups != VQSettings{}.groups)
     name += " (G=" + std::to_string(c.low.vq.groups) + ")";
   // training-time variants of the graph planner are different agents, never pooled as seeds
-  std::string trained = c.high_level;
-  if (c.high_level == "graph" && c.planner.explore_frontier > 0) trained += "+frontier";
-  if (c.high_level == "graph" && c.planner.explore_frontier > 0 && c.planner.frontier_stay)
-    trained += "-stay";
-  if (c.high_level == "graph" && c.planner.explore_random_steps > 0) trained += "+random";
+  std::string trained = high_level_name(c.high_level);
   // planner rules that also shape what the low level sees in training
-  if (c.high_level == "graph" && c.planner.recover_steps > 0) trained += "+recover";
-  if (c.high_level == "graph" && c.planner.reach_goal_node) trained += "+reach-goal-node";
-  if (c.high_level == "graph" && c.planner.reach_radius > 0) trained += "+reach-radius";
+  if (graph && c.planner.reach_radius > 0) trained += "+reach-radius";
   // how far ahead its waypoints lay in training (the Ant configs' 20, say, against the default)
-  if (c.high_level == "graph" && c.planner.horizon != PlannerSettings{}.horizon) {
+  if (graph && c.planner.horizon != PlannerSettings{}.horizon) {
     char h[32];
     std::snprintf(h, sizeof h, "+horizon=%g", c.planner.horizon);
     trained += h;
@@ -252,7 +249,7 @@ int compare(const std::vector<std::string>& run_dirs, bool as_json) {
     }
     own.reach05 = first_reach(curve, 0.5);
     own.reach08 = first_reach(curve, 0.8);
-    add(c.high_level, own, "");
+    add(high_level_name(c.high_level), own, "");
     // the same low level under other high levels or protocols (dgrl eval --high-level,
     // --protocol): eval_<hl>.json and eval_<hl>@<protocol>.json
     std::vector<std::string> files;
@@ -282,8 +279,9 @@ int compare(const std::vector<std::string>& run_dirs, bool as_json) {
         changes = s.substr(t);
         s = s.substr(0, t);
       }
-      if (stem != "graph" && stem != "learned" && stem != "none") continue;
-      if (stem == c.high_level && protocol.empty() && changes.empty() && variant.empty())
+      HighLevelKind kind;
+      if (!find_enum(high_level_kinds(), stem, &kind)) continue;
+      if (kind == c.high_level && protocol.empty() && changes.empty() && variant.empty())
         continue;  // the run's own, counted above
       add(stem + changes + variant, from_eval_json(dir + "/" + f), protocol);
     }

@@ -45,7 +45,7 @@ std::string graph_picture(Trainer& t, int plan_episode, int color_group, long lo
               std::to_string(color_group);
   if (plan_episode >= 0 && g.num_nodes() > 0) {
     std::vector<EpisodeTrace> traces;
-    t.evaluate("graph", plan_episode + 1, &traces);
+    t.evaluate(high_level_name(HighLevelKind::kGraph), plan_episode + 1, &traces);
     const EpisodeTrace& tr = traces.back();
     if (!tr.plans.empty()) opt.plan = tr.plans.front();
     if (tr.start.size() >= 2) {

@@ -183,8 +183,11 @@ int main(int argc, char** argv) {
                    "planner.horizon=10 planner.geometry=octomap); results go to "
                    "eval_<hl>~<changes>.json");
   eval->add_option("--episodes", episodes, "evaluation episodes")->check(CLI::Range(1, 1000000));
-  eval->add_option("--high-level", eval_hl, "graph | learned | none (default: the run's)")
-      ->check(CLI::IsMember({"graph", "learned", "none"}));
+  std::vector<std::string> high_levels;  // the config's words for high_level
+  for (const auto& k : high_level_kinds()) high_levels.push_back(k.name);
+  eval->add_option("--high-level", eval_hl,
+                   enum_choices(high_level_kinds()) + " (default: the run's)")
+      ->check(CLI::IsMember(high_levels));
   std::string eval_protocol;
   eval->add_option("--protocol", eval_protocol,
                    "evaluate under another named protocol of the task (see `dgrl envs`)");
@@ -341,6 +344,15 @@ int main(int argc, char** argv) {
   bagents->add_option("--steps", bagents_steps, "learning steps timed");
   bagents->add_flag("--json", bagents_json, "print JSON");
 
+  auto* bhrac = bench->add_subcommand(
+      "hrac", "HRAC's adjacency training by cell count and its manager update, with their parts");
+  cli::BenchHracOptions bhrac_opts;
+  bhrac->add_option("config", bhrac_opts.config, "config file (default configs/antmaze_hrac.yaml)");
+  bhrac->add_option("--cells", bhrac_opts.cells, "cell counts, e.g. 200,650,1500")->delimiter(',');
+  bhrac->add_option("--epochs", bhrac_opts.epochs, "adjacency epochs timed per cell count");
+  bhrac->add_option("--updates", bhrac_opts.updates, "manager updates timed per variant");
+  bhrac->add_flag("--json", bhrac_opts.json, "print JSON");
+
   auto* bblas = bench->add_subcommand(
       "blas", "times OpenBLAS's kernel sets on this CPU and names the fastest");
   cli::BenchBlasOptions bblas_opts;
@@ -395,6 +407,7 @@ int main(int argc, char** argv) {
     if (*renderc) return cli::render(render_cmd);
     if (*demo_factc) return cli::demo_factorization(demo_fact);
     if (*brender) return cli::bench_render(bench_render_cmd);
+    if (*bhrac) return cli::bench_hrac(bhrac_opts);
     if (*bblas) return cli::bench_blas(bblas_opts, self_exe(argv[0]));
     if (*bagents)
       return cli::bench_agents(bagents_configs, bagents_warmup, bagents_steps, bagents_json);

@@ -138,10 +138,14 @@ int render(const RenderCommand& c) {
   const int episodes = sink.png() ? 1 : c.episodes;
   std::string what;
   if (is_dir) {
-    if (!c.high_level.empty() && c.high_level != "graph" && c.high_level != "none")
+    // the command line's word, parsed here once (its one-line error names the allowed words)
+    HighLevelKind asked = HighLevelKind::kGraph;
+    if (!c.high_level.empty()) asked = parse_high_level(c.high_level);
+    if (!c.high_level.empty() && asked != HighLevelKind::kGraph && asked != HighLevelKind::kNone)
       throw Error("command line: --high-level must be graph or none (got '" + c.high_level + "')");
     auto trainer = Trainer::open(c.target);
-    const std::string hl = c.high_level.empty() ? trainer->config().high_level : c.high_level;
+    const std::string hl =
+        high_level_name(c.high_level.empty() ? trainer->config().high_level : asked);
     EvalResult r = trainer->evaluate(hl, episodes, nullptr,
                                      [&](GoalEnv& env, const Subgoal& sg, int episode, int) {
                                        if (sink.png() && episode > 0) return;

@@ -93,8 +93,9 @@ int cmd_train(const std::string& config, const std::vector<std::string>& overrid
   trainer->add_writer(std::make_unique<cli::TensorBoardWriter>());
   const std::string dir = resume.empty() ? out : resume;
   std::fprintf(stderr, "env %s | high level %s | low level %s%s | geometry %s | protocol: %s\n",
-               trainer->config().env.c_str(), trainer->config().high_level.c_str(),
-               trainer->config().low.bottleneck ? "DGRL+" : "", trainer->config().low.algo.c_str(),
+               trainer->config().env.c_str(), high_level_name(trainer->config().high_level),
+               trainer->config().low.bottleneck ? "DGRL+" : "",
+               enum_name(low_level_algos(), trainer->config().low.algo),
                trainer->config().planner.geometry.c_str(), trainer->env().spec().protocol.c_str());
   std::fprintf(stderr, "dgrl %s | %s\n", build_version().c_str(),
                blas_kernels().describe().c_str());
@@ -124,7 +125,7 @@ int cmd_eval(const std::string& dir, const std::vector<std::string>& planner_ove
              int episodes, const std::string& high_level, const EvalOptions& opts, bool json) {
   auto t = Trainer::open(dir);
   const std::vector<std::string> unchanged = t->override_planner(planner_overrides);
-  std::string hl = high_level.empty() ? t->config().high_level : high_level;
+  std::string hl = high_level.empty() ? high_level_name(t->config().high_level) : high_level;
   std::vector<EpisodeTrace> traces;
   EvalResult r = t->evaluate(hl, episodes, &traces, {}, opts);
   const std::string& protocol = opts.protocol;

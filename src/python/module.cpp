@@ -346,8 +346,7 @@ GoalObs from_dict(const py::dict& d, const EnvSpec& s) {
 }
 
 // A trained run (or `dgrl export` model) opened for acting, the way `dgrl eval` runs it: per
-// step the high level's subgoal, then the low level's deterministic action (or the planner's
-// seeded random recovery action).
+// step the high level's subgoal, then the low level's deterministic action.
 class PyAgent {
  public:
   PyAgent(const std::string& run_dir, const std::string& high_level, const std::string& checkpoint,
@@ -357,9 +356,8 @@ class PyAgent {
     std::vector<std::string> overrides;
     for (const std::string& kv : planner) overrides.push_back("planner." + kv);
     tr_->override_planner(overrides);
-    name_ = high_level.empty() ? tr_->config().high_level : high_level;
+    name_ = high_level.empty() ? high_level_name(tr_->config().high_level) : high_level;
     hl_ = tr_->make_controller(name_);
-    recover_ = Rng(derive_seed(static_cast<uint64_t>(tr_->config().seed), "eval-recover"));
   }
 
   void reset(const py::dict& obs) {
@@ -381,11 +379,7 @@ class PyAgent {
             "Agent.act() before Agent.reset(obs): call reset with each episode's first "
             "observation");
       subgoal_ = hl_->subgoal(o);
-      if (hl_->act_at_random()) {
-        for (double& a : action) a = recover_.uniform(-1.0, 1.0);
-      } else {
-        tr_->agent().act(o.observation.data(), subgoal_, action.data());
-      }
+      tr_->agent().act(o.observation.data(), subgoal_, action.data());
     }
     return to_array(action);
   }
@@ -426,7 +420,6 @@ class PyAgent {
       d["limited"] = s->limited;
       d["edges_blocked"] = s->edges_blocked;
       d["edges_pruned"] = s->edges_pruned;
-      d["recoveries"] = s->recoveries;
     }
     return d;
   }
@@ -494,7 +487,7 @@ class PyAgent {
     // the seed of `dgrl eval`'s first reset (later episodes continue the env's stream)
     // the seed dgrl eval resets its env with (train.eval_seed's stream, see Trainer::evaluate)
     d["eval_seed"] = derive_seed(static_cast<uint64_t>(eval_seed(c)), "eval");
-    d["trained_high_level"] = c.high_level;
+    d["trained_high_level"] = high_level_name(c.high_level);
     d["high_level"] = name_;
     d["steps"] = tr_->steps();
     d["exported"] = tr_->exported();
@@ -507,7 +500,6 @@ class PyAgent {
   std::unique_ptr<HighLevelController> hl_;
   std::string name_;
   Subgoal subgoal_;
-  Rng recover_;
   bool was_reset_ = false;
   std::mutex mutex_;
 };

@@ -33,7 +33,7 @@ inline RunConfig tiny_config() {
   RunConfig c;
   c.env = "pointmaze-u";
   c.seed = 7;
-  c.high_level = "graph";
+  c.high_level = HighLevelKind::kGraph;
   c.train.total_steps = 1200;
   c.train.warmup_steps = 300;
   c.train.eval_interval = 400;
@@ -41,8 +41,8 @@ inline RunConfig tiny_config() {
   c.train.final_eval_episodes = 3;
   c.train.checkpoint_interval = 400;
   c.train.graph_interval = 300;
-  c.low.td3.hidden = {32, 32};
-  c.low.td3.batch_size = 32;
+  c.low.actor_critic.hidden = {32, 32};
+  c.low.actor_critic.batch_size = 32;
   c.low.vq.hidden = {16};
   c.low.vq.codes = 8;
   c.planner.min_nodes = 2;
@@ -52,7 +52,7 @@ inline RunConfig tiny_config() {
 
 inline RunConfig tiny_learned_config() {
   RunConfig c = tiny_config();
-  c.high_level = "learned";
+  c.high_level = HighLevelKind::kLearned;
   c.hrac.k = 5;
   c.hrac.scale = 4;
   c.hrac.hidden = {32, 32};
@@ -63,8 +63,8 @@ inline RunConfig tiny_learned_config() {
   c.hrac.adj_interval = 500;
   c.hrac.correction_samples = 4;
   // as configs/*hrac.yaml: the controller learns to reach the manager's subgoals, without HER
-  c.replay.goal_source = "subgoal";
-  c.replay.her_strategy = "none";
+  c.replay.goal_source = GoalSource::kSubgoal;
+  c.replay.her_strategy = HerStrategy::kNone;
   return c;
 }
 
@@ -145,25 +145,6 @@ inline std::pair<int, bool> metric_steps(const std::string& dir) {
     ++rows;
   }
   return {rows, increasing};
-}
-
-// The share of random steps column of a run's metrics.csv (planner.explore_random_steps).
-inline std::vector<double> random_shares(const std::string& dir) {
-  std::istringstream in(read_file(dir + "/metrics.csv"));
-  std::string line, cell;
-  std::getline(in, line);
-  std::istringstream head(line);
-  int col = -1;
-  for (int i = 0; std::getline(head, cell, ','); ++i)
-    if (cell == "train/random_share") col = i;
-  std::vector<double> out;
-  if (col < 0) return out;
-  while (std::getline(in, line)) {
-    std::istringstream cells(line);
-    for (int i = 0; std::getline(cells, cell, ','); ++i)
-      if (i == col) out.push_back(std::atof(cell.c_str()));
-  }
-  return out;
 }
 
 // The total size of a directory's checkpoint files.

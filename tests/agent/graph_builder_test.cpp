@@ -60,7 +60,7 @@ TEST(Trainer, CriticEdgeCostsReplaceTheObservedSteps) {
   pin_compute_threads();
   std::string dir = fresh_dir("critic_costs");
   RunConfig c = tiny_config();
-  c.graph.edge_cost = "critic";
+  c.graph.edge_cost = EdgeCost::kCritic;
   c.planner.prune_after = 1;
   Trainer t(c, dir);
   t.run();
@@ -132,7 +132,7 @@ TEST(Trainer, EvaluationMayChangeOnlyThePlannerSettings) {
   EXPECT_GT(cut.searches_limited, 0);
   EXPECT_LE(cut.searches_limited, cut.searches);
   t->override_planner({"planner.max_expansions=0"});
-  for (const std::string bad : {"low.td3.gamma=0.5", "seed=3", "planner.horizon=ten",
+  for (const std::string bad : {"low.actor_critic.gamma=0.5", "seed=3", "planner.horizon=ten",
                                 "planner.no_such_key=1", "planner.horizon"}) {
     try {
       t->override_planner({bad});

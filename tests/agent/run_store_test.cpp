@@ -99,8 +99,8 @@ TEST(Trainer, AnExportedModelEvaluatesAsItsRunAndCannotBeResumed) {
 TEST(Trainer, AnExportedRisModelActsAsItsRun) {
   pin_compute_threads();
   RunConfig c = tiny_config();
-  c.high_level = "none";
-  c.low.algo = "ris";
+  c.high_level = HighLevelKind::kNone;
+  c.low.algo = LowLevelAlgo::kRIS;
   c.train.total_steps = 800;
   const std::string run = fresh_dir("export_ris"), model = fresh_dir("export_ris_model");
   { Trainer(c, run).run(); }
@@ -115,6 +115,23 @@ TEST(Trainer, OpenRejectsWhatIsNotARun) {
   std::string dir = fresh_dir("notarun");
   fs::create_directories(dir);
   EXPECT_THROW(Trainer::open(dir), Error);
+}
+
+// A retired key (ConfigSchema::retire) still counts in the hash at its kept value, as it did
+// when a run whose config.yaml lists it wrote its checkpoints: the shipped model, written before
+// the planner's exploration options were removed, opens.
+TEST(RunStore, RetiredKeysHashAsTheyDidWhenTheyWereKeys) {
+  RunConfig cfg;
+  EXPECT_EQ(config_hash(cfg, {"seed", "planner.recover_steps", "total_steps"}),
+            "v2:" + std::to_string(fnv1a64("planner.recover_steps=0\nseed=0\n")));
+  RunStore model(std::string(DGRL_SOURCE_DIR) + "/experiments/runs/antmaze/graph_s0/model");
+  std::vector<std::string> keys;
+  cfg = model.read_config(&keys);
+  EXPECT_NE(std::find(keys.begin(), keys.end(), "planner.explore_frontier"), keys.end());
+  std::string path;
+  EXPECT_EQ(model.read_checkpoint("", &path).config_hash, config_hash(cfg, keys)) << path;
+  auto t = Trainer::open(model.dir());
+  EXPECT_EQ(t->config().planner.horizon, 20);
 }
 
 Checkpoint tiny_checkpoint(long long step) {

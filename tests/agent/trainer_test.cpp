@@ -86,7 +86,7 @@ TEST(Trainer, ResumeAfterInterruptionMatchesAnUninterruptedRun) {
     tb->agent().act(obs, sg, y);
     EXPECT_EQ(x[0], y[0]);
     EXPECT_EQ(x[1], y[1]);
-    EXPECT_EQ(ta->agent().encode(sg.goal.data()), tb->agent().encode(sg.goal.data()));
+    EXPECT_EQ(ta->quantizer().encode(sg.goal.data()), tb->quantizer().encode(sg.goal.data()));
   }
   EXPECT_EQ(ta->graph().to_json(), tb->graph().to_json());
 
@@ -110,33 +110,6 @@ TEST(Trainer, ResumeAfterInterruptionMatchesAnUninterruptedRun) {
   // and the evaluation says which build made it
   EXPECT_EQ(nlohmann::json::parse(read_file(a + "/final_eval.json"))["dgrl"], build_version());
   EXPECT_EQ(nlohmann::json::parse(read_file(a + "/final_eval.json"))["cpu"], cpu_description());
-}
-
-TEST(Trainer, RandomStepsAtTheEdgeOfTheGraphAreLoggedAndResumeExactly) {
-  pin_compute_threads();
-  RunConfig c = tiny_config();
-  c.planner.explore_frontier = 1;
-  c.planner.explore_random_steps = 40;
-  c.planner.frontier_radius = 4;  // an untrained policy has to arrive near its edge node
-  c.train.total_steps = 3000;     // 9 episodes after the warm-up, for an untrained policy to arrive
-  c.train.eval_interval = 1000;
-  c.train.checkpoint_interval = 1000;
-  std::string a = fresh_dir("random_straight"), b = fresh_dir("random_interrupted");
-  { Trainer(c, a).run(); }
-  const std::vector<double> shares = random_shares(a);
-  ASSERT_EQ(shares.size(), 3u);
-  EXPECT_GT(*std::max_element(shares.begin(), shares.end()), 0);
-  for (double x : shares) EXPECT_LE(x, 1);
-  {
-    Trainer t(c, b);
-    t.run(/*stop_after_steps=*/1500);
-  }
-  { Trainer::resume(b)->run(); }
-  EXPECT_EQ(learning_rows(a), learning_rows(b));
-  // without the option the column is absent
-  std::string d = fresh_dir("random_off");
-  { Trainer t(tiny_config(), d); }
-  EXPECT_EQ(read_file(d + "/metrics.csv").find("random_share"), std::string::npos);
 }
 
 TEST(Trainer, NonFiniteObservationStopsTheRunAndKeepsItsCheckpoint) {
@@ -169,7 +142,7 @@ TEST(Trainer, NonFiniteValueRollsBackToTheLastCheckpointAndFinishes) {
   std::string dir = fresh_dir("nan_rollback");
   RunConfig c = tiny_config();
   c.train.fault_nan_step = 650;
-  c.train.on_nonfinite = "rollback";
+  c.train.on_nonfinite = NonFiniteAction::kRollback;
   RunSummary s = start_run(c, dir)->run();
   EXPECT_EQ(s.steps, 1200);
   std::string log = read_file(dir + "/guard.log");
@@ -186,7 +159,7 @@ TEST(Trainer, RollbackWithoutACheckpointStops) {
   std::string dir = fresh_dir("nan_early");
   RunConfig c = tiny_config();
   c.train.fault_nan_step = 100;  // before the first checkpoint
-  c.train.on_nonfinite = "rollback";
+  c.train.on_nonfinite = NonFiniteAction::kRollback;
   try {
     Trainer(c, dir).run();
     FAIL() << "no RunStopped";
@@ -218,18 +191,27 @@ TEST(Trainer, LearnedHighLevelResumesExactlyAndEvaluatesUnderEveryHighLevel) {
   EXPECT_EQ(sa.final_eval.mean_steps, sb.final_eval.mean_steps);
   EXPECT_EQ(sa.final_eval.mean_final_distance, sb.final_eval.mean_final_distance);
   auto ta = Trainer::open(a), tb = Trainer::open(b);
-  ASSERT_NE(ta->manager(), nullptr);
-  EXPECT_GT(ta->manager()->transitions(), 1200 / 5 - 10);  // one per k steps (partials included)
-  EXPECT_TRUE(ta->manager()->adjacency_trained());         // 1200 states > adj_interval
-  EXPECT_GT(ta->manager()->updates(), 0);
+  // the manager is the learned high level's own, reached through the trainer's one high level
+  const auto* la = dynamic_cast<const LearnedController*>(&ta->high_level());
+  const auto* lb = dynamic_cast<const LearnedController*>(&tb->high_level());
+  ASSERT_NE(la, nullptr);
+  ASSERT_NE(lb, nullptr);
+  const HRACManager& ma = la->manager();
+  EXPECT_GT(ma.transitions(), 1200 / 5 - 10);  // one per k steps (partials included)
+  EXPECT_TRUE(ma.adjacency_trained());         // 1200 states > adj_interval
+  EXPECT_GT(ma.updates(), 0);
   double obs[4] = {1, 2, 0, 0}, goal[2] = {0, 8};
-  EXPECT_EQ(ta->manager()->propose(obs, goal, nullptr), tb->manager()->propose(obs, goal, nullptr));
+  EXPECT_EQ(ma.propose(obs, goal, nullptr), lb->manager().propose(obs, goal, nullptr));
   // the same low level under each high level
   for (const char* hl : {"learned", "graph", "none"}) {
     EvalResult r = ta->evaluate(hl, 2);
     EXPECT_EQ(r.high_level, hl);
     EXPECT_EQ(r.episodes, 2);
   }
+  // RIS's high level reports a RIS learner's subgoal policy, which a TD3 low level lacks
+  const std::string ris = error_of([&] { ta->evaluate("ris", 1); });
+  EXPECT_NE(ris.find("high level 'ris'"), std::string::npos) << ris;
+  EXPECT_EQ(ris.find('\n'), std::string::npos) << ris;
   // a run trained with the graph planner has no learned high level to evaluate
   std::string g = fresh_dir("graph_only");
   { Trainer(tiny_config(), g).run(); }
@@ -240,8 +222,9 @@ TEST(Trainer, SacAndRisLearnersTrainResumeAndEvaluate) {
   pin_compute_threads();
   for (const char* algo : {"sac", "ris"}) {
     RunConfig c = tiny_config();
-    c.high_level = "none";
-    c.low.algo = algo;
+    c.low.algo = parse_enum(low_level_algos(), "low.algo", algo);
+    // RIS trains under its own high level (the goal, with pi_H's subgoals reported), SAC flat
+    c.high_level = c.low.algo == LowLevelAlgo::kRIS ? HighLevelKind::kRIS : HighLevelKind::kNone;
     c.train.total_steps = 800;
     std::string a = fresh_dir(std::string("algo_") + algo),
                 b = fresh_dir(std::string("algo_") + algo + "_resumed");
@@ -253,7 +236,16 @@ TEST(Trainer, SacAndRisLearnersTrainResumeAndEvaluate) {
     RunSummary sb = Trainer::resume(b)->run();
     EXPECT_EQ(learning_rows(a), learning_rows(b)) << algo;
     EXPECT_EQ(sa.final_eval.mean_final_distance, sb.final_eval.mean_final_distance) << algo;
-    EXPECT_EQ(Trainer::open(a)->agent().settings().algo, algo);
+    auto t = Trainer::open(a);
+    EXPECT_STREQ(enum_name(low_level_algos(), t->agent().settings().algo), algo);
+    EXPECT_EQ(t->high_level().kind(), c.high_level);
+    if (c.high_level == HighLevelKind::kRIS) {
+      // the ris high level chases the goal as the flat one does: the same episodes
+      const EvalResult r = t->evaluate("ris", 2), f = t->evaluate("none", 2);
+      EXPECT_EQ(r.high_level, "ris");
+      EXPECT_EQ(r.mean_final_distance, f.mean_final_distance);
+      EXPECT_EQ(r.mean_steps, f.mean_steps);
+    }
   }
 }
 

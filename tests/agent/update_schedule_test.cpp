@@ -15,11 +15,11 @@ TEST(UpdateSchedule, EpisodeScheduleUpdatesOncePerStepAtEachEpisodesEnd) {
   RunConfig c = tiny_config();
   c.train.eval_episodes = 1;
   c.train.final_eval_episodes = 1;
-  c.high_level = "none";
+  c.high_level = HighLevelKind::kNone;
   c.train.total_steps = 600;
   c.train.warmup_steps = 0;
   c.train.updates_per_step = 1;
-  c.train.update_schedule = "episode";
+  c.train.update_schedule = UpdateScheduleKind::kEpisode;
   c.train.eval_interval = 600;
   c.train.checkpoint_interval = 600;
   std::string d = fresh_dir("episode_schedule", "dgrl_eval_test_");

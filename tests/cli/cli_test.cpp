@@ -45,7 +45,8 @@ Result run(const std::string& args) { return run_shell(dgrl_exe() + " " + args +
 std::string tiny_overrides() {
   return "total_steps=900 train.warmup_steps=300 train.eval_interval=300 train.eval_episodes=2 "
          "train.final_eval_episodes=2 train.checkpoint_interval=300 train.graph_interval=300 "
-         "low.td3.hidden=32,32 low.td3.batch_size=32 low.vq.hidden=16 low.vq.codes=8 "
+         "low.actor_critic.hidden=32,32 low.actor_critic.batch_size=32 low.vq.hidden=16 "
+         "low.vq.codes=8 "
          "planner.min_nodes=2 replay.capacity=20000";
 }
 
@@ -134,8 +135,8 @@ TEST(Cli, BadInputGetsOneLineAndExitCode2) {
   fs::remove_all(dir);
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"train " + config() + " nosuch.key=1 --out " + dir, "unknown key 'nosuch.key'"},
-      {"train " + config() + " low.td3.gamma=abc --out " + dir, "low.td3.gamma"},
-      {"train " + config() + " high_level=bogus --out " + dir, "one of {graph, learned, none}"},
+      {"train " + config() + " low.actor_critic.gamma=abc --out " + dir, "low.actor_critic.gamma"},
+      {"train " + config() + " high_level=bogus --out " + dir, "one of {graph, learned, none, ris}"},
       {"train /nonexistent.yaml --out " + dir, "/nonexistent.yaml: cannot read"},
       {"train " + config() + " env=antmaze-nope --out " + dir, "unknown env 'antmaze-nope'"},
       {"eval /nonexistent_run_dir", "not a run directory"},
@@ -266,7 +267,7 @@ TEST(Cli, CompareTablesEveryHighLevelOfTheSameLowLevel) {
   EXPECT_EQ(dgrl::count(same.out, "changes nothing"), 1) << same.out;
   fs::remove(dirs[0] + "/eval_graph~horizon=10,geometry=octomap.json");
   fs::remove(dirs[0] + "/eval_graph~horizon=10,geometry=octomap_plans.jsonl");
-  Result bad_override = run("eval " + dirs[0] + " low.td3.gamma=0.5 --episodes 1");
+  Result bad_override = run("eval " + dirs[0] + " low.actor_critic.gamma=0.5 --episodes 1");
   EXPECT_EQ(bad_override.code, 2);
   EXPECT_NE(bad_override.out.find("only planner.KEY=VALUE"), std::string::npos) << bad_override.out;
   Result c = run("compare " + dirs[0] + " " + dirs[1] + " --json");
