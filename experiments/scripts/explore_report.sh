@@ -6,6 +6,8 @@
 # goexplore variants): how far along the U
 # each run's achieved positions reached by each 20k steps (experiments/scripts/antmaze_coverage.py
 # --history, from the replay of the latest checkpoint), and the `dgrl compare` table.
+# The planner options and configs these runs were trained with were removed on 2026-12-22
+# (experiments/antmaze_explore/README.md); the report reads the runs' own records.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 base=$(find runs/antmaze_absolute -mindepth 1 -maxdepth 1 -type d -name 'graph_s[0-9]*' | sort)

@@ -3,7 +3,7 @@
 # runs/<task>/<agent>_s<seed> (a fresh run, or `--resume` from its latest checkpoint when one
 # exists; finished runs, with final_eval.json, are skipped). Jobs run two at a time (one per core,
 # each pinned to one torch/OpenBLAS thread); append ">> runs/<task>/<name>.log".
-#   experiments/scripts/hierarchy_runs.sh antmaze|antpush|antfall|ant-u|groups|explore|stay|goexplore|near|sub [seeds, default "0 1 2"]
+#   experiments/scripts/hierarchy_runs.sh antmaze|antpush|antfall|ant-u|groups|near|sub [seeds, default "0 1 2"]
 #   experiments/scripts/hierarchy_runs.sh queue   # the runs issue 4 still needs, in the order of experiments/scripts/issue4_queue.txt
 #   DRY=1 experiments/scripts/hierarchy_runs.sh queue   # list the jobs and their state, start nothing
 #   JOBS=1 experiments/scripts/hierarchy_runs.sh queue  # one run at a time (default 2)
@@ -11,10 +11,7 @@
 #   ONLY='antmaze/graph_s[01]' experiments/scripts/hierarchy_runs.sh queue  # only the jobs whose run name matches (grep -E)
 # A job also counts as done when its kept record (experiments/scripts/keep_runs.sh) has final_eval.json:
 # a new machine has no runs/, and a finished run is not trained again.
-# (explore: the graph planner with frontier exploration, configs/antmaze_graph_explore.yaml;
-#  stay: the same with planner.frontier_stay, configs/antmaze_graph_stay.yaml;
-#  goexplore: frontier exploration with random steps at the edge, configs/antmaze_graph_goexplore.yaml;
-#  near: HER future goals at most 50 steps ahead, configs/antmaze_graph_near.yaml;
+# (near: HER future goals at most 50 steps ahead, configs/antmaze_graph_near.yaml;
 #  sub: the planner's waypoints as the goals HER leaves alone, configs/antmaze_graph_sub.yaml)
 # Afterwards: build/bin/dgrl compare runs/antmaze/* ; build/bin/dgrl plot runs/antmaze/* --out ...
 # and, for the strict protocol, build/bin/dgrl eval RUN --protocol dhrl --episodes 50 per run.
@@ -24,7 +21,7 @@ export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
 # DGRL names the binary for new runs: a copy (e.g. runs/bin/dgrl-<commit>) lets build/ be rebuilt
 # while runs go on. A run remembers its binary in runs/<task>/<name>.binary and resumes with it.
 export DGRL=${DGRL:-build/bin/dgrl}
-which=${1:?task: antmaze | antpush | antfall | ant-u | groups | explore | stay | goexplore | near | sub | queue}
+which=${1:?task: antmaze | antpush | antfall | ant-u | groups | near | sub | queue}
 seeds=${2:-0 1 2}
 jobs=()
 if [[ $which == queue ]]; then
@@ -47,12 +44,6 @@ for seed in $seeds; do
       for agent in graph dgrl_ris ris; do
         jobs+=("configs/ant-u_$agent.yaml|ant-u/${agent}_s$seed|seed=$seed")
       done ;;
-    explore)
-      jobs+=("configs/antmaze_graph_explore.yaml|antmaze_explore/graph_explore_s$seed|seed=$seed") ;;
-    stay)
-      jobs+=("configs/antmaze_graph_stay.yaml|antmaze_explore/graph_stay_s$seed|seed=$seed") ;;
-    goexplore)
-      jobs+=("configs/antmaze_graph_goexplore.yaml|antmaze_explore/graph_goexplore_s$seed|seed=$seed") ;;
     near)
       jobs+=("configs/antmaze_graph_near.yaml|antmaze_absolute/graph_near_s$seed|seed=$seed") ;;
     sub)
@@ -66,7 +57,7 @@ for seed in $seeds; do
       for g in 2 4 8 16 32; do
         jobs+=("configs/antmaze_dgrl_hrac.yaml|antmaze_groups/dgrl_hrac_G${g}_s$seed|seed=$seed low.vq.groups=$g")
       done ;;
-    *) echo "unknown task '$which' (antmaze | antpush | antfall | ant-u | groups | explore | stay | goexplore | near | sub | queue)" >&2; exit 2 ;;
+    *) echo "unknown task '$which' (antmaze | antpush | antfall | ant-u | groups | near | sub | queue)" >&2; exit 2 ;;
   esac
 done
 run_one() {

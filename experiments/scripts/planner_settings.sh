@@ -27,12 +27,7 @@ settings=(
   "planner.geometry=octomap"
   "planner.geometry=octomap planner.geometry_radius=1"
   "planner.geometry=map"
-  "planner.geometry=map planner.geometry_radius=1 planner.line_of_sight=false"
   "planner.geometry=map planner.geometry_radius=1"
-  "planner.reach_goal_node=true"
-  "planner.geometry=map planner.geometry_radius=1 planner.reach_goal_node=true"
-  "planner.recover_steps=10"
-  "planner.recover_steps=30"
   "planner.reach_radius=1"
 )
 if [[ -n ${SETTINGS+x} ]]; then IFS='|' read -r -a settings <<<"$SETTINGS"; fi

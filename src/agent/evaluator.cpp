@@ -21,8 +21,8 @@ std::unique_ptr<GoalEnv> build_env(const RunConfig& cfg) {
   return make_env(cfg.env, o);
 }
 
-bool uses_map(const std::string& g) { return g == "map" || g == "maze"; }
-bool uses_octomap(const std::string& g) { return g == "octomap" || g == "occupancy"; }
+bool uses_map(const std::string& g) { return g == "map"; }
+bool uses_octomap(const std::string& g) { return g == "octomap"; }
 
 std::string EvalResult::to_json() const {
   nlohmann::json j = {{"env", env},
@@ -92,8 +92,7 @@ EvalResult Evaluator::evaluate(const std::string& high_level, int episodes,
   double ratio_sum = 0, geodesic_sum = 0, decision_s = 0, subgoal_sum = 0;
   int ratio_n = 0, geodesic_n = 0;
   const uint64_t base = derive_seed(static_cast<uint64_t>(r.eval_seed), "eval");
-  // drawn only by recover_steps and by sampled actions, from the evaluation's own stream
-  Rng recover_rng(derive_seed(static_cast<uint64_t>(r.eval_seed), "eval-recover"));
+  // drawn only by sampled actions, from the evaluation's own stream
   Rng action_rng(derive_seed(static_cast<uint64_t>(r.eval_seed), "eval-actions"));
   const int ad = env->spec().act_dim;
   Vec action(ad);
@@ -159,13 +158,9 @@ EvalResult Evaluator::evaluate(const std::string& high_level, int episodes,
         if (const std::vector<int>* plan = hl->plan(); plan && !plan->empty())
           trace->plans.push_back(*plan);
       }
-      if (hl->act_at_random()) {
-        // the planner's recovery from a stall (planner.recover_steps), from its own stream
-        for (auto& a : action) a = recover_rng.uniform(-1.0, 1.0);
-      } else if (!r.stochastic ||
-                 !agent_.act_sample(obs.observation.data(), sg, action_rng, action.data())) {
+      if (!r.stochastic ||
+          !agent_.act_sample(obs.observation.data(), sg, action_rng, action.data()))
         agent_.act(obs.observation.data(), sg, action.data());
-      }
       res = env->step(action);
       total_return += res.reward;
       ++t;

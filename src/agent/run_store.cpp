@@ -27,15 +27,16 @@ std::string config_hash(const RunConfig& cfg, std::vector<std::string> keys) {
   ConfigSchema schema = make_schema(&c);
   std::sort(keys.begin(), keys.end());
   std::string text;
-  for (const auto& k : keys)
-    if (k != "total_steps" && schema.has(k)) text += k + "=" + schema.get(k) + "\n";
+  for (const auto& k : keys) {
+    if (k == "total_steps") continue;
+    if (schema.has(k)) {
+      text += k + "=" + schema.get(k) + "\n";
+    } else if (const std::string* kept = schema.retired_value(k)) {
+      // a run whose config.yaml lists a retired key hashed it at that value when it was written
+      text += k + "=" + *kept + "\n";
+    }
+  }
   return "v2:" + std::to_string(fnv1a64(text));
-}
-
-std::string legacy_config_hash(const RunConfig& cfg, const std::vector<std::string>& keys) {
-  RunConfig c = cfg;
-  c.train.total_steps = 0;
-  return std::to_string(fnv1a64(make_schema(&c).to_yaml(keys)));
 }
 
 std::vector<std::string> all_config_keys(const RunConfig& cfg) {

@@ -27,11 +27,9 @@ namespace dgrl {
 // What a checkpoint remembers of the config: "key=value" of the keys the run's config.yaml sets,
 // so a config.yaml edited after the run started is caught, while keys added by a later dgrl
 // version (absent from an older run's file, so at their defaults) do not orphan older runs.
-// total_steps may change on resume (to extend a run) and is left out.
+// total_steps may change on resume (to extend a run) and is left out; a retired key the file
+// lists counts at its kept value (ConfigSchema::retire), as it did when the checkpoint was written.
 std::string config_hash(const RunConfig& cfg, std::vector<std::string> keys);
-// The hash of checkpoints written before config_hash: the resolved config.yaml text, which then
-// held exactly the keys the file sets.
-std::string legacy_config_hash(const RunConfig& cfg, const std::vector<std::string>& keys);
 // every config key of this dgrl version
 std::vector<std::string> all_config_keys(const RunConfig& cfg);
 

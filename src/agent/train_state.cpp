@@ -17,7 +17,6 @@ nlohmann::json TrainState::to_json() const {
           {"roll_episodes", roll_episodes},
           {"roll_successes", roll_successes},
           {"roll_steps", roll_steps},
-          {"roll_random_steps", roll_random_steps},
           {"roll_flipped", roll_flipped},
           {"rollbacks", rollbacks},
           {"last_update",
@@ -40,7 +39,6 @@ TrainState TrainState::from_json(const nlohmann::json& st, const std::string& pa
   s.roll_episodes = st.at("roll_episodes");
   s.roll_successes = st.at("roll_successes");
   s.roll_steps = st.value("roll_steps", 0LL);
-  s.roll_random_steps = st.value("roll_random_steps", 0LL);
   s.roll_flipped = st.value("roll_flipped", 0LL);
   s.rollbacks = st.value("rollbacks", 0);
   const auto& u = st.at("last_update");
@@ -111,12 +109,9 @@ const std::vector<std::string> kManagerMetricColumns = {"hl/critic_loss", "hl/ac
                                                         "hl/adjacency_constraint",
                                                         "hl/correction_kept", "hl/adjacency_loss"};
 
-std::vector<std::string> metric_columns(bool manager, bool explore_random, bool can_flip) {
+std::vector<std::string> metric_columns(bool manager, bool can_flip) {
   std::vector<std::string> c = kMetricColumns;
   if (manager) c.insert(c.end(), kManagerMetricColumns.begin(), kManagerMetricColumns.end());
-  // the share of training steps since the last row (warm-up steps included) that the planner's
-  // explore phase took at random
-  if (explore_random) c.push_back("train/random_share");
   // the share of training episodes since the last row, and of that row's evaluation episodes,
   // that ended with the body upside down
   if (can_flip) c.insert(c.end(), {"rollout/flipped_rate", "eval/flipped_rate"});
@@ -165,12 +160,11 @@ void record_metrics(Logger& log, TrainState& s, const EvalResult& r, const VQSta
       {"hl/adjacency_constraint", s.last_manager.adj_loss},
       {"hl/correction_kept", s.last_manager.correction_kept},
       {"hl/adjacency_loss", s.last_manager.adjacency_loss},
-      {"train/random_share", share(s.roll_random_steps, s.roll_steps)},
       {"rollout/flipped_rate", share(s.roll_flipped, s.roll_episodes)},
       {"eval/flipped_rate", r.flipped_rate}};
   for (const auto& [key, value] : values) log.record(key, value);
   log.dump(s.step, t.total);
-  s.roll_episodes = s.roll_successes = s.roll_steps = s.roll_random_steps = s.roll_flipped = 0;
+  s.roll_episodes = s.roll_successes = s.roll_steps = s.roll_flipped = 0;
 }
 
 }  // namespace dgrl

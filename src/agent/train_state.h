@@ -27,7 +27,7 @@ struct TrainState {
   long long next_eval = 0, next_ckpt = 0, next_graph = 0;
   // rollout statistics since the last metrics row
   long long roll_episodes = 0, roll_successes = 0;
-  long long roll_steps = 0, roll_random_steps = 0;
+  long long roll_steps = 0;
   long long roll_flipped = 0;  // training episodes since the last row that ended flipped
   int rollbacks = 0;           // NaN/Inf rollbacks so far in this run
   UpdateStats last_update;
@@ -52,13 +52,13 @@ struct NonFinite {
 void check_step_finite(const StepResult& r, long long step);
 
 // Column names of metrics.csv, in order; runs with a learned high level (HRAC) append
-// kManagerMetricColumns, graph runs with planner.explore_random_steps train/random_share, and
-// envs whose body can flip (EnvSpec::can_flip, the ants) rollout/flipped_rate and
-// eval/flipped_rate. A resumed run keeps the columns its file's header names.
+// kManagerMetricColumns, and envs whose body can flip (EnvSpec::can_flip, the ants)
+// rollout/flipped_rate and eval/flipped_rate. A resumed run keeps the columns its file's header
+// names.
 extern const std::vector<std::string> kMetricColumns;
 extern const std::vector<std::string> kManagerMetricColumns;
 // the columns a new run writes
-std::vector<std::string> metric_columns(bool manager, bool explore_random, bool can_flip);
+std::vector<std::string> metric_columns(bool manager, bool can_flip);
 
 // Records one metrics row at state s: the evaluation r, the codebook's use, the graph's size,
 // the rollout statistics (which then start anew) and the time split.

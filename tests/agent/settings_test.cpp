@@ -63,6 +63,53 @@ TEST(RunConfig, ShippedConfigsLoad) {
             14);  // pointmaze x2, ant{maze,push,fall} x {graph, dgrl_hrac, hrac}, ant-u x2, flat x2
 }
 
+// The retired-keys table: the run records kept under experiments/runs/ list the removed planner
+// options at the values every kept run had; they load (for eval, report, compare) and the keys
+// are gone from the resolved config. Any other value is a one-line error naming the file, the
+// line, the key and when it was removed.
+TEST(RunConfig, RetiredKeysLoadAtTheirKeptValuesOnly) {
+  int n = 0;
+  for (const auto& task :
+       std::filesystem::directory_iterator(std::string(DGRL_SOURCE_DIR) + "/experiments/runs"))
+    for (const auto& run : std::filesystem::directory_iterator(task.path())) {
+      const std::string p = run.path().string() + "/config.yaml";
+      if (!std::filesystem::exists(p)) continue;
+      if (read_file(p).find("recover_steps: 0") == std::string::npos) continue;
+      EXPECT_NO_THROW(load_config(p, {})) << p;
+      ++n;
+    }
+  EXPECT_GE(n, 30);
+  const std::string dir = (std::filesystem::temp_directory_path() / "dgrl_cfg_retired").string();
+  make_dirs(dir);
+  const std::string p = dir + "/c.yaml";
+  // the kept values in any spelling their types took
+  write_file_atomic(p,
+                    "planner:\n  horizon: 7\n  frontier_radius: 2.0\n  line_of_sight: True\n"
+                    "  reach_goal_node: false\n  explore_frontier: 0\n  bridge_distance: 0e0\n");
+  const RunConfig c = load_config(p, {"planner.recover_steps=0", "planner.frontier_stay=0"});
+  EXPECT_EQ(c.planner.horizon, 7);
+  const std::string yaml = config_to_yaml(c);
+  for (const char* gone : {"frontier", "line_of_sight", "reach_goal_node", "recover_steps",
+                           "explore_random_steps", "bridge_distance"})
+    EXPECT_EQ(yaml.find(gone), std::string::npos) << gone;
+  RunConfig fresh;
+  EXPECT_EQ(make_schema(&fresh).describe().find("recover_steps"), std::string::npos);
+  // another value: the file, the line, the key, the date and what to do
+  write_file_atomic(p, "planner:\n  horizon: 7\n  recover_steps: 30\n");
+  std::string e = error_of([&] { load_config(p, {}); });
+  EXPECT_EQ(e.rfind(p + ":3: planner.recover_steps: removed on 2026-12-22", 0), 0u) << e;
+  EXPECT_NE(e.find("accepted only at 0 (and ignored), not at '30'"), std::string::npos) << e;
+  EXPECT_NE(e.find("delete the key"), std::string::npos) << e;
+  EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+  e = error_of([&] { load_config("", {"planner.line_of_sight=false"}); });
+  EXPECT_EQ(e.rfind("command line: planner.line_of_sight: removed on 2026-12-22", 0), 0u) << e;
+  e = error_of([&] { load_config("", {"planner.frontier_radius=3"}); });
+  EXPECT_NE(e.find("not at '3'"), std::string::npos) << e;
+  // the old names of the geometry modes are gone with them
+  e = error_of([&] { load_config("", {"planner.geometry=maze"}); });
+  EXPECT_NE(e.find("expected one of {none, map, octomap}"), std::string::npos) << e;
+}
+
 }  // namespace
 }  // namespace dgrl
 

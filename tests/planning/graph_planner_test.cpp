@@ -62,49 +62,6 @@ TEST(GraphPlanner, ReplansAfterStuckSteps) {
   EXPECT_EQ(p.stats().replans, 2);
 }
 
-// recover_steps: a stall is met first with random steps (evaluation too: no exploration stream
-// needed), with the stalled waypoint as their subgoal; still stuck after them, the planner
-// replans; progress along the path gives the next stall its own recovery.
-TEST(GraphPlanner, AStallIsMetWithRandomStepsBeforeTheReplan) {
-  GoalGraph g = chain(10);
-  PlannerSettings s;
-  s.horizon = 2;
-  s.stuck_steps = 3;
-  s.min_nodes = 2;
-  s.recover_steps = 2;
-  GraphPlanner p(g, s);
-  p.reset({9}, at(9).data());
-  p.step({1}, at(1).data());  // the first plan
-  std::vector<int> random, replanned;
-  for (int t = 0; t < 8; ++t) {
-    PlannerDecision d = p.step({1}, at(1).data());
-    random.push_back(d.random);
-    replanned.push_back(d.replanned);
-    if (d.random) {
-      EXPECT_FALSE(d.use_goal);
-      EXPECT_EQ(d.node, 3);  // the waypoint it stalled on (horizon 2 ahead of node 1)
-    }
-  }
-  EXPECT_EQ(random, (std::vector<int>{0, 0, 0, 1, 1, 0, 0, 0}));
-  EXPECT_EQ(replanned, (std::vector<int>{0, 0, 0, 0, 0, 1, 0, 0}));
-  EXPECT_EQ(p.stats().recoveries, 1);
-  EXPECT_EQ(p.stats().recover_steps, 2);
-  // a second stall's random steps carry the agent on to a later path node: no replan, and the
-  // stall after that gets its own recovery instead of an immediate replan
-  EXPECT_FALSE(p.step({1}, at(1).data()).random);  // stuck_steps not yet exceeded
-  EXPECT_TRUE(p.step({1}, at(1).data()).random);
-  EXPECT_TRUE(p.step({1}, at(1).data()).random);
-  PlannerDecision on = p.step({3}, at(3).data());
-  EXPECT_FALSE(on.random);
-  EXPECT_FALSE(on.replanned);
-  std::vector<int> later;
-  for (int t = 0; t < 6; ++t) later.push_back(p.step({3}, at(3).data()).random);
-  EXPECT_EQ(later, (std::vector<int>{0, 0, 0, 1, 1, 0}));
-  EXPECT_EQ(p.stats().recoveries, 3);
-  s.recover_steps = -1;
-  EXPECT_THROW(GraphPlanner(g, s), Error);
-}
-
 // reach_radius: an achieved goal near a later path node's prototype counts as reaching it, so
 // the waypoint moves on though the agent's code is off the path.
 TEST(GraphPlanner, NearALaterPathNodeCountsAsReachingIt) {
@@ -141,215 +98,6 @@ TEST(GraphPlanner, UnknownGoalCodeMapsToTheNearestNode) {
   EXPECT_EQ(p.goal_node(), 6);
 }
 
-// explore_frontier: with an exploration stream, that share of episodes targets a node drawn by
-// 1 / (visits within frontier_radius): the isolated node at the edge, not a rarely hit code in
-// the middle of the well-visited chain; then the goal is handed out there. Without the stream
-// (evaluation) or at 0 the goal's node, with the stream untouched.
-TEST(GraphPlanner, FrontierEpisodesTargetTheEdgeOfWhatWasVisited) {
-  GoalGraph g = chain(10);
-  for (int i = 0; i < 10; ++i)
-    for (int k = 0; k < 999; ++k) g.add_node({i}, at(i).data());  // 1000 visits each
-  std::vector<double> middle = {4.5, 0}, edge = {20, 0};
-  g.add_node({10}, middle.data());  // a code hit once, inside the visited chain
-  for (int k = 0; k < 10; ++k) g.add_node({11}, edge.data());  // 10 visits, far from the rest
-  g.add_edge_observation({9}, {11}, 11);
-  PlannerSettings s;
-  s.min_nodes = 2;
-  s.explore_frontier = 0.5;
-  GraphPlanner p(g, s);
-  std::vector<double> goal = at(2);
-  Rng rng(5);
-  int frontier = 0, at_edge = 0, at_middle = 0;
-  for (int e = 0; e < 400; ++e) {
-    p.reset({2}, goal.data(), &rng);
-    if (p.exploring()) {
-      ++frontier;
-      at_edge += p.goal_node() == 11;
-      at_middle += p.goal_node() == 10;
-    } else {
-      EXPECT_EQ(p.goal_node(), 2);
-    }
-  }
-  EXPECT_NEAR(frontier / 400.0, 0.5, 0.1);
-  EXPECT_GT(at_edge, 0.9 * frontier);  // weight 1/10 against ~1/3000 for each chain node
-  EXPECT_LT(at_middle, 0.05 * frontier);
-  EXPECT_EQ(p.stats().frontier_episodes, frontier);
-  // at the frontier node the planner hands out the episode's goal
-  while (!p.exploring()) p.reset({2}, goal.data(), &rng);
-  EXPECT_TRUE(p.step({p.goal_node()}, g.node(p.goal_node()).mean_goal.data()).use_goal);
-
-  p.reset({2}, goal.data(), nullptr);  // evaluation
-  EXPECT_FALSE(p.exploring());
-  EXPECT_EQ(p.goal_node(), 2);
-  s.explore_frontier = 0;
-  GraphPlanner off(g, s);
-  Rng a(9), b(9);
-  off.reset({2}, goal.data(), &a);
-  EXPECT_EQ(a.uniform(), b.uniform());  // no draw was taken
-  s.explore_frontier = 1.5;
-  EXPECT_THROW(GraphPlanner(g, s), Error);
-  s.explore_frontier = 0.5;
-  s.frontier_radius = 0;
-  EXPECT_THROW(GraphPlanner(g, s), Error);
-}
-
-// chain(10) with 1000 visits per node, then the rare frontier: {11} at far_a and {12} at far_b
-// (2 apart, edges both ways, reached from {9}) and {13} at farther (18 steps on from {12}).
-const double far_a[2] = {20, 0}, far_b[2] = {22, 0}, farther[2] = {40, 0};
-GoalGraph frontier_graph() {
-  GoalGraph g = chain(10);
-  for (int i = 0; i < 10; ++i)
-    for (int k = 0; k < 999; ++k) g.add_node({i}, at(i).data());
-  for (int k = 0; k < 10; ++k) {
-    g.add_node({11}, far_a);
-    g.add_node({12}, far_b);
-    g.add_node({13}, farther);
-  }
-  g.add_edge_observation({9}, {11}, 11);
-  g.add_edge_observation({11}, {12}, 2);
-  g.add_edge_observation({12}, {11}, 2);
-  g.add_edge_observation({12}, {13}, 18);
-  return g;
-}
-
-TEST(GraphPlanner, FrontierStayGoesOnToTheNextFrontierNodeNearby) {
-  GoalGraph g = frontier_graph();
-  PlannerSettings s;
-  s.min_nodes = 2;
-  s.explore_frontier = 1;
-  s.frontier_stay = true;
-  s.frontier_reach = 4;
-  GraphPlanner p(g, s);
-  const int a = g.find({11}), b = g.find({12});
-  std::vector<double> goal = at(2);
-  Rng rng(3);
-  do p.reset({2}, goal.data(), &rng);
-  while (p.goal_node() != a);
-  // on the way, the frontier node itself is the target, not the episode's goal
-  PlannerDecision d = p.step({9}, at(9).data());
-  EXPECT_FALSE(d.use_goal);
-  EXPECT_EQ(d.node, a);
-  // there, the next one is drawn within reach: 12 (13 is 20 away, the chain 11 or more)
-  d = p.step({11}, far_a);
-  EXPECT_EQ(p.goal_node(), b);
-  EXPECT_FALSE(d.use_goal);
-  EXPECT_EQ(d.node, b);
-  EXPECT_EQ(p.stats().frontier_hops, 1);
-  d = p.step({12}, far_b);
-  EXPECT_EQ(p.goal_node(), a);
-  EXPECT_EQ(p.stats().frontier_hops, 2);
-  EXPECT_EQ(p.stats().replans, 0);  // new targets, not replans
-  // without it the planner hands out the episode's goal there (and on the last leg)
-  s.frontier_stay = false;
-  GraphPlanner q(g, s);
-  do q.reset({2}, goal.data(), &rng);
-  while (q.goal_node() != a);
-  EXPECT_TRUE(q.step({9}, at(9).data()).use_goal);
-  EXPECT_TRUE(q.step({11}, far_a).use_goal);
-  EXPECT_EQ(q.stats().frontier_hops, 0);
-}
-
-TEST(GraphPlanner, ExploresAtRandomOnArrivingAtTheEdgeOfTheGraph) {
-  GoalGraph g = chain(10);
-  PlannerSettings s;
-  s.min_nodes = 2;
-  s.horizon = 3;
-  s.explore_random_steps = 3;
-  GraphPlanner p(g, s);
-  Rng rng(5);
-  // a goal beyond the graph maps to the last node, 21 from it: the edge
-  const double beyond[2] = {30, 0};
-  p.reset({30}, beyond, &rng);
-  EXPECT_EQ(p.goal_node(), 9);
-  PlannerDecision d = p.step({5}, at(5).data());
-  EXPECT_FALSE(d.random);
-  EXPECT_EQ(d.node, 8);
-  // the last leg chases the edge node itself, not the goal beyond it
-  d = p.step({6}, at(6).data());
-  EXPECT_FALSE(d.use_goal);
-  EXPECT_EQ(d.node, 9);
-  for (int k = 0; k < 3; ++k) EXPECT_TRUE(p.step({9}, at(9).data()).random) << k;
-  d = p.step({9}, at(9).data());  // then the goal again, and only one phase per episode
-  EXPECT_FALSE(d.random);
-  EXPECT_TRUE(d.use_goal);
-  p.step({8}, at(8).data());
-  EXPECT_FALSE(p.step({9}, at(9).data()).random);
-  EXPECT_EQ(p.stats().random_phases, 1);
-  EXPECT_EQ(p.stats().random_steps, 3);
-  // a goal its node stands for is no edge; nor is anything during evaluation (no stream)
-  p.reset({4}, at(4).data(), &rng);
-  EXPECT_FALSE(p.step({4}, at(4).data()).random);
-  p.reset({30}, beyond, nullptr);
-  EXPECT_TRUE(p.step({7}, at(7).data()).use_goal);
-  EXPECT_FALSE(p.step({9}, at(9).data()).random);
-  EXPECT_EQ(p.stats().random_phases, 1);
-  // arriving near the edge node counts too: within frontier_radius (2) of its prototype
-  p.reset({30}, beyond, &rng);
-  EXPECT_FALSE(p.step({6}, at(6).data()).random);
-  EXPECT_TRUE(p.step({7}, at(7).data()).random);
-  // a frontier episode explores at its frontier node
-  s.explore_frontier = 1;
-  GraphPlanner f(g, s);
-  f.reset({4}, at(4).data(), &rng);
-  const int node = f.goal_node();
-  EXPECT_TRUE(f.step(g.node(node).code, g.node(node).mean_goal.data()).random);
-  s.explore_random_steps = -1;
-  EXPECT_THROW(GraphPlanner(g, s), Error);
-}
-
-// reach_goal_node: a goal beyond the graph is handed out only near its node; before that the
-// node itself is the last waypoint. A goal its node stands for is handed out as before.
-TEST(GraphPlanner, AGoalBeyondTheGraphIsChasedOnlyFromItsNode) {
-  GoalGraph g = chain(10);
-  PlannerSettings s;
-  s.min_nodes = 2;
-  s.horizon = 3;
-  const double beyond[2] = {30, 0};
-  GraphPlanner plain(g, s);
-  plain.reset({30}, beyond);
-  EXPECT_TRUE(plain.step({6}, at(6).data()).use_goal);  // node 9 within the horizon
-  s.reach_goal_node = true;
-  GraphPlanner p(g, s);
-  p.reset({30}, beyond);
-  EXPECT_EQ(p.goal_node(), 9);
-  PlannerDecision d = p.step({6}, at(6).data());
-  EXPECT_FALSE(d.use_goal);
-  EXPECT_EQ(d.node, 9);
-  EXPECT_TRUE(p.step({7}, at(7).data()).use_goal);  // within frontier_radius (2) of node 9
-  EXPECT_TRUE(p.step({6}, at(6).data()).use_goal);  // it has been there: the goal from now on
-  p.reset({4}, at(4).data());
-  EXPECT_TRUE(p.step({2}, at(2).data()).use_goal);
-}
-
-TEST(GraphPlanner, AfterTheRandomPhaseAFrontierStayEpisodePlansOnFromWhereItIs) {
-  GoalGraph g = frontier_graph();
-  PlannerSettings s;
-  s.min_nodes = 2;
-  s.explore_frontier = 1;
-  s.frontier_stay = true;
-  s.explore_random_steps = 2;
-  GraphPlanner p(g, s);
-  const int a = g.find({11}), b = g.find({12});
-  Rng rng(3);
-  std::vector<double> goal = at(2);
-  do p.reset({2}, goal.data(), &rng);
-  while (p.goal_node() != a);
-  EXPECT_EQ(p.step({9}, at(9).data()).node, a);
-  PlannerDecision d = p.step({11}, far_a);  // arrived: the random phase, its node the subgoal
-  EXPECT_TRUE(d.random);
-  EXPECT_EQ(d.node, a);
-  EXPECT_TRUE(p.step({11}, far_a).random);
-  // the phase is over: it hops on to the next frontier node near where the random steps left it,
-  // with a fresh plan (no replan counted), and no second phase
-  d = p.step({11}, far_a);
-  EXPECT_FALSE(d.random);
-  EXPECT_EQ(p.goal_node(), b);
-  EXPECT_EQ(p.stats().frontier_hops, 1);
-  EXPECT_EQ(p.stats().replans, 0);
-  EXPECT_FALSE(p.step({12}, far_b).random);
-  EXPECT_EQ(p.stats().random_phases, 1);
-}
-
 TEST(GraphPlanner, SmallGraphsAndSearchLimitsFallBackToTheGoal) {
   GoalGraph g = chain(50);
   PlannerSettings s;
@@ -379,6 +127,11 @@ TEST(GraphPlanner, BadSettingsAreErrors) {
   s = PlannerSettings{};
   s.max_expansions = -1;
   EXPECT_THROW(GraphPlanner(g, s), Error);
+  s = PlannerSettings{};
+  s.geometry = "maze";  // the old name of map, removed
+  EXPECT_THROW(GraphPlanner(g, s), Error);
+  s.geometry = "octomap";
+  EXPECT_NO_THROW(GraphPlanner(g, s));
 }
 
 }  // namespace
@@ -416,7 +169,7 @@ TEST(GraphPlanner, GeometryBlocksEdgesThroughWallsButKeepsCornerCuts) {
   EXPECT_EQ(blind.path(), (std::vector<int>{0, 6}));
 
   auto geom = maze_geometry(m, 0.1);
-  s.geometry = "maze";
+  s.geometry = "map";
   GraphPlanner checked(g, s);
   checked.set_geometry(geom.get());
   checked.reset({6}, pts[6]);
@@ -435,7 +188,8 @@ TEST(GraphPlanner, GeometryBlocksEdgesThroughWallsButKeepsCornerCuts) {
 }
 
 // The ant hooks its legs on a wall's corner when its waypoint lies around it: with a geometry,
-// the waypoint is the farthest one within the horizon that the agent sees.
+// the waypoint is the farthest one within the horizon that the agent sees (no option: every
+// kept geometry result ran with it); without one, the horizon alone.
 TEST(GraphPlanner, WaypointsAroundACornerGiveWayToOnesInSight) {
   MazeSpec m = small_u_maze();
   GoalGraph g = around_the_u();
@@ -447,9 +201,8 @@ TEST(GraphPlanner, WaypointsAroundACornerGiveWayToOnesInSight) {
   s.geometry = "map";
   const double near_corner[2] = {4, 1};  // at node 1; node 3 (8, 4) lies behind the corner (6, 2)
   for (bool sight : {false, true}) {
-    s.line_of_sight = sight;
     GraphPlanner p(g, s);
-    p.set_geometry(geom.get());
+    p.set_geometry(sight ? geom.get() : nullptr);
     p.reset({6}, pts[6]);
     p.step({0}, pts[0]);
     PlannerDecision d = p.step({1}, near_corner);
@@ -501,31 +254,6 @@ TEST(GraphPlanner, PrunesAnEdgeTheAgentFailsToTraverseAndReplansAroundIt) {
   for (int t = 0; t < 3; ++t) q.step({1}, at(1).data());
   EXPECT_EQ(q.stats().edges_pruned, 0);
   EXPECT_EQ(q.path(), (std::vector<int>{1, 3}));
-}
-
-TEST(GraphPlanner, GeometryBridgesComponentsOnlyThroughFreeSpace) {
-  // U-maze (cells of 4): corridor y = 0 and y = 8, joined at x = 8; wall x in [-2, 6], y in [2, 6]
-  MazeSpec maze =
-      parse_maze("cell_size: 4\ngrid: |\n  #####\n  #S..#\n  ###.#\n  #G..#\n  #####\n", "u");
-  auto geo = maze_geometry(maze, 0.2);
-  GoalGraph g(2);
-  auto node = [&](int code, double x, double y) {
-    double p[2] = {x, y};
-    g.add_node({code}, p);
-  };
-  node(0, 0, 0);  // component A: the bottom corridor's left end
-  node(1, 4, 0);
-  node(2, 0, 8);  // component B: the top corridor's left end, 8 away through the wall
-  node(3, 8, 0);  // component C: the corner, 4 from node 1 through free space
-  g.add_edge_observation({0}, {1}, 3);
-  g.add_edge_observation({1}, {0}, 3);
-  EXPECT_EQ(g.connected_components(), 3);
-  EXPECT_EQ(bridge_components(g, *geo, 9.0, 5), 2);  // 1 <-> 3 only: 0 <-> 2 crosses the wall
-  EXPECT_GE(g.find_edge(1, 3), 0);
-  EXPECT_GE(g.find_edge(3, 1), 0);
-  EXPECT_EQ(g.find_edge(0, 2), -1);
-  EXPECT_EQ(g.connected_components(), 2);
-  EXPECT_EQ(bridge_components(g, *geo, 0, 5), 0);  // off
 }
 
 }  // namespace
