@@ -3,6 +3,7 @@ add_executable(dgrl
   bench_agents.cpp
   bench_blas.cpp
   bench_env.cpp
+  bench_hrac.cpp
   bench_plan.cpp
   compare.cpp
   curves.cpp

@@ -132,6 +132,18 @@ namespace dgrl::cli {
 int bench_agents(const std::vector<std::string>& configs, long long warmup, long long steps,
                  bool json);
 
+// dgrl bench hrac: one adjacency-network epoch of HRAC's manager at each cell count (its Adam
+// steps against their sgemm floor) and one manager update, whole and without its off-policy
+// correction or its adjacency constraint (src/cli/bench_hrac.cpp).
+struct BenchHracOptions {
+  std::string config = "configs/antmaze_hrac.yaml";  // its env and hrac.* settings
+  std::vector<int> cells{200, 650, 1500};
+  int epochs = 1;    // timed per cell count; a training's cost is scaled to hrac.adj_epochs
+  int updates = 50;  // manager updates timed per variant
+  bool json = false;
+};
+int bench_hrac(const BenchHracOptions& o);
+
 // dgrl bench plan: graph search time on graphs of the given sizes over a task's maze, FCL checks
 // per second and OMPL queries per second; `graphs` are goal graph JSON files searched as well.
 int bench_plan(const std::string& env_name, const std::vector<int>& sizes,
