@@ -14,10 +14,11 @@ namespace dgrl {
 
 namespace {
 
-torch::Tensor rows_of(const std::vector<float>& v, const std::vector<int64_t>& idx, int cols) {
+// the rows idx of a replay array (index_select copies them out of the viewed buffer)
+torch::Tensor rows_of(const std::vector<float>& v, const torch::Tensor& idx, int cols) {
   auto all = torch::from_blob(const_cast<float*>(v.data()),
                               {static_cast<int64_t>(v.size() / std::max(cols, 1)), cols});
-  return all.index_select(0, torch::tensor(idx)).clone();
+  return all.index_select(0, idx);
 }
 
 void put_vec(torch::serialize::OutputArchive& ar, const std::string& key,
@@ -65,6 +66,8 @@ struct HRACManager::Impl {
   std::vector<float> pending;      // achieved goals of pending trajectories, concatenated
   std::vector<float> pending_len;  // their lengths
   long long pending_states = 0;
+  // scratch of the off-policy correction (B x candidates x k rows), reused between updates
+  std::vector<float> corr_obs, corr_goal, corr_act;
 
   Impl(const EnvSpec& sp, const HRACSettings& st, uint64_t seed) : spec(sp), s(st) {
     od = spec.obs_dim;
@@ -207,10 +210,11 @@ ManagerStats HRACManager::update(const LowLevelAgent& low, Rng& rng) {
   const int B = s.batch_size, od = m.od, gd = m.gd, ad = m.ad, k = m.k;
   std::vector<int64_t> idx(B);
   for (auto& i : idx) i = static_cast<int64_t>(rng.index(static_cast<uint64_t>(have)));
-  auto obs0 = rows_of(m.r_obs0, idx, od), goal = rows_of(m.r_goal, idx, gd);
-  auto sg = rows_of(m.r_sg, idx, gd), ag0 = rows_of(m.r_ag0, idx, gd);
-  auto agend = rows_of(m.r_agend, idx, gd), obsend = rows_of(m.r_obsend, idx, od);
-  auto rew = rows_of(m.r_rew, idx, 1), term = rows_of(m.r_term, idx, 1);
+  const torch::Tensor idx_t = torch::from_blob(idx.data(), {B}, torch::kInt64);
+  auto obs0 = rows_of(m.r_obs0, idx_t, od), goal = rows_of(m.r_goal, idx_t, gd);
+  auto sg = rows_of(m.r_sg, idx_t, gd), ag0 = rows_of(m.r_ag0, idx_t, gd);
+  auto agend = rows_of(m.r_agend, idx_t, gd), obsend = rows_of(m.r_obsend, idx_t, od);
+  auto rew = rows_of(m.r_rew, idx_t, 1), term = rows_of(m.r_term, idx_t, 1);
 
   if (s.correction) {
     // Candidates per transition: the stored subgoal, the achieved difference, and Gaussian draws
@@ -230,7 +234,13 @@ ManagerStats HRACManager::update(const LowLevelAgent& low, Rng& rng) {
               static_cast<float>(std::clamp(v, -m.scale[i], m.scale[i]));
         }
     const size_t rows = static_cast<size_t>(B) * C * k;
-    std::vector<float> in_obs(rows * od), in_goal(rows * gd), out(rows * ad);
+    // the low level's inputs and actions for every candidate and step, kept between updates
+    std::vector<float>& in_obs = m.corr_obs;
+    std::vector<float>& in_goal = m.corr_goal;
+    std::vector<float>& out = m.corr_act;
+    in_obs.resize(rows * od);
+    in_goal.resize(rows * gd);
+    out.resize(rows * ad);
     auto ag0a = ag0.contiguous();
     const float* pa = ag0a.data_ptr<float>();
     for (int b = 0; b < B; ++b) {
@@ -357,7 +367,15 @@ ManagerStats HRACManager::train_adjacency(Rng& rng) {
   m.pending_states = 0;
   const int n = static_cast<int>(m.cell_index.size());
   if (n < 2) return st;
-  auto centers = to_tensor(m.cell_center, n, gd);
+  // psi's inputs, every cell's centre normalized once: (g - centre) / half is elementwise, so a
+  // row gathered from here has the bits that embed() gives the same row in a batch, and what is
+  // left per step is psi and the loss (bench/results/hrac_cost.md).
+  torch::Tensor centers;
+  {
+    torch::NoGradGuard no_grad;
+    centers = m.norm_goal(to_tensor(m.cell_center, n, gd)).contiguous();
+  }
+  const float* pc = centers.data_ptr<float>();
   // The pairs of an epoch: HRAC's MetricDataset (every pair i < j, labelled by the adjacency
   // matrix, shuffled, the last batch partial), or with adj_pairs_per_epoch > 0 that many drawn
   // pairs, every other one adjacent (a cheaper deviation for arenas with many cells).
@@ -375,9 +393,13 @@ ManagerStats HRACManager::train_adjacency(Rng& rng) {
   const long long per_epoch = all_pairs ? static_cast<long long>(pairs.size())
                                         : static_cast<long long>(s.adj_pairs_per_epoch);
   const long long batches = std::max(1LL, (per_epoch + s.adj_batch - 1) / s.adj_batch);
+  // One batch's inputs and labels, rewritten in place each step: autograd reads what it saved
+  // of them in that step's backward, before the next step writes. The label's complement is
+  // stored rather than computed (1 - 0 and 1 - 1 are exact, so the loss has the same bits).
+  const int B = s.adj_batch;
+  torch::Tensor xa_all = torch::empty({B, gd}), xb_all = torch::empty({B, gd});
+  torch::Tensor lab_all = torch::empty({B}), unlab_all = torch::empty({B});
   double epoch_loss = 0;
-  std::vector<int64_t> a, b;
-  std::vector<float> label;
   for (int e = 0; e < s.adj_epochs; ++e) {
     epoch_loss = 0;
     if (all_pairs)  // Fisher-Yates from the run's sampling stream
@@ -385,31 +407,43 @@ ManagerStats HRACManager::train_adjacency(Rng& rng) {
     for (long long it = 0; it < batches; ++it) {
       const long long first = it * s.adj_batch;
       const int rows = static_cast<int>(std::min<long long>(s.adj_batch, per_epoch - first));
-      a.resize(rows);
-      b.resize(rows);
-      label.resize(rows);
+      auto part = [&](const torch::Tensor& t) { return rows == B ? t : t.narrow(0, 0, rows); };
+      const torch::Tensor xa = part(xa_all), xb = part(xb_all), lab = part(lab_all),
+                          unlab = part(unlab_all);
+      float* pa = xa.data_ptr<float>();
+      float* pb = xb.data_ptr<float>();
+      float* pl = lab.data_ptr<float>();
+      float* pu = unlab.data_ptr<float>();
       for (int r = 0; r < rows; ++r) {
+        int a, b;
         if (all_pairs) {
-          a[r] = pairs[first + r].first;
-          b[r] = pairs[first + r].second;
+          a = pairs[first + r].first;
+          b = pairs[first + r].second;
         } else if (r % 2 == 0 && !pos.empty()) {
-          auto p = pos[rng.index(pos.size())];
-          a[r] = p.first;
-          b[r] = p.second;
+          const auto p = pos[rng.index(pos.size())];
+          a = p.first;
+          b = p.second;
         } else {
-          a[r] = static_cast<int64_t>(rng.index(n));
-          b[r] = static_cast<int64_t>(rng.index(n));
+          a = static_cast<int>(rng.index(n));
+          b = static_cast<int>(rng.index(n));
         }
-        label[r] = m.adj[static_cast<size_t>(a[r]) * M + b[r]] ? 1.f : 0.f;
+        std::copy(pc + static_cast<size_t>(a) * gd, pc + static_cast<size_t>(a + 1) * gd,
+                  pa + static_cast<size_t>(r) * gd);
+        std::copy(pc + static_cast<size_t>(b) * gd, pc + static_cast<size_t>(b + 1) * gd,
+                  pb + static_cast<size_t>(r) * gd);
+        const bool adjacent = m.adj[static_cast<size_t>(a) * M + b] != 0;
+        pl[r] = adjacent ? 1.f : 0.f;
+        pu[r] = adjacent ? 0.f : 1.f;
       }
-      auto ea = m.embed(centers.index_select(0, torch::tensor(a)));
-      auto eb = m.embed(centers.index_select(0, torch::tensor(b)));
+      auto ea = m.psi->forward(xa);
+      auto eb = m.psi->forward(xb);
       auto d = (ea - eb).pow(2).sum(1).add(1e-12).sqrt();
-      auto lab = torch::from_blob(label.data(), {rows}).clone();
       auto loss =
-          (lab * torch::relu(d - s.adj_margin_pos) + (1 - lab) * torch::relu(s.adj_margin_neg - d))
+          (lab * torch::relu(d - s.adj_margin_pos) + unlab * torch::relu(s.adj_margin_neg - d))
               .mean();
-      if (!all_finite(loss)) {
+      // one read of the loss serves the guard and the epoch's mean
+      const float value = *loss.data_ptr<float>();
+      if (!std::isfinite(value)) {
         st.nonfinite = "adjacency loss";
         return st;
       }
@@ -421,7 +455,7 @@ ManagerStats HRACManager::train_adjacency(Rng& rng) {
         return st;
       }
       m.psi_opt->step();
-      epoch_loss += loss.item<double>() / static_cast<double>(batches);
+      epoch_loss += static_cast<double>(value) / static_cast<double>(batches);
     }
   }
   ++m.adjacency_trainings;
