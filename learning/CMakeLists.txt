@@ -5,6 +5,7 @@ dgrl_library(learning SOURCES
   actor_critic.cpp
   actor_critic_agent.cpp
   adam.cpp
+  dqn_agent.cpp
   factor_autoencoder.cpp
   goal_autoencoder.cpp
   goal_features.cpp

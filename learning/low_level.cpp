@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "learning/dqn_agent.h"
 #include "learning/ris_agent.h"
 #include "learning/td3_agent.h"
 
@@ -19,11 +20,16 @@ double value_to_steps(double v, double gamma, bool sparse) {
 
 std::unique_ptr<LowLevelAgent> make_low_level(const EnvSpec& spec, const LowLevelSettings& settings,
                                               GoalQuantizer& quantizer) {
-  // TD3, SAC and RIS act in [-1, 1]^act_dim; a discrete env reads an action index instead
-  if (spec.num_actions > 0)
+  // TD3, SAC and RIS act in [-1, 1]^act_dim; a discrete env reads an action index instead,
+  // which DQN gives
+  const bool discrete = spec.num_actions > 0;
+  if (discrete && settings.algo != LowLevelAlgo::kDQN)
     throw Error("env: " + spec.name + " has " + std::to_string(spec.num_actions) +
                 " discrete actions; the continuous low-level learners (low.algo td3, sac, ris) "
-                "cannot act in it (use a continuous-action env)");
+                "cannot act in it (set low.algo: dqn)");
+  if (!discrete && settings.algo == LowLevelAlgo::kDQN)
+    throw Error("low.algo: dqn acts in discrete-action envs only, and " + spec.name +
+                " has continuous actions (set low.algo: td3, sac or ris)");
   if (settings.relative_goal && settings.vq.critic_grad)
     throw Error(
         "low.vq.critic_grad: the relative goal input does not train the encoder; set "
@@ -34,6 +40,8 @@ std::unique_ptr<LowLevelAgent> make_low_level(const EnvSpec& spec, const LowLeve
     case LowLevelAlgo::kSAC:
     case LowLevelAlgo::kRIS:
       return std::make_unique<RISAgent>(spec, settings, quantizer);
+    case LowLevelAlgo::kDQN:
+      return std::make_unique<DQNAgent>(spec, settings, quantizer);
   }
   throw Error("low.algo: unknown learner " + std::to_string(static_cast<int>(settings.algo)) +
               " (expected one of {" + enum_choices(low_level_algos()) + "})");

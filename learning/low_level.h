@@ -20,17 +20,18 @@
 namespace dgrl {
 
 // low.algo: the low-level learner (make_low_level)
-enum class LowLevelAlgo { kTD3, kSAC, kRIS };
-// the names table: td3 | sac | ris, shown as "TD3", "SAC", "RIS"
+enum class LowLevelAlgo { kTD3, kSAC, kRIS, kDQN };
+// the names table: td3 | sac | ris | dqn, shown as "TD3", "SAC", "RIS", "DQN"
 inline const EnumNames<LowLevelAlgo>& low_level_algos() {
   static const EnumNames<LowLevelAlgo> names = {{LowLevelAlgo::kTD3, "td3", "TD3"},
                                                 {LowLevelAlgo::kSAC, "sac", "SAC"},
-                                                {LowLevelAlgo::kRIS, "ris", "RIS"}};
+                                                {LowLevelAlgo::kRIS, "ris", "RIS"},
+                                                {LowLevelAlgo::kDQN, "dqn", "DQN"}};
   return names;
 }
 
 struct LowLevelSettings {
-  LowLevelAlgo algo = LowLevelAlgo::kTD3;  // td3 | sac | ris (see make_low_level)
+  LowLevelAlgo algo = LowLevelAlgo::kTD3;  // td3 | sac | ris | dqn (see make_low_level)
   bool bottleneck = true;       // condition the policy on z_q (DGRL) rather than the raw goal
   bool train_quantizer = true;  // train encoder + VQ in update(); must be true when bottleneck
   // HRAC's controller input (its no_xy): the goal relative to the achieved goal, in world units,
@@ -44,6 +45,7 @@ struct LowLevelSettings {
   ActorCriticSettings actor_critic;
   VQSettings vq;
   RISSettings ris;
+  DQNSettings dqn;  // dqn only (discrete-action envs)
 };
 
 // What the low level is asked to reach.
@@ -70,14 +72,16 @@ struct UpdateStats {
 // observations and goals in world units. It trains the agent's GoalQuantizer, whose codes are
 // the goal graph's nodes, inside its update, and keeps the quantizer's networks in its archive;
 // codes and prototypes are the quantizer's to answer. Implementations: TD3Agent
-// (learning/td3_agent.h, algo "td3") and RISAgent (learning/ris_agent.h, algos "sac" and "ris").
+// (learning/td3_agent.h, algo "td3"), RISAgent (learning/ris_agent.h, algos "sac" and "ris") and,
+// for discrete-action envs, DQNAgent (learning/dqn_agent.h, algo "dqn").
 // Torch-free: callers pass plain arrays.
 class LowLevelAgent {
  public:
   virtual ~LowLevelAgent() = default;
 
   virtual const LowLevelSettings& settings() const = 0;
-  // Deterministic action in [-1, 1]^act_dim for a raw observation and a subgoal.
+  // Deterministic action in [-1, 1]^act_dim for a raw observation and a subgoal (a discrete
+  // env's learner: the action's index in action[0]).
   virtual void act(const double* obs, const Subgoal& subgoal, double* action) const = 0;
   // A training action drawn from the learner's own stochastic policy with noise from rng; false
   // (action untouched) for deterministic learners, which the trainer explores with Gaussian noise.

@@ -88,6 +88,17 @@ struct ReplaySettings {
   GoalSource goal_source = GoalSource::kEpisode;
 };
 
+// DQNAgent (learning/dqn_agent.h, algo "dqn"), the discrete-action low level (EnvSpec::num_actions
+// > 0). It reads hidden, critic_lr, gamma, tau, batch_size, clip_target, critic_loss and
+// critic_weight_decay of ActorCriticSettings; these are its own.
+struct DQNSettings {
+  // probability of a uniform random action index while training (epsilon-greedy, the seed's
+  // appendix C.2 goal-conditioned Q-learning); evaluation acts greedily
+  double epsilon = 0.1;
+  // double DQN: the online network picks the next action, the target network values it
+  bool double_q = true;
+};
+
 // Sizes of one low-level problem.
 struct AgentDims {
   int obs_dim = 0;

@@ -126,7 +126,9 @@ ConfigSchema make_schema(RunConfig* c) {
         1LL << 40);
 
   LowLevelSettings& l = c->low;
-  s.add("low.algo", &l.algo, "low-level learner: TD3+HER, SAC+HER, or RIS's imagined subgoals",
+  s.add("low.algo", &l.algo,
+        "low-level learner: TD3+HER, SAC+HER, RIS's imagined subgoals, or DQN+HER (discrete "
+        "actions)",
         low_level_algos());
   s.add("low.bottleneck", &l.bottleneck,
         "condition the low level on z_q (DGRL) instead of the goal");
@@ -191,6 +193,11 @@ ConfigSchema make_schema(RunConfig* c) {
         1e-6, 1e9);
   s.add("low.ris.sac_init_alpha", &ri.sac_init_alpha, "sac: initial entropy temperature", 1e-8,
         1e4);
+  DQNSettings& dq = l.dqn;
+  s.add("low.dqn.epsilon", &dq.epsilon, "dqn: probability of a random action index in training", 0,
+        1);
+  s.add("low.dqn.double_q", &dq.double_q,
+        "dqn: the online network picks the next action, the target values it");
 
   ReplaySettings& r = c->replay;
   s.add("replay.capacity", &r.capacity, "transitions kept", 1000, 1LL << 34);

@@ -26,6 +26,16 @@ LowLevelSettings effective_low(const RunConfig& cfg) {
   return l;
 }
 
+// A uniformly random action: each component in [-1, 1], or for a discrete env (num_actions > 0)
+// a uniform action index, which is what its step() reads.
+void random_action(const EnvSpec& spec, Rng& rng, Vec* action) {
+  if (spec.num_actions > 0) {
+    (*action)[0] = static_cast<double>(rng.index(static_cast<size_t>(spec.num_actions)));
+    return;
+  }
+  for (auto& a : *action) a = rng.uniform(-1.0, 1.0);
+}
+
 }  // namespace
 
 Trainer::Trainer(const RunConfig& cfg, const std::string& run_dir, bool fresh)
@@ -293,7 +303,7 @@ RunSummary Trainer::run(long long stop_after_steps) {
         if (s_.step < ts.warmup_steps) {
           // a learned high level records every step, the random ones included
           if (hl->learns()) step_goal = hl->subgoal(obs).goal;
-          for (auto& a : action) a = explore_rng_.uniform(-1.0, 1.0);
+          random_action(spec, explore_rng_, &action);
         } else {
           auto tp = Clock::now();
           Subgoal sg = hl->subgoal(obs);
@@ -305,7 +315,7 @@ RunSummary Trainer::run(long long stop_after_steps) {
               agent_->act_sample(obs.observation.data(), sg, explore_rng_, action.data());
           if (!sampled) agent_->act(obs.observation.data(), sg, action.data());
           if (explore_rng_.uniform() < ts.random_eps) {
-            for (auto& a : action) a = explore_rng_.uniform(-1.0, 1.0);
+            random_action(spec, explore_rng_, &action);
           } else if (!sampled) {
             for (auto& a : action)
               a = std::clamp(a + ts.explore_noise * explore_rng_.normal(), -1.0, 1.0);
