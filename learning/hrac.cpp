@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "learning/actor_critic.h"
 #include "learning/adam.h"
+#include "learning/hrac_contrastive.h"
 #include "learning/nets.h"
 
 namespace dgrl {
@@ -435,20 +436,19 @@ ManagerStats HRACManager::train_adjacency(Rng& rng) {
         pl[r] = adjacent ? 1.f : 0.f;
         pu[r] = adjacent ? 0.f : 1.f;
       }
+      // psi by autograd; the loss and its gradient at the embeddings by hand, with the bits the
+      // graph of the loss would give (hrac_contrastive.h)
       auto ea = m.psi->forward(xa);
       auto eb = m.psi->forward(xb);
-      auto d = (ea - eb).pow(2).sum(1).add(1e-12).sqrt();
-      auto loss =
-          (lab * torch::relu(d - s.adj_margin_pos) + unlab * torch::relu(s.adj_margin_neg - d))
-              .mean();
-      // one read of the loss serves the guard and the epoch's mean
-      const float value = *loss.data_ptr<float>();
+      torch::Tensor grad_a, grad_b;
+      const float value =
+          contrastive_loss(ea, eb, pl, pu, s.adj_margin_pos, s.adj_margin_neg, &grad_a, &grad_b);
       if (!std::isfinite(value)) {
         st.nonfinite = "adjacency loss";
         return st;
       }
       m.psi_opt->zero_grad();
-      loss.backward();
+      torch::autograd::backward({ea, eb}, {grad_a, grad_b});
       if (!m.psi_opt->grads_finite()) {
         m.psi_opt->zero_grad();
         st.nonfinite = "adjacency gradient";
