@@ -53,7 +53,8 @@ class Report : public ::testing::Test {
     const std::string tiny =
         "total_steps=1200 train.warmup_steps=300 train.eval_interval=400 train.eval_episodes=2 "
         "train.final_eval_episodes=2 train.checkpoint_interval=400 train.graph_interval=300 "
-        "low.td3.hidden=32 low.td3.batch_size=32 planner.min_nodes=2 replay.capacity=20000";
+        "low.actor_critic.hidden=32 low.actor_critic.batch_size=32 planner.min_nodes=2 "
+        "replay.capacity=20000";
     for (const char* name : {"g0", "g1", "n0"}) {
       std::string hl = name[0] == 'g' ? "graph" : "none";
       std::string seed = std::string(1, name[1]);

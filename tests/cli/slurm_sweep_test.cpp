@@ -31,12 +31,19 @@ std::string sh(const std::string& cmd, int* code = nullptr) {
 
 std::string dgrl() { return std::string(DGRL_BINARY_DIR) + "/bin/dgrl"; }
 
-const std::vector<std::string> kTiny = {
-    "total_steps=1600",        "train.warmup_steps=300",  "train.eval_interval=400",
-    "train.eval_episodes=2",   "train.final_eval_episodes=3", "train.checkpoint_interval=400",
-    "train.graph_interval=300", "low.td3.hidden=32,32",   "low.td3.batch_size=32",
-    "low.vq.hidden=16",        "low.vq.codes=8",          "planner.min_nodes=2",
-    "replay.capacity=20000"};
+const std::vector<std::string> kTiny = {"total_steps=1600",
+                                        "train.warmup_steps=300",
+                                        "train.eval_interval=400",
+                                        "train.eval_episodes=2",
+                                        "train.final_eval_episodes=3",
+                                        "train.checkpoint_interval=400",
+                                        "train.graph_interval=300",
+                                        "low.actor_critic.hidden=32,32",
+                                        "low.actor_critic.batch_size=32",
+                                        "low.vq.hidden=16",
+                                        "low.vq.codes=8",
+                                        "planner.min_nodes=2",
+                                        "replay.capacity=20000"};
 
 // metrics.csv's columns that do not measure time
 std::string learning_columns(const std::string& dir) {

@@ -85,7 +85,7 @@ TEST(ActorCritic, AGuardedStepSkipsANonFiniteLossOrGradient) {
 }
 
 TEST(ActorCritic, TheTDTargetIsClippedUnderSparseRewardsWhenAsked) {
-  TD3Settings t;
+  ActorCriticSettings t;
   t.gamma = 0.5;  // values in [-2, 0]
   auto r = torch::tensor({{-1.0f}, {0.0f}}), v = torch::tensor({{-10.0f}, {4.0f}});
   EXPECT_TRUE(torch::allclose(td_target(r, v, t, true), torch::tensor({{-2.0f}, {0.0f}})));
@@ -96,8 +96,8 @@ TEST(ActorCritic, TheTDTargetIsClippedUnderSparseRewardsWhenAsked) {
 
 LowLevelSettings tiny(const std::string& algo) {
   LowLevelSettings s;
-  s.algo = algo;
-  s.td3.hidden = {16};
+  s.algo = parse_enum(low_level_algos(), "low.algo", algo);
+  s.actor_critic.hidden = {16};
   s.vq.hidden = {16};
   s.vq.codes = 8;
   s.ris.high_hidden = {16};
@@ -105,13 +105,16 @@ LowLevelSettings tiny(const std::string& algo) {
   return s;
 }
 
-// The parts alone, with a TD3-shaped actor-critic, as a learner builds them
-struct Learner : ActorCriticAgent::Parts {
-  explicit Learner(uint64_t seed) : Parts(toy_spec2d(), tiny("td3"), seed) {
+// The parts alone over a quantizer of their own, with a TD3-shaped actor-critic, as a learner
+// builds them
+struct Learner : OwnQuantizer, ActorCriticAgent::Parts {
+  explicit Learner(uint64_t seed)
+      : OwnQuantizer(toy_spec2d(), tiny("td3"), seed),
+        Parts(toy_spec2d(), tiny("td3"), *quantizer) {
     const int in = od + goals->feature_dim();
-    ac.actor = make_mlp(in, s.td3.hidden, ad);
-    ac.actor_t = make_mlp(in, s.td3.hidden, ad);
-    ac.make_critics(in + ad, s.td3.hidden);
+    ac.actor = make_mlp(in, s.actor_critic.hidden, ad);
+    ac.actor_t = make_mlp(in, s.actor_critic.hidden, ad);
+    ac.make_critics(in + ad, s.actor_critic.hidden);
     hard_update(*ac.actor_t, *ac.actor);
     ac.make_optimizers(1e-3, 1e-3, 0.0);
   }
@@ -204,23 +207,22 @@ TEST(ActorCriticAgent, AnswersForEveryLearnerFromItsParts) {
   const EnvSpec sp = toy_spec2d();
   for (const char* algo : {"td3", "sac", "ris"}) {
     SCOPED_TRACE(algo);
-    std::unique_ptr<LowLevelAgent> a = make_low_level(sp, tiny(algo), 4);
-    ASSERT_NE(dynamic_cast<ActorCriticAgent*>(a.get()), nullptr);
-    EXPECT_EQ(a->settings().algo, algo);
+    OwnedLearner a = make_learner(sp, tiny(algo), 4);
+    ASSERT_NE(dynamic_cast<ActorCriticAgent*>(a.low.get()), nullptr);
+    EXPECT_STREQ(enum_name(low_level_algos(), a->settings().algo), algo);
     Rng rng(1), data(2);
     for (int i = 0; i < 3; ++i) EXPECT_EQ(a->update(toy_batch(data, 16, true), rng).nonfinite, "");
     EXPECT_EQ(a->updates(), 3);
     const double g[2] = {2, -1};
-    const CodeTuple code = a->encode(g);
+    const CodeTuple code = a.quantizer->encode(g);
     EXPECT_EQ(code.size(), 2u);
-    EXPECT_EQ(a->decode(code).size(), 2u);
-    EXPECT_EQ(a->vq_stats().used_codes.size(), 2u);
-    // the two archives load into a learner of another seed, which then acts as this one
+    // the two archives load into a learner of another seed, which then acts as this one, and
+    // its quantizer codes as this one's
     for (const std::string& bytes : {a->save(), a->save_policy()}) {
-      auto b = make_low_level(sp, tiny(algo), 9);
+      auto b = make_learner(sp, tiny(algo), 9);
       b->load(bytes, "ckpt");
       EXPECT_EQ(b->updates(), 3);
-      EXPECT_EQ(b->encode(g), code);
+      EXPECT_EQ(b.quantizer->encode(g), code);
       double obs[4] = {1, 2, 0, 0}, x[2], y[2];
       Subgoal sg;
       sg.goal = {g[0], g[1]};

@@ -31,6 +31,16 @@ EnvSpec spec2d() {
   return sp;
 }
 
+// GoalFeatures over an autoencoder of its own (a learner's are over the agent's quantizer's)
+struct OwnAutoencoder {
+  OwnAutoencoder(const EnvSpec& spec, const LowLevelSettings& s) : own(spec.goal_dim, s.vq) {}
+  GoalAutoencoder own;
+};
+struct Features : OwnAutoencoder, GoalFeatures {
+  Features(const EnvSpec& spec, const LowLevelSettings& s)
+      : OwnAutoencoder(spec, s), GoalFeatures(spec, s, own) {}
+};
+
 struct Mode {
   bool bottleneck, relative;
 };
@@ -42,14 +52,14 @@ std::string name(const Mode& m) {
 
 TEST(GoalFeatures, FeatureSizeIsTheCodesOrTheGoal) {
   torch::manual_seed(1);
-  EXPECT_EQ(GoalFeatures(spec2d(), tiny(true, false)).feature_dim(), 2 * 4);  // G * group_dim
-  EXPECT_EQ(GoalFeatures(spec2d(), tiny(false, false)).feature_dim(), 2);
-  EXPECT_EQ(GoalFeatures(spec2d(), tiny(true, true)).feature_dim(), 2);  // a world-unit target
+  EXPECT_EQ(Features(spec2d(), tiny(true, false)).feature_dim(), 2 * 4);  // G * group_dim
+  EXPECT_EQ(Features(spec2d(), tiny(false, false)).feature_dim(), 2);
+  EXPECT_EQ(Features(spec2d(), tiny(true, true)).feature_dim(), 2);  // a world-unit target
 }
 
 TEST(GoalFeatures, NormalizesGoalsAndHidesTheAchievedGoalFromARelativePolicy) {
   torch::manual_seed(1);
-  GoalFeatures rel(spec2d(), tiny(false, true)), abs_(spec2d(), tiny(false, false));
+  Features rel(spec2d(), tiny(false, true)), abs_(spec2d(), tiny(false, false));
   auto g = torch::tensor({{-5.0f, 5.0f}, {0.0f, 2.5f}});
   EXPECT_TRUE(torch::allclose(rel.norm_goal(g), torch::tensor({{-1.0f, 1.0f}, {0.0f, 0.5f}})));
   auto o = torch::tensor({{5.0f, -5.0f, 3.0f, 1.5f}});
@@ -58,7 +68,7 @@ TEST(GoalFeatures, NormalizesGoalsAndHidesTheAchievedGoalFromARelativePolicy) {
   EXPECT_TRUE(torch::equal(abs_.view_obs(o), abs_.full_obs(o)));
   // an env whose observation does not hold its achieved goal cannot have the relative goal
   EnvSpec none = toy_spec2d();
-  EXPECT_THROW(GoalFeatures(none, tiny(false, true)), Error);
+  EXPECT_THROW(Features(none, tiny(false, true)), Error);
 }
 
 TEST(GoalFeatures, ARelativeTargetIsSeenFromEachState) {
@@ -66,7 +76,7 @@ TEST(GoalFeatures, ARelativeTargetIsSeenFromEachState) {
   for (bool bottleneck : {true, false}) {
     SCOPED_TRACE(bottleneck);
     torch::manual_seed(2);
-    GoalFeatures f(spec2d(), tiny(bottleneck, true));
+    Features f(spec2d(), tiny(bottleneck, true));
     auto gn = f.norm_goal(torch::tensor({{2.0f, -1.0f}}));
     auto part = f.goal_part(gn, f.quantized(gn));
     if (!bottleneck) {
@@ -86,7 +96,7 @@ TEST(GoalFeatures, TheOneRowInputIsTheTensorPathsInput) {
   for (const Mode& m : kModes) {
     SCOPED_TRACE(name(m));
     torch::manual_seed(3);
-    GoalFeatures f(spec2d(), tiny(m.bottleneck, m.relative));
+    Features f(spec2d(), tiny(m.bottleneck, m.relative));
     Rng rng(4);
     torch::Tensor init = torch::rand({16, 2}) * 2 - 1;
     GoalFeatures::Pass p;
@@ -97,9 +107,9 @@ TEST(GoalFeatures, TheOneRowInputIsTheTensorPathsInput) {
     Subgoal code;
     code.is_code = true;
     std::vector<CodeTuple> codes;
-    f.encode(goal.goal.data(), 1, &codes);
+    f.ae.encode(f.goal_center, f.goal_half, goal.goal.data(), 1, &codes);
     code.code = codes[0];
-    code.goal = f.decode(code.code);
+    code.goal = f.ae.decode(f.goal_center, f.goal_half, code.code);
     for (const Subgoal* sg : {&goal, &code}) {
       std::vector<float> row(static_cast<size_t>(4 + f.feature_dim()));
       f.row_input(obs, *sg, "test", row.data());
@@ -129,14 +139,14 @@ TEST(GoalFeatures, ThePassTrainsTheQuantizerOnlyWhenAsked) {
   auto gn = torch::rand({8, 2}) * 2 - 1;
   LowLevelSettings off = tiny(false, false);
   off.train_quantizer = false;
-  GoalFeatures quiet(spec2d(), off);
+  Features quiet(spec2d(), off);
   GoalFeatures::Pass p;
   ASSERT_TRUE(quiet.begin_pass(gn, rng, &p, &nonfinite));
   EXPECT_FALSE(p.train);
   EXPECT_FALSE(quiet.ae.vq->initialized());
   EXPECT_EQ(quiet.restart_due(p, 200, rng), 0);
   // the bottleneck always trains it; a non-finite goal changes nothing
-  GoalFeatures f(spec2d(), tiny(true, false));
+  Features f(spec2d(), tiny(true, false));
   auto bad = gn.clone();
   bad[0][0] = std::numeric_limits<float>::quiet_NaN();
   EXPECT_FALSE(f.begin_pass(bad, rng, &p, &nonfinite));
@@ -154,7 +164,7 @@ TEST(GoalFeatures, BatchFeaturesCarryTheCriticsGradientOnlyWithCriticGrad) {
     torch::manual_seed(7);
     LowLevelSettings s = tiny(true, false);
     s.vq.critic_grad = critic_grad;
-    GoalFeatures f(spec2d(), s);
+    Features f(spec2d(), s);
     Rng rng(8);
     auto gn = torch::rand({8, 2}) * 2 - 1;
     auto o = torch::rand({8, 4}), o2 = torch::rand({8, 4});
@@ -168,7 +178,7 @@ TEST(GoalFeatures, BatchFeaturesCarryTheCriticsGradientOnlyWithCriticGrad) {
   }
   // a relative one is not, and carries no gradient
   torch::manual_seed(7);
-  GoalFeatures rel(spec2d(), tiny(true, true));
+  Features rel(spec2d(), tiny(true, true));
   Rng rng(8);
   auto gn = torch::rand({8, 2}) * 2 - 1;
   auto o = torch::rand({8, 4}), o2 = o + 1;

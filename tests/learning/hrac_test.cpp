@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "core/error.h"
+#include "learner_fixtures.h"
 #include "learning/td3_agent.h"
 #include "learning/threads.h"
 #include "test_util.h"
@@ -38,7 +39,7 @@ HRACSettings tiny() {
 
 LowLevelSettings tiny_low() {
   LowLevelSettings s;
-  s.td3.hidden = {32, 32};
+  s.actor_critic.hidden = {32, 32};
   s.vq.hidden = {16};
   s.vq.codes = 8;
   return s;
@@ -93,7 +94,7 @@ TEST(HRACManager, OffPolicyCorrectionRelabelsWhatTheLowLevelActuallyChased) {
   // raw goals: an untrained quantizer would map most candidates to one code, making them tie
   LowLevelSettings ls = tiny_low();
   ls.bottleneck = false;
-  TD3Agent low(spec2d(), ls, 3);
+  TestTD3 low(spec2d(), ls, 3);
   Rng rng(4);
   HRACSettings h = tiny();
   HRACManager m(spec2d(), h, 5);
@@ -119,7 +120,7 @@ TEST(HRACManager, OffPolicyCorrectionRelabelsWhatTheLowLevelActuallyChased) {
 }
 
 TEST(HRACManager, UpdatesNeedABatchAndRejectLongSegments) {
-  TD3Agent low(spec2d(), tiny_low(), 3);
+  TestTD3 low(spec2d(), tiny_low(), 3);
   HRACManager m(spec2d(), tiny(), 5);
   Rng rng(1);
   EXPECT_EQ(m.update(low, rng).critic_loss, 0);  // fewer transitions than a batch: no-op
@@ -165,7 +166,7 @@ TEST(HRACManager, AdjacencyNetworkSeparatesFarCellsFromNearOnes) {
 TEST(HRACManager, TheAdjacencyConstraintAppliesFromTheFirstUpdate) {
   pin_compute_threads();
   LowLevelSettings ls = tiny_low();
-  TD3Agent low(spec2d(), ls, 3);
+  TestTD3 low(spec2d(), ls, 3);
   for (bool wait : {false, true}) {
     HRACSettings h = tiny();
     h.adj_wait_for_training = wait;
@@ -187,7 +188,7 @@ TEST(HRACManager, TheAdjacencyConstraintAppliesFromTheFirstUpdate) {
 
 TEST(HRACManager, SaveLoadContinuesBitForBit) {
   pin_compute_threads();
-  TD3Agent low(spec2d(), tiny_low(), 3);
+  TestTD3 low(spec2d(), tiny_low(), 3);
   HRACSettings h = tiny();
   HRACManager a(spec2d(), h, 8);
   Rng data(9);
@@ -219,7 +220,7 @@ TEST(HRACManager, SaveLoadContinuesBitForBit) {
 
 TEST(HRACManager, APolicyOnlyImageProposesAsTheManagerWithoutItsReplay) {
   pin_compute_threads();
-  TD3Agent low(spec2d(), tiny_low(), 3);
+  TestTD3 low(spec2d(), tiny_low(), 3);
   HRACSettings h = tiny();
   HRACManager a(spec2d(), h, 8);
   Rng data(9);

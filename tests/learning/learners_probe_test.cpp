@@ -73,9 +73,9 @@ std::vector<Config> configs() {
     }
   }
   Config hub{"td3/huber_decay", tiny_learner("td3", true)};
-  hub.s.td3.critic_loss = "huber";
-  hub.s.td3.critic_weight_decay = 1e-4;
-  hub.s.td3.policy_delay = 3;
+  hub.s.actor_critic.critic_loss = CriticLoss::kHuber;
+  hub.s.actor_critic.critic_weight_decay = 1e-4;
+  hub.s.actor_critic.policy_delay = 3;
   out.push_back(hub);
   return out;
 }
@@ -101,7 +101,7 @@ void add_stats(Digest& d, const LowLevelAgent& a, const UpdateStats& u) {
   }
 }
 
-void add_behaviour(Digest& d, const LowLevelAgent& a, Rng& rng) {
+void add_behaviour(Digest& d, const LowLevelAgent& a, const GoalQuantizer& q, Rng& rng) {
   const bool bottleneck = a.settings().bottleneck;
   for (int i = 0; i < 4; ++i) {
     double obs[4] = {rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-3, 3), 0.5};
@@ -115,12 +115,12 @@ void add_behaviour(Digest& d, const LowLevelAgent& a, Rng& rng) {
     d.add(static_cast<long long>(a.act_sample(obs, sg, r, smp)));
     d.add(smp[0]);
     d.add(smp[1]);
-    const CodeTuple code = a.encode(sg.goal.data());
+    const CodeTuple code = q.encode(sg.goal.data());
     d.add(std::vector<int>(code.begin(), code.end()));
     Subgoal cs;
     cs.is_code = true;
     cs.code = code;
-    cs.goal = a.decode(code);
+    cs.goal = q.decode(code);
     d.add(cs.goal);
     a.act(obs, cs, act);
     d.add(act[0]);
@@ -144,9 +144,9 @@ void add_behaviour(Digest& d, const LowLevelAgent& a, Rng& rng) {
   std::vector<double> g7(14);
   for (auto& v : g7) v = rng.uniform(-5, 5);
   std::vector<CodeTuple> codes;
-  a.encode_batch(g7.data(), 7, &codes);
+  q.encode_batch(g7.data(), 7, &codes);
   for (const CodeTuple& c : codes) d.add(std::vector<int>(c.begin(), c.end()));
-  const VQStats vs = a.vq_stats();
+  const VQStats vs = q.stats();
   d.add(vs.used_codes);
   d.add(vs.perplexity);
   if (bottleneck) {
@@ -163,16 +163,16 @@ uint64_t digest_of(const Config& c) {
   pin_compute_threads();
   const EnvSpec sp = spec_of(c);
   Digest d;
-  auto a = make_low_level(sp, c.s, 7);
+  auto a = make_learner(sp, c.s, 7);
   d.add(a->save());
   Rng ra(1), data(2), probe(3);
   for (int i = 0; i < 7; ++i) add_stats(d, *a, a->update(toy_batch(data, 16, true), ra));
-  add_behaviour(d, *a, probe);
+  add_behaviour(d, *a, *a.quantizer, probe);
   const std::string full = a->save(), policy = a->save_policy();
   d.add(full);
   d.add(policy);
   // a learner loaded from the full archive goes on as the original
-  auto b = make_low_level(sp, c.s, 99);
+  auto b = make_learner(sp, c.s, 99);
   b->load(full, "full");
   Rng rb = ra;
   for (int i = 0; i < 3; ++i) {
@@ -182,10 +182,10 @@ uint64_t digest_of(const Config& c) {
   }
   d.add(b->save());
   // one loaded from the policy alone acts, and trains on from fresh optimizers
-  auto p = make_low_level(sp, c.s, 98);
+  auto p = make_learner(sp, c.s, 98);
   p->load(policy, "policy");
   Rng pp(3);
-  add_behaviour(d, *p, pp);
+  add_behaviour(d, *p, *p.quantizer, pp);
   Rng rp(5);
   add_stats(d, *p, p->update(toy_batch(data, 16, true), rp));
   d.add(p->save());
@@ -250,8 +250,8 @@ uint64_t digest_of(const Config& c) {
   d.add(m2.save());
   // archives of another config (last: a failed load leaves the learner unfit)
   LowLevelSettings other = c.s;
-  other.td3.hidden = {16};
-  auto o = make_low_level(sp, other, 1);
+  other.actor_critic.hidden = {16};
+  auto o = make_learner(sp, other, 1);
   d.add(error_of([&] { a->load(o->save(), "other.bin"); }));
   return d.h;
 }

@@ -42,7 +42,7 @@ TEST(RISAgent, SameSeedSameUpdates) {
   pin_compute_threads();
   for (const Case& c : kCases) {
     SCOPED_TRACE(std::string(c.algo) + (c.bottleneck ? " bottleneck" : " flat"));
-    RISAgent a(spec2d(), tiny_learner(c.algo, c.bottleneck), 11),
+    TestRIS a(spec2d(), tiny_learner(c.algo, c.bottleneck), 11),
         b(spec2d(), tiny_learner(c.algo, c.bottleneck), 11);
     Rng ra(1), rb(1), data(2);
     for (int i = 0; i < 4; ++i) {
@@ -62,7 +62,7 @@ TEST(RISAgent, SameSeedSameUpdates) {
 
 TEST(RISAgent, TrainingActionsSampleTheGaussianPolicyReproducibly) {
   for (const char* algo : {"sac", "ris"}) {
-    RISAgent a(spec2d(), tiny_learner(algo, true), 3);
+    TestRIS a(spec2d(), tiny_learner(algo, true), 3);
     double obs[4] = {1, -2, 0.5, 0}, mean[2], x[2], y[2], z[2];
     Subgoal sg;
     sg.goal = {2, 3};
@@ -79,7 +79,7 @@ TEST(RISAgent, TrainingActionsSampleTheGaussianPolicyReproducibly) {
   }
   // TD3 explores with the trainer's Gaussian noise instead
   LowLevelSettings t = tiny_learner("td3", true);
-  auto td3 = make_low_level(spec2d(), t, 3);
+  auto td3 = make_learner(spec2d(), t, 3);
   double obs[4] = {0, 0, 0, 0}, a[2] = {7, 7};
   Subgoal sg;
   sg.goal = {1, 1};
@@ -92,11 +92,11 @@ TEST(RISAgent, SaveLoadContinuesBitForBit) {
   pin_compute_threads();
   for (const char* algo : {"sac", "ris"}) {
     SCOPED_TRACE(algo);
-    RISAgent a(spec2d(), tiny_learner(algo, true), 5);
+    TestRIS a(spec2d(), tiny_learner(algo, true), 5);
     Rng ra(1), data(2);
     for (int i = 0; i < 5; ++i) a.update(random_batch(data, 16), ra);
     std::string img = a.save();
-    RISAgent b(spec2d(), tiny_learner(algo, true), 999);  // other init, overwritten by load
+    TestRIS b(spec2d(), tiny_learner(algo, true), 999);  // other init, overwritten by load
     b.load(img, "test");
     EXPECT_EQ(b.updates(), a.updates());
     Rng rb = ra;
@@ -118,12 +118,12 @@ TEST(RISAgent, APolicyOnlyImageActsAsTheLearner) {
   pin_compute_threads();
   for (const char* algo : {"sac", "ris"}) {
     SCOPED_TRACE(algo);
-    RISAgent a(spec2d(), tiny_learner(algo, true), 5);
+    TestRIS a(spec2d(), tiny_learner(algo, true), 5);
     Rng ra(1), data(2);
     for (int i = 0; i < 5; ++i) a.update(random_batch(data, 16), ra);
     const std::string policy = a.save_policy();
     EXPECT_LT(policy.size(), a.save().size() / 2);
-    RISAgent b(spec2d(), tiny_learner(algo, true), 999);
+    TestRIS b(spec2d(), tiny_learner(algo, true), 999);
     b.load(policy, "model");
     EXPECT_EQ(b.updates(), a.updates());
     EXPECT_EQ(action_of(a), action_of(b));
@@ -137,7 +137,7 @@ TEST(RISAgent, NonFiniteUpdatesAreReportedAndNotApplied) {
   pin_compute_threads();
   for (const char* algo : {"sac", "ris"}) {
     SCOPED_TRACE(algo);
-    RISAgent a(spec2d(), tiny_learner(algo, true), 5);
+    TestRIS a(spec2d(), tiny_learner(algo, true), 5);
     Rng ra(1), data(2);
     for (int i = 0; i < 3; ++i) EXPECT_EQ(a.update(random_batch(data, 16), ra).nonfinite, "");
     const long long updates = a.updates();
@@ -168,8 +168,8 @@ TEST(RISAgent, NonFiniteUpdatesAreReportedAndNotApplied) {
 }
 
 TEST(RISAgent, LoadRejectsAnotherLearner) {
-  RISAgent sac(spec2d(), tiny_learner("sac", true), 5);
-  RISAgent ris(spec2d(), tiny_learner("ris", true), 5);
+  TestRIS sac(spec2d(), tiny_learner("sac", true), 5);
+  TestRIS ris(spec2d(), tiny_learner("ris", true), 5);
   try {
     ris.load(sac.save(), "ckpt/a");
     FAIL() << "loaded a sac archive into ris";
@@ -179,22 +179,22 @@ TEST(RISAgent, LoadRejectsAnotherLearner) {
   }
   LowLevelSettings other = tiny_learner("ris", true);
   other.ris.high_hidden = {8};
-  RISAgent ris_other(spec2d(), other, 5);
+  TestRIS ris_other(spec2d(), other, 5);
   EXPECT_THROW(ris_other.load(ris.save(), "ckpt"), Error);
   EXPECT_THROW(ris.load("garbage", "ckpt"), Error);
   LowLevelSettings td3 = tiny_learner("td3", true);
-  TD3Agent t(spec2d(), td3, 5);
+  TestTD3 t(spec2d(), td3, 5);
   EXPECT_THROW(sac.load(t.save(), "ckpt"), Error);
-  EXPECT_THROW(RISAgent(spec2d(), td3, 5), Error);  // RISAgent is only sac / ris
+  EXPECT_THROW(TestRIS(spec2d(), td3, 5), Error);  // RISAgent is only sac / ris
 }
 
 TEST(RISAgent, RisUpdateTrainsTheHighLevelPolicy) {
   pin_compute_threads();
   LowLevelSettings s = tiny_learner("ris", true);
   s.ris.high_lr = 1e-3;
-  RISAgent a(spec2d(), s, 3);
+  TestRIS a(spec2d(), s, 3);
   EXPECT_TRUE(a.wants_candidates());
-  EXPECT_FALSE(RISAgent(spec2d(), tiny_learner("sac", true), 3).wants_candidates());
+  EXPECT_FALSE(TestRIS(spec2d(), tiny_learner("sac", true), 3).wants_candidates());
   Rng r(1), data(2);
   Batch no_cand = random_batch(data, 16);
   no_cand.cand_obs.clear();
@@ -240,10 +240,10 @@ TEST(RISAgent, HighLevelPolicyPredictsAMidpoint) {
   spec.max_episode_steps = 50;
   spec.sparse_reward = false;
   LowLevelSettings s = tiny_learner("ris", false);
-  s.td3.hidden = {64, 64};
-  s.td3.gamma = 0;
+  s.actor_critic.hidden = {64, 64};
+  s.actor_critic.gamma = 0;
   s.ris.high_lr = 3e-3;
-  RISAgent a(spec, s, 7);
+  TestRIS a(spec, s, 7);
   Rng r(1), data(2);
   const double start[2] = {-4, 2}, goal[2] = {0, 4};
   const double mid[2] = {-2, 3};
@@ -297,11 +297,11 @@ TEST(RISAgent, LearnsAOneStepReachingTask) {
   for (const char* algo : {"sac", "ris"}) {
     SCOPED_TRACE(algo);
     LowLevelSettings s = tiny_learner(algo, false);
-    s.td3.hidden = {64, 64};
-    s.td3.gamma = 0;
+    s.actor_critic.hidden = {64, 64};
+    s.actor_critic.gamma = 0;
     s.ris.sac_init_alpha = 0.05;
     s.ris.alpha = 0.01;
-    RISAgent a(spec, s, 4);
+    TestRIS a(spec, s, 4);
     Rng r(1), data(2), test(3);
     auto error = [&]() {
       double total = 0;
@@ -358,7 +358,7 @@ TEST(RISAgent, ARelativeGoalPolicyIsTheSameEverywhere) {
     SCOPED_TRACE(std::string(c.algo) + (c.bottleneck ? " bottleneck" : " flat"));
     LowLevelSettings st = tiny_learner(c.algo, c.bottleneck);
     st.relative_goal = true;
-    RISAgent a(sp, st, 5), b(sp, st, 5);
+    TestRIS a(sp, st, 5), b(sp, st, 5);
     Rng r(1), data(2), rb(1), datab(2);
     for (int i = 0; i < 10; ++i) {
       UpdateStats u = a.update(random_batch(data, 16), r);
@@ -415,7 +415,7 @@ TEST(RISAgent, ARelativeGoalPolicyIsTheSameEverywhere) {
   {
     LowLevelSettings rel = tiny_learner("ris", false), abs_ = tiny_learner("ris", false);
     rel.relative_goal = true;
-    RISAgent r(sp, rel, 1), a(sp, abs_, 1);
+    TestRIS r(sp, rel, 1), a(sp, abs_, 1);
     EXPECT_THROW(a.load(r.save(), "rel.bin"), Error);
     EXPECT_THROW(r.load(a.save(), "abs.bin"), Error);
     EXPECT_NO_THROW(r.load(r.save(), "rel.bin"));
@@ -425,17 +425,17 @@ TEST(RISAgent, ARelativeGoalPolicyIsTheSameEverywhere) {
   st.relative_goal = true;
   EnvSpec none = spec2d();
   none.achieved_in_obs = -1;
-  EXPECT_THROW(RISAgent(none, st, 1), Error);
+  EXPECT_THROW(TestRIS(none, st, 1), Error);
 }
 
 TEST(RISAgent, MakeLowLevelDispatches) {
-  EXPECT_FALSE(make_low_level(spec2d(), tiny_learner("sac", true), 1)->wants_candidates());
-  auto ris = make_low_level(spec2d(), tiny_learner("ris", true), 1);
+  EXPECT_FALSE(make_learner(spec2d(), tiny_learner("sac", true), 1)->wants_candidates());
+  auto ris = make_learner(spec2d(), tiny_learner("ris", true), 1);
   EXPECT_TRUE(ris->wants_candidates());
-  EXPECT_NE(dynamic_cast<RISAgent*>(ris.get()), nullptr);
-  EXPECT_NE(dynamic_cast<TD3Agent*>(make_low_level(spec2d(), tiny_learner("td3", true), 1).get()),
+  EXPECT_NE(dynamic_cast<RISAgent*>(ris.low.get()), nullptr);
+  EXPECT_NE(dynamic_cast<TD3Agent*>(make_learner(spec2d(), tiny_learner("td3", true), 1).low.get()),
             nullptr);
-  EXPECT_THROW(make_low_level(spec2d(), tiny_learner("ppo", true), 1), Error);
+  EXPECT_THROW(make_learner(spec2d(), tiny_learner("ppo", true), 1), Error);
 }
 
 }  // namespace

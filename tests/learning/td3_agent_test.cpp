@@ -22,7 +22,7 @@ EnvSpec spec2d() { return toy_spec2d(); }
 TEST(TD3Agent, SameSeedSameUpdates) {
   pin_compute_threads();
   for (bool bottleneck : {true, false}) {
-    TD3Agent a(spec2d(), tiny_learner("td3", bottleneck), 11),
+    TestTD3 a(spec2d(), tiny_learner("td3", bottleneck), 11),
         b(spec2d(), tiny_learner("td3", bottleneck), 11);
     Rng ra(1), rb(1), data(2);
     for (int i = 0; i < 5; ++i) {
@@ -36,11 +36,11 @@ TEST(TD3Agent, SameSeedSameUpdates) {
 
 TEST(TD3Agent, SaveLoadContinuesBitForBit) {
   pin_compute_threads();
-  TD3Agent a(spec2d(), tiny_learner("td3", true), 5);
+  TestTD3 a(spec2d(), tiny_learner("td3", true), 5);
   Rng ra(1), data(2);
   for (int i = 0; i < 7; ++i) a.update(toy_batch(data, 16), ra);
   std::string img = a.save();
-  TD3Agent b(spec2d(), tiny_learner("td3", true), 999);  // other init, overwritten by load
+  TestTD3 b(spec2d(), tiny_learner("td3", true), 999);  // other init, overwritten by load
   b.load(img, "test");
   EXPECT_EQ(b.updates(), a.updates());
   Rng rb = ra;
@@ -62,12 +62,12 @@ TEST(TD3Agent, SaveLoadContinuesBitForBit) {
 
 TEST(TD3Agent, APolicyOnlyImageActsAndMeasuresAsTheLearner) {
   pin_compute_threads();
-  TD3Agent a(spec2d(), tiny_learner("td3", true), 5);
+  TestTD3 a(spec2d(), tiny_learner("td3", true), 5);
   Rng ra(1), data(2);
   for (int i = 0; i < 7; ++i) a.update(toy_batch(data, 16), ra);
   const std::string full = a.save(), policy = a.save_policy();
   EXPECT_LT(policy.size(), full.size() / 2);  // no targets, no Adam moments
-  TD3Agent b(spec2d(), tiny_learner("td3", true), 999);
+  TestTD3 b(spec2d(), tiny_learner("td3", true), 999);
   b.load(policy, "model");
   EXPECT_EQ(b.updates(), a.updates());
   double obs[4] = {1, 2, 0, 0}, act_a[2], act_b[2];
@@ -91,7 +91,7 @@ TEST(TD3Agent, APolicyOnlyImageActsAndMeasuresAsTheLearner) {
 
 TEST(TD3Agent, NonFiniteUpdatesAreReportedAndNotApplied) {
   pin_compute_threads();
-  TD3Agent a(spec2d(), tiny_learner("td3", true), 5);
+  TestTD3 a(spec2d(), tiny_learner("td3", true), 5);
   Rng ra(1), data(2);
   for (int i = 0; i < 3; ++i) EXPECT_EQ(a.update(toy_batch(data, 16), ra).nonfinite, "");
   const long long updates = a.updates();
@@ -117,17 +117,17 @@ TEST(TD3Agent, NonFiniteUpdatesAreReportedAndNotApplied) {
 }
 
 TEST(TD3Agent, LoadRejectsAnotherArchitecture) {
-  TD3Agent a(spec2d(), tiny_learner("td3", true), 5);
+  TestTD3 a(spec2d(), tiny_learner("td3", true), 5);
   LowLevelSettings other = tiny_learner("td3", true);
-  other.td3.hidden = {64};
-  TD3Agent b(spec2d(), other, 5);
+  other.actor_critic.hidden = {64};
+  TestTD3 b(spec2d(), other, 5);
   EXPECT_THROW(b.load(a.save(), "ckpt"), Error);
   EXPECT_THROW(b.load("garbage", "ckpt"), Error);
 }
 
 TEST(TD3Agent, CodesAreStableAndPrototypesDecode) {
   pin_compute_threads();
-  TD3Agent a(spec2d(), tiny_learner("td3", true), 3);
+  TestTD3 a(spec2d(), tiny_learner("td3", true), 3);
   Rng r(1), data(2);
   for (int i = 0; i < 30; ++i) a.update(toy_batch(data, 16), r);
   double g[2] = {1.5, -2.0};
@@ -164,7 +164,7 @@ TEST(TD3Agent, ARelativeGoalPolicyIsTheSameEverywhere) {
   sp.achieved_in_obs = 0;
   LowLevelSettings st = tiny_learner("td3", false);
   st.relative_goal = true;
-  TD3Agent a(sp, st, 5);
+  TestTD3 a(sp, st, 5);
   Rng r(1), data(2);
   for (int i = 0; i < 20; ++i) a.update(toy_batch(data, 16), r);
   const float obs[8] = {1.0f, -2.0f, 0.3f, -0.1f, 3.0f, 1.5f, 0.3f, -0.1f};  // same velocity
@@ -185,7 +185,7 @@ TEST(TD3Agent, ARelativeGoalPolicyIsTheSameEverywhere) {
   // its code tuple as the subgoal give the same action
   LowLevelSettings sb = tiny_learner("td3", true);
   sb.relative_goal = true;
-  TD3Agent b(sp, sb, 5);
+  TestTD3 b(sp, sb, 5);
   for (int i = 0; i < 20; ++i) b.update(toy_batch(data, 16), r);
   const double o[4] = {1.0, -2.0, 0.3, -0.1}, g[2] = {2.0, -1.0};
   Subgoal raw, code;
@@ -201,12 +201,12 @@ TEST(TD3Agent, ARelativeGoalPolicyIsTheSameEverywhere) {
 }
 
 // An agent with the achieved goal at obs[0:2], after ten updates on random batches from data.
-std::unique_ptr<TD3Agent> trained(bool bottleneck, bool relative, uint64_t seed, Rng& data) {
+std::unique_ptr<TestTD3> trained(bool bottleneck, bool relative, uint64_t seed, Rng& data) {
   EnvSpec sp = spec2d();
   sp.achieved_in_obs = 0;
   LowLevelSettings st = tiny_learner("td3", bottleneck);
   st.relative_goal = relative;
-  auto a = std::make_unique<TD3Agent>(sp, st, seed);
+  auto a = std::make_unique<TestTD3>(sp, st, seed);
   Rng r(1);
   for (int i = 0; i < 10; ++i) a->update(toy_batch(data, 16), r);
   return a;
@@ -275,7 +275,7 @@ TEST(TD3Agent, OneRowActionIsTheBatchedOne) {
     for (bool relative : {true, false}) {
       Rng data(6);
       auto agent = trained(bottleneck, relative, 13, data);
-      const TD3Agent& a = *agent;
+      const TestTD3& a = *agent;
       const VQSettings& vq = a.settings().vq;
       for (int trial = 0; trial < 40; ++trial) {
         double obs[4];
@@ -316,7 +316,7 @@ TEST(TD3Agent, ARelativeGoalNeedsTheAchievedGoalInTheObservation) {
   LowLevelSettings st = tiny_learner("td3", true);
   st.relative_goal = true;
   try {
-    make_low_level(spec2d(), st, 1);  // spec2d() does not declare achieved_in_obs
+    make_learner(spec2d(), st, 1);  // spec2d() does not declare achieved_in_obs
     FAIL() << "expected an error";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("low.relative_goal"), std::string::npos) << e.what();
@@ -327,7 +327,7 @@ TEST(TD3Agent, ARelativeGoalNeedsTheAchievedGoalInTheObservation) {
     sp.achieved_in_obs = 0;
     LowLevelSettings rel = tiny_learner("td3", false), abs_ = tiny_learner("td3", false);
     rel.relative_goal = true;
-    TD3Agent r(sp, rel, 1), a(sp, abs_, 1);
+    TestTD3 r(sp, rel, 1), a(sp, abs_, 1);
     try {
       a.load(r.save(), "rel.bin");
       FAIL() << "expected an error";
@@ -339,21 +339,21 @@ TEST(TD3Agent, ARelativeGoalNeedsTheAchievedGoalInTheObservation) {
   }
   // ... and so do SAC and RIS (tests/learning/ris_agent_test.cpp), which have it too
   for (const char* algo : {"sac", "ris"}) {
-    st.algo = algo;
-    EXPECT_THROW(make_low_level(spec2d(), st, 1), Error);
+    st.algo = parse_enum(low_level_algos(), "low.algo", algo);
+    EXPECT_THROW(make_learner(spec2d(), st, 1), Error);
     EnvSpec sp = spec2d();
     sp.achieved_in_obs = 0;
-    EXPECT_NO_THROW(make_low_level(sp, st, 1));
+    EXPECT_NO_THROW(make_learner(sp, st, 1));
   }
 }
 
 TEST(TD3Agent, LoadOfAnotherConfigIsOneErrorLine) {
-  TD3Agent a(spec2d(), tiny_learner("td3", true), 5);
+  TestTD3 a(spec2d(), tiny_learner("td3", true), 5);
   LowLevelSettings wide = tiny_learner("td3", true);
-  wide.td3.hidden = {64, 64};
+  wide.actor_critic.hidden = {64, 64};
   // a policy-only archive reaches no optimizer moment, whose shapes would have told
   for (const std::string& bytes : {a.save(), a.save_policy()}) {
-    TD3Agent b(spec2d(), wide, 5);  // a failed load leaves a learner half-read
+    TestTD3 b(spec2d(), wide, 5);  // a failed load leaves a learner half-read
     EXPECT_EQ(error_of([&] { b.load(bytes, "run/ckpt_7.bin"); }),
               "run/ckpt_7.bin: learner state does not match this config ('actor.0.weight' has "
               "shape [32, 12] in the archive, [64, 12] in this config)");

@@ -12,7 +12,7 @@ import dgrl
 
 TINY = ("total_steps=900 train.warmup_steps=300 train.eval_interval=300 train.eval_episodes=2 "
         "train.final_eval_episodes=2 train.checkpoint_interval=300 train.graph_interval=300 "
-        "low.td3.hidden=32,32 low.td3.batch_size=32 low.vq.hidden=16 low.vq.codes=8 "
+        "low.actor_critic.hidden=32,32 low.actor_critic.batch_size=32 low.vq.hidden=16 low.vq.codes=8 "
         "planner.min_nodes=2 replay.capacity=20000").split()
 # HRAC's manager as the high level (tests/agent/trainer_test.cpp's tiny_learned_config)
 LEARNED = ("high_level=learned hrac.k=5 hrac.scale=4 hrac.hidden=32,32 hrac.batch_size=16 "
