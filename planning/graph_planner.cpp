@@ -10,14 +10,7 @@ namespace dgrl {
 
 GraphPlanner::GraphPlanner(const GoalGraph& graph, PlannerSettings settings)
     : graph_(graph), settings_(std::move(settings)) {
-  if (settings_.search != "astar" && settings_.search != "dijkstra")
-    throw Error("planner.search: unknown value '" + settings_.search +
-                "' (expected one of {astar, dijkstra})");
   if (settings_.max_expansions < 0) throw Error("planner.max_expansions: must be >= 0");
-  const std::string& g = settings_.geometry;
-  if (g != "none" && g != "map" && g != "octomap")
-    throw Error("planner.geometry: unknown value '" + g +
-                "' (expected one of {none, map, octomap})");
   if (!(settings_.time_limit_ms >= 0)) throw Error("planner.time_limit_ms: must be >= 0");
   if (!(settings_.reach_radius >= 0)) throw Error("planner.reach_radius: must be >= 0");
 }
@@ -144,7 +137,7 @@ SearchStatus GraphPlanner::search(int from) {
   limits.time_limit_s = settings_.time_limit_ms / 1000.0;
   limits.blocked = &blocked_;
   if (!index_ || !index_->current(graph_)) index_.emplace(graph_);
-  const double scale = settings_.search == "astar" ? index_->heuristic_scale() : 0.0;
+  const double scale = settings_.search == SearchAlgo::kAStar ? index_->heuristic_scale() : 0.0;
   PlanResult r = index_->search(from, goal_node_, scale, limits);
   // blocking edges only raises costs, so the heuristic stays admissible on the re-searches
   for (int k = 0; r && geometry_ && k < settings_.max_geometry_replans; ++k) {

@@ -17,15 +17,33 @@
 #include <vector>
 
 #include "core/code_tuple.h"
+#include "core/enum_names.h"
 #include "graph/goal_graph.h"
 #include "graph/search.h"
 #include "planning/geometry.h"
 
 namespace dgrl {
 
+// planner.search: the graph search
+enum class SearchAlgo { kAStar, kDijkstra };
+inline const EnumNames<SearchAlgo>& search_algo_names() {
+  static const EnumNames<SearchAlgo> names = {{SearchAlgo::kAStar, "astar", "A*"},
+                                              {SearchAlgo::kDijkstra, "dijkstra", "Dijkstra"}};
+  return names;
+}
+
+// planner.geometry: what checks a found path's edges (see PlannerSettings::geometry)
+enum class GeometryMode { kNone, kMap, kOctomap };
+inline const EnumNames<GeometryMode>& geometry_mode_names() {
+  static const EnumNames<GeometryMode> names = {{GeometryMode::kNone, "none", "none"},
+                                                {GeometryMode::kMap, "map", "map"},
+                                                {GeometryMode::kOctomap, "octomap", "OctoMap"}};
+  return names;
+}
+
 struct PlannerSettings {
-  std::string search = "astar";  // astar | dijkstra
-  double horizon = 10;           // path cost (steps) the handed-out node may lie ahead
+  SearchAlgo search = SearchAlgo::kAStar;  // astar | dijkstra
+  double horizon = 10;                     // path cost (steps) the handed-out node may lie ahead
   int stuck_steps = 30;          // steps without progress along the path before replanning
   int min_nodes = 10;            // below this many graph nodes the planner hands out the goal
   long long max_expansions = 0;  // node expansions per search (0: no limit)
@@ -42,7 +60,7 @@ struct PlannerSettings {
   // around a corner, chased in a straight line, pins the agent against the wall's edge. Every
   // kept geometry result ran with that rule (experiments/planner/*_1m_planner_settings_50.md:
   // prune_after=2,geometry=octomap,geometry_radius=1, 0.86 / 0.70 / 0.86 on seeds 0-2).
-  std::string geometry = "none";
+  GeometryMode geometry = GeometryMode::kNone;
   double geometry_radius = 0.1;       // disc radius of the check (world units)
   double occupancy_resolution = 0.5;  // OctoMap voxel size for geometry=octomap
   double geodesic_slack = 1.5;        // OMPL motion may be this many times the segment's length

@@ -21,8 +21,8 @@ std::unique_ptr<GoalEnv> build_env(const RunConfig& cfg) {
   return make_env(cfg.env, o);
 }
 
-bool uses_map(const std::string& g) { return g == "map"; }
-bool uses_octomap(const std::string& g) { return g == "octomap"; }
+bool uses_map(GeometryMode g) { return g == GeometryMode::kMap; }
+bool uses_octomap(GeometryMode g) { return g == GeometryMode::kOctomap; }
 
 std::string EvalResult::to_json() const {
   nlohmann::json j = {{"env", env},
@@ -82,9 +82,7 @@ EvalResult Evaluator::evaluate(const std::string& high_level, int episodes,
   r.eval_seed = options.seed >= 0 ? options.seed : eval_seed(cfg_);
   r.adaptation = options.adapt;
   r.stochastic = options.stochastic < 0 ? cfg_.train.eval_stochastic : options.stochastic == 1;
-  r.geometry = uses_map(cfg_.planner.geometry)       ? "map"
-               : uses_octomap(cfg_.planner.geometry) ? "octomap"
-                                                     : "none";
+  r.geometry = enum_name(geometry_mode_names(), cfg_.planner.geometry);
   // the geodesic oracle sees the true walls (evaluation only; the agent never does)
   std::unique_ptr<Geometry> oracle;
   if (env->maze() && env->spec().goal_dim >= 2)

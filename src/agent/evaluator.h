@@ -115,7 +115,7 @@ std::string plans_jsonl(const GoalGraph& graph, const std::vector<EpisodeTrace>&
 // The env a run trains on (its task, maze file and protocol).
 std::unique_ptr<GoalEnv> build_env(const RunConfig& cfg);
 // whether planner.geometry names the task's walls (map) or an OctoMap learned from replay
-bool uses_map(const std::string& geometry);
-bool uses_octomap(const std::string& geometry);
+bool uses_map(GeometryMode geometry);
+bool uses_octomap(GeometryMode geometry);
 
 }  // namespace dgrl

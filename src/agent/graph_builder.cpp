@@ -148,7 +148,8 @@ void GraphBuilder::refresh_geometry() {
   geometry_.reset();
   if (uses_map(cfg_.planner.geometry)) {
     if (!env_.maze())
-      throw Error("planner.geometry=" + cfg_.planner.geometry + ": env " + cfg_.env +
+      throw Error(std::string("planner.geometry=") +
+                  enum_name(geometry_mode_names(), cfg_.planner.geometry) + ": env " + cfg_.env +
                   " has no maze; use planner.geometry=octomap or none");
     geometry_ = maze_geometry(*env_.maze(), cfg_.planner.geometry_radius);
   } else if (uses_octomap(cfg_.planner.geometry) && occupancy_.nx > 0) {

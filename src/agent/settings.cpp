@@ -220,7 +220,7 @@ ConfigSchema make_schema(RunConfig* c) {
         1 << 30);
 
   PlannerSettings& p = c->planner;
-  s.add("planner.search", &p.search, "graph search algorithm", {"astar", "dijkstra"});
+  s.add("planner.search", &p.search, "graph search algorithm", search_algo_names());
   s.add("planner.horizon", &p.horizon, "path cost (steps) the next subgoal may lie ahead", 0, 1e6);
   s.add("planner.stuck_steps", &p.stuck_steps, "steps without progress before a replan", 1,
         1 << 20);
@@ -232,7 +232,7 @@ ConfigSchema make_schema(RunConfig* c) {
   s.add("planner.geometry", &p.geometry,
         "check planned edges: map (FCL on the task's walls: privileged), octomap (FCL on an "
         "OctoMap learned from replay); with one, waypoints are also the farthest in sight",
-        {"none", "map", "octomap"});
+        geometry_mode_names());
   s.add("planner.geometry_radius", &p.geometry_radius, "disc radius of the geometry check", 0, 100);
   s.add("planner.occupancy_resolution", &p.occupancy_resolution,
         "OctoMap voxel size for geometry=octomap", 0.01, 100);

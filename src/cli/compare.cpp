@@ -231,7 +231,7 @@ int compare(const std::vector<std::string>& run_dirs, bool as_json) {
       r.high_level = hl;
       if (fresh) ++r.roles[seed_role(c)];
       r.geometry = hl.rfind("graph", 0) != 0 ? "-"
-                   : p.geometry.empty()      ? c.planner.geometry
+                   : p.geometry.empty()      ? enum_name(geometry_mode_names(), c.planner.geometry)
                                              : p.geometry;
       r.seeds.push_back(p);
     };

@@ -96,7 +96,8 @@ int cmd_train(const std::string& config, const std::vector<std::string>& overrid
                trainer->config().env.c_str(), high_level_name(trainer->config().high_level),
                trainer->config().low.bottleneck ? "DGRL+" : "",
                enum_name(low_level_algos(), trainer->config().low.algo),
-               trainer->config().planner.geometry.c_str(), trainer->env().spec().protocol.c_str());
+               enum_name(geometry_mode_names(), trainer->config().planner.geometry),
+               trainer->env().spec().protocol.c_str());
   std::fprintf(stderr, "dgrl %s | %s\n", build_version().c_str(),
                blas_kernels().describe().c_str());
   // a stop request (preemption, a time limit) ends the current episode and checkpoints; a

@@ -23,7 +23,7 @@ TEST(Trainer, GeometryCheckedPlannerTrainsAndEvaluates) {
   for (const char* geometry : {"map", "octomap"}) {
     std::string dir = fresh_dir(std::string("geometry_") + geometry);
     RunConfig c = tiny_config();
-    c.planner.geometry = geometry;
+    c.planner.geometry = parse_enum(geometry_mode_names(), "planner.geometry", geometry);
     Trainer t(c, dir);
     RunSummary s = t.run();
     EXPECT_EQ(s.steps, 1200);
@@ -48,7 +48,7 @@ TEST(Trainer, GeometryCheckedPlannerTrainsAndEvaluates) {
   // the learned map is checkpointed as it was at the last graph rebuild, so an interrupted
   // run resumes exactly (the replay has moved on since that rebuild)
   RunConfig c = tiny_config();
-  c.planner.geometry = "octomap";
+  c.planner.geometry = GeometryMode::kOctomap;
   std::string a = fresh_dir("octomap_straight"), b = fresh_dir("octomap_interrupted");
   { Trainer(c, a).run(); }
   { Trainer(c, b).run(/*stop_after_steps=*/700); }

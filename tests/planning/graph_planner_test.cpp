@@ -109,7 +109,7 @@ TEST(GraphPlanner, SmallGraphsAndSearchLimitsFallBackToTheGoal) {
 
   s.min_nodes = 2;
   s.max_expansions = 10;
-  s.search = "dijkstra";
+  s.search = SearchAlgo::kDijkstra;
   GraphPlanner limited(g, s);
   limited.reset({49}, at(49).data());
   PlannerDecision d = limited.step({0}, at(0).data());
@@ -122,16 +122,15 @@ TEST(GraphPlanner, SmallGraphsAndSearchLimitsFallBackToTheGoal) {
 TEST(GraphPlanner, BadSettingsAreErrors) {
   GoalGraph g = chain(3);
   PlannerSettings s;
-  s.search = "bfs";
-  EXPECT_THROW(GraphPlanner(g, s), Error);
-  s = PlannerSettings{};
   s.max_expansions = -1;
   EXPECT_THROW(GraphPlanner(g, s), Error);
   s = PlannerSettings{};
-  s.geometry = "maze";  // the old name of map, removed
-  EXPECT_THROW(GraphPlanner(g, s), Error);
-  s.geometry = "octomap";
+  s.geometry = GeometryMode::kOctomap;
   EXPECT_NO_THROW(GraphPlanner(g, s));
+  // the config's words are parsed once, through the names tables; "maze" was the old name of
+  // map, removed
+  EXPECT_THROW(parse_enum(search_algo_names(), "planner.search", "bfs"), Error);
+  EXPECT_THROW(parse_enum(geometry_mode_names(), "planner.geometry", "maze"), Error);
 }
 
 }  // namespace
@@ -169,7 +168,7 @@ TEST(GraphPlanner, GeometryBlocksEdgesThroughWallsButKeepsCornerCuts) {
   EXPECT_EQ(blind.path(), (std::vector<int>{0, 6}));
 
   auto geom = maze_geometry(m, 0.1);
-  s.geometry = "map";
+  s.geometry = GeometryMode::kMap;
   GraphPlanner checked(g, s);
   checked.set_geometry(geom.get());
   checked.reset({6}, pts[6]);
@@ -198,7 +197,7 @@ TEST(GraphPlanner, WaypointsAroundACornerGiveWayToOnesInSight) {
   s.min_nodes = 2;
   s.horizon = 8;  // two nodes ahead
   auto geom = maze_geometry(m, 0.1);
-  s.geometry = "map";
+  s.geometry = GeometryMode::kMap;
   const double near_corner[2] = {4, 1};  // at node 1; node 3 (8, 4) lies behind the corner (6, 2)
   for (bool sight : {false, true}) {
     GraphPlanner p(g, s);
