@@ -57,7 +57,7 @@ void expect_same_samples(const ReplayBuffer& a, const ReplayBuffer& b, int n, ui
 ReplaySettings her(const std::string& strategy, double ratio) {
   ReplaySettings r;
   r.capacity = 10000;
-  r.her_strategy = strategy;
+  r.her_strategy = parse_her_strategy(strategy);
   r.her_ratio = ratio;
   return r;
 }
@@ -109,7 +109,7 @@ TEST(ReplayBuffer, FutureGoalsStayWithinHerFutureSteps) {
 // goal HRAC's controller chased), rewarded against it; serialize keeps every step's subgoal.
 TEST(ReplayBuffer, SubgoalSourceKeepsEachStepsSubgoal) {
   ReplaySettings r = her("none", 0.0);
-  r.goal_source = "subgoal";
+  r.goal_source = GoalSource::kSubgoal;
   ReplayBuffer rb(walk_spec(20), r);
   EpisodeRecord ep = walk(20);
   for (int t = 0; t < 20; ++t) {  // subgoal of step t: x = t + 1 on even steps, far on odd ones
