@@ -35,12 +35,75 @@ TEST(RunConfig, YamlFileErrorsNameFileLineAndKey) {
             std::string::npos);
   EXPECT_NE(error_of([&] {
               load_config("", {"high_level=bogus"});
-            }).find("one of {graph, learned, none}"),
+            }).find("one of {graph, learned, none, ris}"),
             std::string::npos);
 }
 
+// Every setting that picks behaviour is an enum parsed once at load: the YAML keeps its word,
+// the field its value, and an unknown word is one line naming the file, the key and the words
+// allowed.
+TEST(RunConfig, BehaviourSettingsParseToEnumsOnceAndNameTheAllowedWords) {
+  const RunConfig c =
+      load_config("", {"high_level=learned", "low.algo=sac", "train.update_schedule=episode",
+                       "train.on_nonfinite=rollback", "replay.goal_source=subgoal",
+                       "replay.her_strategy=none"});
+  EXPECT_EQ(c.high_level, HighLevelKind::kLearned);
+  EXPECT_EQ(c.low.algo, LowLevelAlgo::kSAC);
+  EXPECT_EQ(c.train.update_schedule, UpdateScheduleKind::kEpisode);
+  EXPECT_EQ(c.train.on_nonfinite, NonFiniteAction::kRollback);
+  EXPECT_EQ(c.replay.goal_source, GoalSource::kSubgoal);
+  EXPECT_EQ(c.replay.her_strategy, HerStrategy::kNone);
+  const RunConfig g = load_config(
+      "", {"graph.edge_cost=critic", "planner.search=dijkstra", "planner.geometry=octomap"});
+  EXPECT_EQ(g.graph.edge_cost, EdgeCost::kCritic);
+  EXPECT_EQ(g.planner.search, SearchAlgo::kDijkstra);
+  EXPECT_EQ(g.planner.geometry, GeometryMode::kOctomap);
+  const std::string yaml = config_to_yaml(c);
+  for (const char* word : {"high_level: learned", "algo: sac", "update_schedule: episode",
+                           "on_nonfinite: rollback", "goal_source: subgoal", "her_strategy: none"})
+    EXPECT_NE(yaml.find(word), std::string::npos) << word;
+
+  const std::string dir = (std::filesystem::temp_directory_path() / "dgrl_cfg_enums").string();
+  make_dirs(dir);
+  const std::string p = dir + "/c.yaml";
+  struct Bad {
+    const char* yaml;
+    const char* key;
+    const char* words;
+  };
+  for (const Bad& b :
+       {Bad{"high_level: hrac\n", "high_level", "{graph, learned, none, ris}"},
+        Bad{"low:\n  algo: ddpg\n", "low.algo", "{td3, sac, ris}"},
+        Bad{"train:\n  update_schedule: epoch\n", "train.update_schedule", "{step, episode}"},
+        Bad{"train:\n  on_nonfinite: skip\n", "train.on_nonfinite", "{stop, rollback}"},
+        Bad{"replay:\n  goal_source: goal\n", "replay.goal_source", "{episode, subgoal}"},
+        Bad{"replay:\n  her_strategy: past\n", "replay.her_strategy",
+            "{future, final, episode, none}"},
+        Bad{"graph:\n  edge_cost: euclid\n", "graph.edge_cost",
+            "{mean_steps, min_steps, unit, critic}"},
+        Bad{"planner:\n  search: bfs\n", "planner.search", "{astar, dijkstra}"},
+        Bad{"planner:\n  geometry: maze\n", "planner.geometry", "{none, map, octomap}"}}) {
+    write_file_atomic(p, b.yaml);
+    const std::string e = error_of([&] { load_config(p, {}); });
+    EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+    EXPECT_EQ(e.rfind(p + ":", 0), 0u) << e;
+    EXPECT_NE(e.find(std::string(b.key) + ": invalid value"), std::string::npos) << e;
+    EXPECT_NE(e.find(std::string("one of ") + b.words), std::string::npos) << e;
+  }
+  // the same words name the values outside the config: the CLI's --high-level and labels
+  EXPECT_EQ(parse_high_level("ris"), HighLevelKind::kRIS);
+  EXPECT_STREQ(high_level_display(HighLevelKind::kLearned), "HRAC");
+  EXPECT_STREQ(enum_display(low_level_algos(), LowLevelAlgo::kTD3), "TD3");
+  const std::string ris = error_of([&] { load_config("", {"high_level=ris"}); });
+  EXPECT_NE(ris.find("command line: high_level: ris"), std::string::npos) << ris;
+  EXPECT_NE(ris.find("set low.algo: ris"), std::string::npos) << ris;
+  EXPECT_EQ(load_config("", {"high_level=ris", "low.algo=ris"}).high_level, HighLevelKind::kRIS);
+  EXPECT_EQ(error_of([&] { parse_high_level("hrac"); }),
+            "high_level: unknown value 'hrac' (expected one of {graph, learned, none, ris})");
+}
+
 TEST(RunConfig, ResolvedYamlRoundTrips) {
-  RunConfig a = load_config("", {"seed=5", "low.vq.groups=4", "low.td3.hidden=64,32"});
+  RunConfig a = load_config("", {"seed=5", "low.vq.groups=4", "low.actor_critic.hidden=64,32"});
   std::string dir = (std::filesystem::temp_directory_path() / "dgrl_cfg_test2").string();
   make_dirs(dir);
   write_file_atomic(dir + "/r.yaml", config_to_yaml(a));
