@@ -1,9 +1,12 @@
 // The run config (agent/settings.h): unknown keys, wrong types and ranges name the file and key.
+#include "agent/settings.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
-#include "agent/settings.h"
+#include "agent/run_store.h"
+#include "core/checkpoint.h"
 #include "core/error.h"
 #include "core/fs.h"
 #include "test_util.h"
@@ -15,16 +18,16 @@ TEST(RunConfig, YamlFileErrorsNameFileLineAndKey) {
   std::string dir = (std::filesystem::temp_directory_path() / "dgrl_cfg_test").string();
   make_dirs(dir);
   std::string p = dir + "/c.yaml";
-  write_file_atomic(p, "env: pointmaze-u\nlow:\n  td3:\n    gamma: 2.0\n");
+  write_file_atomic(p, "env: pointmaze-u\nlow:\n  actor_critic:\n    gamma: 2.0\n");
   std::string e = error_of([&] { load_config(p, {}); });
-  EXPECT_NE(e.find(p + ":4: low.td3.gamma"), std::string::npos) << e;
+  EXPECT_NE(e.find(p + ":4: low.actor_critic.gamma"), std::string::npos) << e;
   write_file_atomic(p, "trian:\n  warmup_steps: 5\n");
   e = error_of([&] { load_config(p, {}); });
   EXPECT_NE(e.find("unknown key 'trian.warmup_steps'"), std::string::npos) << e;
   EXPECT_NE(e.find("did you mean 'train.warmup_steps'"), std::string::npos) << e;
   // a typo in the last component finds the key it meant, not one sharing a prefix
-  e = error_of([&] { load_config("", {"low.td3.hiden=64"}); });
-  EXPECT_NE(e.find("did you mean 'low.td3.hidden'?"), std::string::npos) << e;
+  e = error_of([&] { load_config("", {"low.actor_critic.hiden=64"}); });
+  EXPECT_NE(e.find("did you mean 'low.actor_critic.hidden'?"), std::string::npos) << e;
   e = error_of([&] { load_config("", {"train.total_steps=64"}); });
   EXPECT_NE(e.find("did you mean 'total_steps'?"), std::string::npos) << e;
   e = error_of([&] { load_config("", {"zzzzzz=1"}); });
@@ -111,7 +114,81 @@ TEST(RunConfig, ResolvedYamlRoundTrips) {
   EXPECT_EQ(config_to_yaml(a), config_to_yaml(b));
   EXPECT_EQ(b.seed, 5);
   EXPECT_EQ(b.low.vq.groups, 4);
-  EXPECT_EQ(b.low.td3.hidden, (std::vector<int>{64, 32}));
+  EXPECT_EQ(b.low.actor_critic.hidden, (std::vector<int>{64, 32}));
+}
+
+// low.td3 was the actor-critic section's name while it configured SAC and RIS too: saved run
+// directories (experiments/runs/*/*/config.yaml, runs of older builds) still say low.td3, and
+// they read as low.actor_critic, hash as they did when written, and are written back under the
+// new name. A file that names one key both ways is an error.
+TEST(RunConfig, TheOlderSectionNameLowTd3ReadsAsLowActorCritic) {
+  const std::string dir = (std::filesystem::temp_directory_path() / "dgrl_cfg_alias").string();
+  make_dirs(dir);
+  const std::string p = dir + "/old.yaml";
+  write_file_atomic(p,
+                    "low:\n  algo: sac\n  td3:\n    gamma: 0.9\n    hidden: [64, 32]\n"
+                    "    critic_loss: huber\n");
+  const RunConfig c = load_config(p, {"low.td3.batch_size=64"});
+  EXPECT_EQ(c.low.actor_critic.gamma, 0.9);
+  EXPECT_EQ(c.low.actor_critic.hidden, (std::vector<int>{64, 32}));
+  EXPECT_EQ(c.low.actor_critic.batch_size, 64);
+  EXPECT_EQ(c.low.actor_critic.critic_loss, CriticLoss::kHuber);
+  const std::string yaml = config_to_yaml(c);
+  EXPECT_NE(yaml.find("  actor_critic:\n"), std::string::npos) << yaml;
+  EXPECT_EQ(yaml.find("\n  td3:"), std::string::npos) << yaml;  // no section of that name
+  RunConfig copy = c;
+  const ConfigSchema schema = make_schema(&copy);
+  EXPECT_TRUE(schema.has("low.td3.gamma"));
+  EXPECT_EQ(schema.get("low.td3.gamma"), "0.9");
+  for (const std::string& k : schema.keys()) EXPECT_EQ(k.rfind("low.td3.", 0), std::string::npos);
+  // the saved file's own keys, under their old names, give the hash its checkpoints carry
+  const std::vector<std::string> keys = ConfigSchema::keys_in_yaml(read_file(p), p);
+  EXPECT_EQ(config_hash(c, keys),
+            "v2:" + std::to_string(fnv1a64("low.algo=sac\nlow.td3.critic_loss=huber\n"
+                                           "low.td3.gamma=0.9\nlow.td3.hidden=64,32\n")));
+  // errors name the key it stands for
+  std::string e = error_of([&] { load_config("", {"low.td3.gamma=abc"}); });
+  EXPECT_EQ(e.rfind("command line: low.actor_critic.gamma: invalid value 'abc'", 0), 0u) << e;
+  e = error_of([&] { load_config("", {"low.td3.hiden=64"}); });
+  EXPECT_NE(e.find("did you mean 'low.actor_critic.hidden'?"), std::string::npos) << e;
+  write_file_atomic(p, "low:\n  td3:\n    gamma: 0.9\n  actor_critic:\n    gamma: 0.8\n");
+  e = error_of([&] { load_config(p, {}); });
+  EXPECT_EQ(e.rfind(p + ":5: low.actor_critic.gamma: low.td3.gamma sets it too", 0), 0u) << e;
+  EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+  // every saved run directory's config (they say low.td3) still loads
+  int n = 0;
+  for (const auto& task :
+       std::filesystem::directory_iterator(std::string(DGRL_SOURCE_DIR) + "/experiments/runs"))
+    for (const auto& run : std::filesystem::directory_iterator(task.path())) {
+      const std::string saved = run.path().string() + "/config.yaml";
+      if (!std::filesystem::exists(saved) ||
+          read_file(saved).find("\n  td3:\n") == std::string::npos)
+        continue;
+      EXPECT_NO_THROW(load_config(saved, {})) << saved;
+      ++n;
+    }
+  EXPECT_GE(n, 30);
+}
+
+// Keys that only TD3 reads are refused away from their defaults for SAC and RIS; the keys every
+// learner reads (critic_loss, critic_weight_decay among them) are not.
+TEST(RunConfig, TD3OnlyKeysAreRefusedForTheOtherLearners) {
+  for (const char* algo : {"sac", "ris"}) {
+    const std::string a = std::string("low.algo=") + algo;
+    for (const char* key :
+         {"policy_delay=1", "target_noise=0.1", "target_noise_clip=0.3", "action_l2=0"}) {
+      const std::string o = std::string("low.actor_critic.") + key;
+      const std::string e = error_of([&] { load_config("", {a, o}); });
+      EXPECT_EQ(e.rfind("command line: low.actor_critic.", 0), 0u) << e;
+      EXPECT_NE(e.find("only low.algo=td3 reads it, and low.algo is " + std::string(algo)),
+                std::string::npos)
+          << e;
+      EXPECT_NO_THROW(load_config("", {"low.algo=td3", o})) << o;
+    }
+    EXPECT_NO_THROW(load_config(
+        "", {a, "low.actor_critic.critic_loss=huber", "low.actor_critic.critic_weight_decay=0.0001",
+             "low.actor_critic.policy_delay=2"}));
+  }
 }
 
 TEST(RunConfig, ShippedConfigsLoad) {
