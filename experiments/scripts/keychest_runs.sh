@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Trains the three KeyChest agents (configs/keychest_{hrac,dgrl_hrac,graph}.yaml) for the given
-# seeds, one after another at nice 19, into OUT (default /tmp/keychest), and keeps each run's small
+# seeds, one after another at nice 19, into OUT (default runs/keychest), and keeps each run's small
 # records (config.yaml, metrics.csv, history.json, final_eval.json) in
 # experiments/runs/keychest/<agent>_s<seed>/. Extra config overrides go in OVERRIDES, e.g.
 #   OVERRIDES='total_steps=100000 train.warmup_steps=20000 hrac.adj_interval=20000' \
@@ -8,7 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 DGRL=${DGRL:-build/bin/dgrl}
-OUT=${OUT:-/tmp/keychest}
+OUT=${OUT:-runs/keychest}
 AGENTS=${AGENTS:-hrac dgrl_hrac graph}
 seeds=("$@")
 ((${#seeds[@]} > 0)) || seeds=(0)
