@@ -11,6 +11,7 @@ dgrl_library(learning SOURCES
   goal_features.cpp
   goal_quantizer.cpp
   hrac.cpp
+  hrac_archive.cpp
   low_level.cpp
   nets.cpp
   replay_buffer.cpp
