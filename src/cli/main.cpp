@@ -102,8 +102,15 @@ int cmd_envs(bool json) {
   if (json) {
     std::cout << arr.dump(2) << "\n";
   } else {
+    // columns as wide as their longest entry, so a long task name does not shift its row
+    int name_w = 0, protocol_w = 0;
+    for (const auto& e : arr) {
+      name_w = std::max(name_w, static_cast<int>(e["name"].get<std::string>().size()));
+      protocol_w =
+          std::max(protocol_w, static_cast<int>(e["protocol_name"].get<std::string>().size()));
+    }
     for (const auto& e : arr)
-      std::printf("%-16s %-14s %s\n", e["name"].get<std::string>().c_str(),
+      std::printf("%-*s  %-*s  %s\n", name_w, e["name"].get<std::string>().c_str(), protocol_w,
                   e["protocol_name"].get<std::string>().c_str(),
                   e["protocol"].get<std::string>().c_str());
   }
