@@ -34,9 +34,10 @@ def main():
     p.add_argument("--goal-dim", type=int, default=2)
     p.add_argument("--act-dim", type=int, default=8)
     p.add_argument("--iters", type=int, default=500)
+    p.add_argument("--threads", type=int, default=1, help="torch intra-op threads")
     p.add_argument("--json", action="store_true")
     a = p.parse_args()
-    torch.set_num_threads(1)
+    torch.set_num_threads(a.threads)
     torch.manual_seed(0)
     hidden = [int(h) for h in a.hidden.split(",")]
     od, gd, ad, n = a.obs_dim, a.goal_dim, a.act_dim, a.batch

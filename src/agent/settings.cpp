@@ -89,8 +89,8 @@ ConfigSchema make_schema(RunConfig* c) {
         "named protocol of the task, e.g. antmaze: hrac | dhrl (empty: the task's default)");
   s.add("seed", &c->seed, "one seed for env, sampling, networks and planner", 0, 1LL << 62);
   s.add("tuning_seeds", &c->tuning_seeds,
-        "training seeds this config's settings were chosen on (a run on another is a test run)",
-        0, true);
+        "training seeds this config's settings were chosen on (a run on another is a test run)", 0,
+        true);
   s.add("high_level", &c->high_level,
         "high level over the same low level (ris: the episode goal, reporting RIS's subgoals)",
         high_level_kinds());
@@ -107,8 +107,7 @@ ConfigSchema make_schema(RunConfig* c) {
   s.add("train.final_eval_episodes", &t.final_eval_episodes, "episodes of the final evaluation", 1,
         100000);
   s.add("train.eval_seed", &t.eval_seed,
-        "evaluation stream seed (-1: 1000000 + seed, disjoint from training seeds)", -1,
-        1LL << 62);
+        "evaluation stream seed (-1: 1000000 + seed, disjoint from training seeds)", -1, 1LL << 62);
   s.add("train.eval_stochastic", &t.eval_stochastic,
         "evaluation samples a stochastic low level's actions (RIS's protocol)");
   s.add("train.update_schedule", &t.update_schedule,
@@ -124,6 +123,7 @@ ConfigSchema make_schema(RunConfig* c) {
   s.add("train.max_rollbacks", &t.max_rollbacks, "rollbacks per run before stopping", 0, 1000);
   s.add("train.fault_nan_step", &t.fault_nan_step, "testing aid: NaN observation at this step", 0,
         1LL << 40);
+  s.add("train.threads", &t.threads, "compute threads of this run (libtorch and OpenBLAS)", 1, 64);
 
   LowLevelSettings& l = c->low;
   s.add("low.algo", &l.algo,

@@ -12,6 +12,7 @@
 #include "core/build_info.h"
 #include "core/error.h"
 #include "core/fs.h"
+#include "learning/threads.h"
 #include "planning/graph_planner.h"
 #include "planning/motion_planner.h"
 
@@ -43,6 +44,7 @@ Trainer::Trainer(const RunConfig& cfg, const std::string& run_dir, bool fresh)
       store_(run_dir),
       explore_rng_(derive_seed(cfg.seed, "explore")),
       sample_rng_(derive_seed(cfg.seed, "sampling")) {
+  set_compute_threads(cfg_.train.threads);  // before any network is built or updated
   hash_keys_ = all_config_keys(cfg_);  // a new run's config.yaml sets every key; open() narrows it
   env_ = build_env(cfg_);
   const EnvSpec& spec = env_->spec();

@@ -43,9 +43,10 @@ using namespace dgrl;
 namespace {
 
 int cmd_bench_update(const std::vector<int>& hidden, int batch, int obs_dim, int goal_dim,
-                     int act_dim, int iters, bool bottleneck, bool json) {
-  if (iters <= 0 || batch <= 0 || obs_dim <= 0 || goal_dim <= 0 || act_dim <= 0)
-    throw Error("command line: --iters, --batch and the dims must be > 0");
+                     int act_dim, int iters, int threads, bool bottleneck, bool json) {
+  if (iters <= 0 || batch <= 0 || obs_dim <= 0 || goal_dim <= 0 || act_dim <= 0 || threads <= 0)
+    throw Error("command line: --iters, --batch, --threads and the dims must be > 0");
+  set_compute_threads(threads);
   const double secs =
       cli::td3_update_seconds({hidden, batch, obs_dim, goal_dim, act_dim, bottleneck}, iters);
   const BlasKernels blas = blas_kernels();
@@ -249,6 +250,8 @@ int main(int argc, char** argv) {
   bupdate->add_option("--goal-dim", goal_dim, "goal size");
   bupdate->add_option("--act-dim", act_dim, "action size");
   bupdate->add_option("--iters", iters, "timed updates");
+  int bench_threads = 1;
+  bupdate->add_option("--threads", bench_threads, "compute threads (train.threads)");
   bupdate->add_flag("--bottleneck", bench_bottleneck, "include the VQ bottleneck and its losses");
   bupdate->add_flag("--json", bench_json, "print JSON");
 
@@ -424,8 +427,8 @@ int main(int argc, char** argv) {
     if (*comparec) return cli::compare(compare_dirs, compare_json);
     if (*sweepc) return cli::sweep(sweep_file, sweep_opts, self_exe(argv[0]));
     if (*bupdate)
-      return cmd_bench_update(hidden, batch, obs_dim, goal_dim, act_dim, iters, bench_bottleneck,
-                              bench_json);
+      return cmd_bench_update(hidden, batch, obs_dim, goal_dim, act_dim, iters, bench_threads,
+                              bench_bottleneck, bench_json);
     if (*benv) return cli::bench_env(bench_env_name, bench_env_steps, bench_vec, bench_env_json);
     if (*envs_show) return cmd_envs_show(show_name, show_protocol, show_xml);
     if (*envs) return cmd_envs(envs_json);

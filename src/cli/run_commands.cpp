@@ -98,8 +98,9 @@ int cmd_train(const std::string& config, const std::vector<std::string>& overrid
                enum_name(low_level_algos(), trainer->config().low.algo),
                enum_name(geometry_mode_names(), trainer->config().planner.geometry),
                trainer->env().spec().protocol.c_str());
-  std::fprintf(stderr, "dgrl %s | %s\n", build_version().c_str(),
-               blas_kernels().describe().c_str());
+  std::fprintf(stderr, "dgrl %s | %s | %d compute thread%s\n", build_version().c_str(),
+               blas_kernels().describe().c_str(), compute_threads(),
+               compute_threads() == 1 ? "" : "s");
   // a stop request (preemption, a time limit) ends the current episode and checkpoints; a
   // second signal ends the process as before (SA_RESETHAND); system calls under way go on
   struct sigaction sa {};

@@ -279,5 +279,19 @@ TEST(Trainer, AStopRequestCheckpointsAfterTheEpisodeAndResumesExactly) {
   EXPECT_EQ(tensorboard_rows(a), tensorboard_rows(b));
 }
 
+TEST(Trainer, TwoComputeThreadsReproduceTheirOwnRunAndAreReleasedAfterIt) {
+  RunConfig c = tiny_config();
+  c.train.threads = 2;
+  std::string a = fresh_dir("threads2_a"), b = fresh_dir("threads2_b");
+  { start_run(c, a)->run(); }
+  EXPECT_EQ(compute_threads(), 2);  // the run set them
+  { start_run(c, b)->run(); }
+  EXPECT_EQ(learning_rows(a), learning_rows(b));  // same seed, build and thread count
+  c.train.threads = 1;
+  { start_run(c, fresh_dir("threads1"))->run(); }
+  EXPECT_EQ(compute_threads(), 1);  // each run sets its own count
+  EXPECT_THROW(set_compute_threads(0), Error);
+}
+
 }  // namespace
 }  // namespace dgrl
