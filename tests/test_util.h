@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "core/goal_env.h"
+#include "core/rng.h"
 
 namespace dgrl {
 
@@ -52,6 +53,29 @@ inline EnvSpec toy_spec2d(double extent = 5) {
   s.max_episode_steps = 50;
   s.success_threshold = 0.5;
   return s;
+}
+
+// Observations, desired goals and rewards of `episodes` training episodes of `steps` steps, each
+// action drawn by action(rng) from one fixed stream; the first reset is seeded when `seeded`
+// (otherwise the env goes on from its own state). Two envs that trace the same list behaved the
+// same bit for bit.
+template <class Action>
+std::vector<Vec> recorded_rollout(GoalEnv& env, uint64_t seed, int episodes, int steps, bool seeded,
+                                  Action action) {
+  Rng act(99);
+  std::vector<Vec> out;
+  for (int e = 0; e < episodes; ++e) {
+    GoalObs o =
+        (seeded && e == 0) ? env.reset(seed, ResetMode::kTrain) : env.reset(ResetMode::kTrain);
+    out.push_back(o.observation);
+    out.push_back(o.desired_goal);
+    for (int t = 0; t < steps; ++t) {
+      StepResult r = env.step(action(act));
+      out.push_back(r.obs.observation);
+      out.push_back({r.reward});
+    }
+  }
+  return out;
 }
 
 }  // namespace dgrl

@@ -230,22 +230,8 @@ TEST(AntMaze, TrainingResetsFollowTheProtocol) {
   }
 }
 
-// Observations and rewards of `episodes` training episodes under seeded random actions.
 std::vector<Vec> rollout(GoalEnv& env, uint64_t seed, int episodes, int steps, bool seeded) {
-  Rng act(99);
-  std::vector<Vec> out;
-  for (int e = 0; e < episodes; ++e) {
-    GoalObs o =
-        (seeded && e == 0) ? env.reset(seed, ResetMode::kTrain) : env.reset(ResetMode::kTrain);
-    out.push_back(o.observation);
-    out.push_back(o.desired_goal);
-    for (int t = 0; t < steps; ++t) {
-      StepResult r = env.step(random_action(act));
-      out.push_back(r.obs.observation);
-      out.push_back({r.reward});
-    }
-  }
-  return out;
+  return recorded_rollout(env, seed, episodes, steps, seeded, random_action);
 }
 
 TEST(AntMaze, SameSeedSameTrajectoryBitwise) {

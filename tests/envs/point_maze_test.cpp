@@ -134,21 +134,10 @@ TEST(PointMaze, ActionsAreClippedAndChecked) {
   EXPECT_NE(error_of([&] { fresh.step({0.0, 0.0}); }).find("before reset"), std::string::npos);
 }
 
-// Observations of `episodes` training episodes of `steps` steps under seeded random actions.
 std::vector<Vec> rollout(GoalEnv& env, uint64_t seed, int episodes, int steps, bool seeded) {
-  Rng act(99);
-  std::vector<Vec> out;
-  for (int e = 0; e < episodes; ++e) {
-    GoalObs o =
-        (seeded && e == 0) ? env.reset(seed, ResetMode::kTrain) : env.reset(ResetMode::kTrain);
-    out.push_back(o.observation);
-    out.push_back(o.desired_goal);
-    for (int t = 0; t < steps; ++t) {
-      StepResult r = env.step({act.uniform(-1.5, 1.5), act.uniform(-1.5, 1.5)});
-      out.push_back(r.obs.observation);
-    }
-  }
-  return out;
+  return recorded_rollout(env, seed, episodes, steps, seeded, [](Rng& r) -> Vec {
+    return {r.uniform(-1.5, 1.5), r.uniform(-1.5, 1.5)};
+  });
 }
 
 TEST(PointMaze, SameSeedSameTrajectoryBitwise) {
@@ -360,8 +349,8 @@ TEST(PointMaze, MovedEnvKeepsWorking) {
 
 TEST(Registry, NamesAndUnknown) {
   std::vector<std::string> names = {
-      "pointmaze-u",    "pointmaze-large", "antmaze",       "antmaze-sparse", "antpush",
-      "antfall",        "ant-u",           "ant-s",         "ant-pi",         "ant-omega",
+      "pointmaze-u",    "pointmaze-large", "antmaze",       "antmaze-sparse",  "antpush",
+      "antfall",        "ant-u",           "ant-s",         "ant-pi",          "ant-omega",
       "antmaze-medium", "antmaze-large",   "antmaze-giant", "antmaze-complex", "antgather"};
   // the grid tasks (envs/grid_tasks.h) follow
   for (const char* g : {"keychest", "minigrid-keycorridor-s4r3", "visual-spiral", "visual-loop",
