@@ -244,29 +244,38 @@ void ConfigSchema::add(const std::string& key, std::vector<int>* field, const st
 void ConfigSchema::retire(const std::string& key, const std::string& kept, const std::string& why) {
   if (fields_.count(key) || retired_.count(key))
     throw Error("config schema: key '" + key + "' registered twice");
-  retired_[key] = {kept, why};
+  retired_[key] = {kept, why, kept.substr(0, kept.find('|'))};
 }
 
 const std::string* ConfigSchema::retired_value(const std::string& key) const {
   auto it = retired_.find(key);
-  return it == retired_.end() ? nullptr : &it->second.kept;
+  return it == retired_.end() ? nullptr : &it->second.first;
 }
 
 void ConfigSchema::set(const std::string& key, const std::string& value,
                        const std::string& source) {
   if (auto r = retired_.find(key); r != retired_.end()) {
-    // the kept value in any spelling the key's type accepted: 2, 2.0 and 2e0; false, False, 0
-    auto same = [&](const std::string& v) {
-      if (v == r->second.kept) return true;
-      if (r->second.kept == "true") return v == "True" || v == "1";
-      if (r->second.kept == "false") return v == "False" || v == "0";
+    // a kept value ("a|b": either) in any spelling the key's type accepted: 2, 2.0 and 2e0;
+    // false, False, 0
+    auto same = [&](const std::string& v, const std::string& kept) {
+      if (v == kept) return true;
+      if (kept == "true") return v == "True" || v == "1";
+      if (kept == "false") return v == "False" || v == "0";
       char* end = nullptr;
       const double d = std::strtod(v.c_str(), &end);
-      return !v.empty() && *end == '\0' && d == std::strtod(r->second.kept.c_str(), nullptr);
+      return !v.empty() && *end == '\0' && d == std::strtod(kept.c_str(), nullptr);
     };
-    if (same(value)) return;
-    throw Error(source + ": " + key + ": " + r->second.why + "; it is accepted only at " +
-                r->second.kept + " (and ignored), not at '" + value +
+    std::string listed;
+    for (size_t at = 0; at <= r->second.kept.size();) {
+      size_t bar = r->second.kept.find('|', at);
+      if (bar == std::string::npos) bar = r->second.kept.size();
+      const std::string kept = r->second.kept.substr(at, bar - at);
+      if (same(value, kept)) return;
+      listed += (listed.empty() ? "" : " or ") + kept;
+      at = bar + 1;
+    }
+    throw Error(source + ": " + key + ": " + r->second.why + "; it is accepted only at " + listed +
+                " (and ignored), not at '" + value +
                 "': delete the key, or run a dgrl built before its removal");
   }
   auto it = fields_.find(resolve(key));

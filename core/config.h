@@ -54,12 +54,12 @@ class ConfigSchema {
                        const std::string& source = "command line");
 
   // A key this version no longer has, at the one value every run that set it used (`kept`, as
-  // get() printed it): a file or override setting it to that value loads with the key ignored,
-  // so old run records still open; any other value is a one-line error naming the source, the
-  // key, `why` (when and why it was removed) and what to do. It is in no keys(), to_yaml() or
-  // describe().
+  // get() printed it; "a|b" for a key whose old values all mean what this version does): a file
+  // or override setting it to such a value loads with the key ignored, so old run records still
+  // open; any other value is a one-line error naming the source, the key, `why` (when and why it
+  // was removed) and what to do. It is in no keys(), to_yaml() or describe().
   void retire(const std::string& key, const std::string& kept, const std::string& why);
-  // the value a retired key was kept at, or null when `key` is not retired
+  // the value a retired key was kept at (the first, for "a|b"), or null when `key` is not retired
   const std::string* retired_value(const std::string& key) const;
 
   // An older name of a section: `old_prefix.X`, in a file or an override, reads and writes the
@@ -92,6 +92,7 @@ class ConfigSchema {
   std::map<std::string, Field> fields_;
   struct Retired {
     std::string kept, why;
+    std::string first;  // the first of kept's values: what a run that listed the key hashed
   };
   std::map<std::string, Retired> retired_;
   std::vector<std::pair<std::string, std::string>> aliases_;  // (old prefix., new prefix.)

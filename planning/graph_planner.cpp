@@ -11,7 +11,6 @@ namespace dgrl {
 GraphPlanner::GraphPlanner(const GoalGraph& graph, PlannerSettings settings)
     : graph_(graph), settings_(std::move(settings)) {
   if (settings_.max_expansions < 0) throw Error("planner.max_expansions: must be >= 0");
-  if (!(settings_.time_limit_ms >= 0)) throw Error("planner.time_limit_ms: must be >= 0");
   if (!(settings_.reach_radius >= 0)) throw Error("planner.reach_radius: must be >= 0");
 }
 
@@ -134,7 +133,6 @@ SearchStatus GraphPlanner::search(int from) {
   auto t0 = std::chrono::steady_clock::now();
   SearchLimits limits;
   limits.max_expansions = settings_.max_expansions;
-  limits.time_limit_s = settings_.time_limit_ms / 1000.0;
   limits.blocked = &blocked_;
   if (!index_ || !index_->current(graph_)) index_.emplace(graph_);
   const double scale = settings_.search == SearchAlgo::kAStar ? index_->heuristic_scale() : 0.0;

@@ -46,9 +46,9 @@ struct PlannerSettings {
   double horizon = 10;                     // path cost (steps) the handed-out node may lie ahead
   int stuck_steps = 30;          // steps without progress along the path before replanning
   int min_nodes = 10;            // below this many graph nodes the planner hands out the goal
-  long long max_expansions = 0;  // node expansions per search (0: no limit)
-  double time_limit_ms = 50;     // wall time per search (0: no limit); far above what graphs of
-                                 // replay size need (< 1 ms), so it only guards huge graphs
+  // node expansions per search (0: no limit); a count, not a time, so that a search ends the
+  // same way however loaded the machine is
+  long long max_expansions = 0;
   // Geometry check of planned edges: none | map (FCL on the task's MazeSpec walls; privileged:
   // the agent is told where the walls are) | octomap (FCL on an OctoMap of the goals replay
   // visited; nothing privileged). Built by the trainer. An edge stands if the disc sweep along
@@ -93,7 +93,7 @@ struct PlannerStats {
   long long searches = 0;       // searches run (first plan + replans)
   long long replans = 0;        // searches after the first in an episode
   long long failures = 0;       // searches that found no path
-  long long limited = 0;        // of those, searches stopped by max_expansions / time_limit_ms
+  long long limited = 0;        // of those, searches stopped by max_expansions
   long long edge_checks = 0;    // path edges checked against the geometry (cached per episode)
   long long motion_plans = 0;   // of those, OMPL queries (straight segment blocked)
   long long edges_blocked = 0;  // edges the geometry rejected

@@ -61,7 +61,7 @@ cases=(
   "train $cfg --out /proc/dgrl_run"
   "train $cfg env_protocol=xyz --out $tmp/r"
   "train $cfg env=antmaze env_protocol=xyz --out $tmp/r"
-  "train $cfg planner.time_limit_ms=-1 --out $tmp/r"
+  "train $cfg planner.time_limit_ms=20 --out $tmp/r"
   "train $cfg train.on_nonfinite=ignore --out $tmp/r"
   "train --resume $tmp/trunc"
   "train --resume $tmp/flipped"

@@ -48,7 +48,7 @@ struct EvalResult {
   double geodesic = 0;  // mean OMPL geodesic length over the episodes (0: no maze)
   // graph searches run (first plans and replans)
   long long searches = 0;
-  // of those, searches stopped by planner.time_limit_ms / max_expansions without a path: the
+  // of those, searches stopped by planner.max_expansions without a path: the
   // agent chased the raw goal meanwhile (a graph too large for the budget)
   long long searches_limited = 0;
   std::string to_json() const;

@@ -29,6 +29,13 @@ constexpr RetiredKey kRetiredKeys[] = {
     {"planner.line_of_sight", "true",
      "removed on 2026-12-22: with a geometry the waypoint is always the farthest in sight, as "
      "in every kept result"},
+    // Its 50 ms budget made a search's outcome depend on the machine's load: one AntMaze
+    // checkpoint (27,705 nodes) scored 1.00 in its run's final evaluation and 0.00 in `dgrl eval`
+    // beside two other runs, where 446 of 463 searches ran out of time
+    // (experiments/fresh_seeds/README.md). planner.max_expansions is the deterministic budget.
+    {"planner.time_limit_ms", "5e+01|0",
+     "removed on 2026-12-24: a wall-clock search budget made results depend on the machine's "
+     "load; use planner.max_expansions"},
 };
 
 // Keys of low.actor_critic that only TD3 reads: SAC and RIS have no policy delay or target
@@ -228,7 +235,6 @@ ConfigSchema make_schema(RunConfig* c) {
         1 << 30);
   s.add("planner.max_expansions", &p.max_expansions, "node expansions per search (0: no limit)", 0,
         1LL << 40);
-  s.add("planner.time_limit_ms", &p.time_limit_ms, "wall time per search (0: no limit)", 0, 1e7);
   s.add("planner.geometry", &p.geometry,
         "check planned edges: map (FCL on the task's walls: privileged), octomap (FCL on an "
         "OctoMap learned from replay); with one, waypoints are also the farthest in sight",

@@ -182,11 +182,11 @@ int cmd_eval(const std::string& dir, const std::vector<std::string>& planner_ove
   // the numbers above then say more about the search budget than about the planner
   if (r.searches_limited > 0)
     std::fprintf(stderr,
-                 "note: %lld of %lld graph searches stopped at their budget (planner.time_limit_ms "
-                 "%g, planner.max_expansions %lld) on a graph of %d nodes, and the agent chased "
-                 "the goal meanwhile; raise them (0: no limit)\n",
-                 r.searches_limited, r.searches, t->config().planner.time_limit_ms,
-                 t->config().planner.max_expansions, t->graph().num_nodes());
+                 "note: %lld of %lld graph searches stopped at their budget "
+                 "(planner.max_expansions %lld) on a graph of %d nodes, and the agent chased the "
+                 "goal meanwhile; raise it (0: no limit)\n",
+                 r.searches_limited, r.searches, t->config().planner.max_expansions,
+                 t->graph().num_nodes());
   return 0;
 }
 

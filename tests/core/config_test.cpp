@@ -82,9 +82,10 @@ TEST(ConfigSchema, RetiredKeysAreIgnoredAtTheirKeptValueOnly) {
   c.add("x.d", &d, "a double", 0, 10);
   c.retire("x.old", "2", "removed on 2026-12-22: it never did anything");
   c.retire("x.flag", "false", "removed on 2026-12-22");
+  c.retire("x.limit", "50|0", "removed on 2026-12-24");
   EXPECT_THROW(c.retire("x.d", "1", "why"), Error);  // a key is live or retired, not both
   c.load_yaml_text("x:\n  d: 3\n  old: 2.0\n  flag: False\n", "f.yaml");
-  c.apply_overrides({"x.old=2", "x.flag=0", "x.old=2e0"});
+  c.apply_overrides({"x.old=2", "x.flag=0", "x.old=2e0", "x.limit=50", "x.limit=0.0"});
   EXPECT_EQ(d, 3);
   ASSERT_NE(c.retired_value("x.old"), nullptr);
   EXPECT_EQ(*c.retired_value("x.old"), "2");
@@ -98,6 +99,9 @@ TEST(ConfigSchema, RetiredKeysAreIgnoredAtTheirKeptValueOnly) {
             "f.yaml:3: x.old: removed on 2026-12-22: it never did anything; it is accepted only "
             "at 2 (and ignored), not at '5': delete the key, or run a dgrl built before its "
             "removal");
+  EXPECT_NE(error_of([&] { c.apply_overrides({"x.limit=20"}); })
+                .find("accepted only at 50 or 0 (and ignored), not at '20'"),
+            std::string::npos);
   EXPECT_NE(error_of([&] { c.set("x.flag", "true", "f"); }).find("not at 'true'"),
             std::string::npos);
   EXPECT_NE(error_of([&] { c.set("x.old", "two", "f"); }).find("not at 'two'"), std::string::npos);
