@@ -44,8 +44,8 @@ inline const EnumNames<GeometryMode>& geometry_mode_names() {
 struct PlannerSettings {
   SearchAlgo search = SearchAlgo::kAStar;  // astar | dijkstra
   double horizon = 10;                     // path cost (steps) the handed-out node may lie ahead
-  int stuck_steps = 30;          // steps without progress along the path before replanning
-  int min_nodes = 10;            // below this many graph nodes the planner hands out the goal
+  int stuck_steps = 30;  // steps without progress along the path before replanning
+  int min_nodes = 10;    // below this many graph nodes the planner hands out the goal
   // node expansions per search (0: no limit); a count, not a time, so that a search ends the
   // same way however loaded the machine is
   long long max_expansions = 0;
