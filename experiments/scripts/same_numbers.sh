@@ -35,32 +35,44 @@ overrides=(total_steps="$steps" train.warmup_steps=1000 train.eval_interval="$si
   train.checkpoint_interval="$half" train.eval_episodes=2 train.final_eval_episodes=3)
 read -r -a extra <<<"${OVERRIDES:-}"
 overrides+=("${extra[@]}")
-# the metrics without the time/ columns (wall clock differs between any two runs)
+# the metrics without the time/ columns (wall clock differs between any two runs), and only the
+# columns the other run has too (a build may add a metric: 725859b added eval/mean_return)
 numbers() {
-  python3 - "$1" <<'EOF'
+  python3 - "$1" "$2" <<'EOF'
 import csv, sys
 rows = list(csv.reader(open(sys.argv[1])))
-keep = [i for i, name in enumerate(rows[0]) if not name.startswith("time/")]
+other = next(csv.reader(open(sys.argv[2])))
+keep = [i for i, name in enumerate(rows[0]) if not name.startswith("time/") and name in other]
 for r in rows:
     print(",".join(r[i] for i in keep if i < len(r)))
+EOF
+}
+# the metric columns one run has and the other does not
+one_sided() {
+  python3 - "$1" "$2" <<'EOF'
+import csv, sys
+a, b = (next(csv.reader(open(f))) for f in sys.argv[1:3])
+print(" ".join(sorted(set(a) ^ set(b))))
 EOF
 }
 # the final evaluation without what depends on the clock or the build, and without the OMPL
 # geodesic oracle's length and path/geodesic (a time-limited PRM* on OMPL's process-wide random
 # stream: not bit-reproducible across processes, docs/ARCHITECTURE.md)
 outcome() {
-  python3 - "$1" <<'EOF'
+  python3 - "$1" "$2" <<'EOF'
 import json, sys
 j = json.load(open(sys.argv[1]))
+other = json.load(open(sys.argv[2]))
 for k in list(j):
-    if k.endswith("_ms_per_step") or k.endswith("_ms_per_decision") or k in ("dgrl", "cpu", "geodesic", "path_ratio"):
+    if k.endswith("_ms_per_step") or k.endswith("_ms_per_decision") or k in ("dgrl", "cpu", "geodesic", "path_ratio") or k not in other:
         del j[k]
 print(json.dumps(j, indent=1, sort_keys=True))
 EOF
 }
-# the TensorBoard scalars without the time/ tags: "step tag value" per value, in file order
+# the TensorBoard scalars without the time/ tags and without the metrics only one of the two runs
+# has: "step tag value" per value, in file order
 scalars() {
-  python3 - "$1"/tb/events.out.tfevents.* <<'EOF'
+  python3 - "$1"/tb/events.out.tfevents.* "$1"/metrics.csv "$2"/metrics.csv <<'EOF'
 import struct, sys
 def varint(b, i):
     v = s = 0
@@ -78,6 +90,8 @@ def fields(b):  # (field number, value) of one protobuf message
         elif w == 2: n, i = varint(b, i); v = b[i:i + n]; i += n
         else: raise SystemExit(f"{sys.argv[1]}: wire type {w}")
         yield f, v
+import csv
+one_sided = set(next(csv.reader(open(sys.argv[2])))) ^ set(next(csv.reader(open(sys.argv[3]))))
 data = open(sys.argv[1], "rb").read()
 i = 0
 while i < len(data):
@@ -93,7 +107,7 @@ while i < len(data):
             for vf, x in fields(value):
                 if vf == 1: tag = x.decode()
                 if vf == 2: (val,) = struct.unpack("<f", x)
-            if not tag.startswith("time/"): print(step, tag, repr(val))
+            if not tag.startswith("time/") and tag not in one_sided: print(step, tag, repr(val))
 EOF
 }
 status=0
@@ -105,10 +119,12 @@ for c in $configs; do
     "$bin" train "$c" --out "$tmp/${name}_$side" "${overrides[@]}" >"$tmp/${name}_$side.log" 2>&1 ||
       { echo "$name: $bin train failed: $(tail -1 "$tmp/${name}_$side.log")"; exit 2; }
   done
-  if diff <(numbers "$tmp/${name}_old/metrics.csv") <(numbers "$tmp/${name}_new/metrics.csv") &&
-    diff <(scalars "$tmp/${name}_old") <(scalars "$tmp/${name}_new") &&
-    diff <(outcome "$tmp/${name}_old/final_eval.json") <(outcome "$tmp/${name}_new/final_eval.json"); then
-    echo "$name: same numbers ($steps steps, $(($(wc -l <"$tmp/${name}_new/metrics.csv") - 1)) metric rows, $(scalars "$tmp/${name}_new" | wc -l) scalars)"
+  o=$tmp/${name}_old n=$tmp/${name}_new
+  if diff <(numbers "$o/metrics.csv" "$n/metrics.csv") <(numbers "$n/metrics.csv" "$o/metrics.csv") &&
+    diff <(scalars "$o" "$n") <(scalars "$n" "$o") &&
+    diff <(outcome "$o/final_eval.json" "$n/final_eval.json") <(outcome "$n/final_eval.json" "$o/final_eval.json"); then
+    only=$(one_sided "$o/metrics.csv" "$n/metrics.csv")
+    echo "$name: same numbers ($steps steps, $(($(wc -l <"$n/metrics.csv") - 1)) metric rows, $(scalars "$n" "$o" | wc -l) scalars${only:+; in one build only: $only})"
   else
     echo "$name: the numbers differ (above)"
     status=1
