@@ -64,7 +64,8 @@ for run in "$@"; do
   # The planner's search budget (planner.time_limit_ms, 50 in the configs) is sized for graphs of
   # up to ~10^4 nodes (bench/results/planner.md); on larger ones (many code groups: G = 8 gave
   # 24,668 nodes, 1.39M edges) a search runs out of time and the agent is left chasing the goal,
-  # so those graphs are also evaluated without the limit.
+  # so those graphs are also evaluated without the limit. (Builds from 2026-12-24 on have no
+  # time budget and accept planner.time_limit_ms=0 as a no-op; for older binaries it matters.)
   # one checkpoint load (a minute for a large graph's run) gives the node count and the stats for
   # final_evals.txt; the current build: --goal is newer than most runs' binaries, and it only
   # reads the checkpoint
