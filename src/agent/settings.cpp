@@ -130,7 +130,8 @@ ConfigSchema make_schema(RunConfig* c) {
   s.add("train.max_rollbacks", &t.max_rollbacks, "rollbacks per run before stopping", 0, 1000);
   s.add("train.fault_nan_step", &t.fault_nan_step, "testing aid: NaN observation at this step", 0,
         1LL << 40);
-  s.add("train.threads", &t.threads, "compute threads of this run (libtorch and OpenBLAS)", 1, 64);
+  s.add("train.threads", &t.threads,
+        "OpenBLAS threads of this run's updates (libtorch stays at one)", 1, 64);
 
   LowLevelSettings& l = c->low;
   s.add("low.algo", &l.algo,

@@ -65,10 +65,10 @@ struct TrainSettings {
   // Testing aid: poison the observation of this env step with a NaN, once per process (0: off).
   // It exercises the guard above with a real training loop.
   long long fault_nan_step = 0;
-  // Compute threads of this run (libtorch's intra-op pool and OpenBLAS's, learning/threads.h):
-  // 1 leaves the other cores to other runs; more split the updates' products over the cores of
-  // a machine the run has to itself. Reproducible for a fixed count; another count can change
-  // the last bits of parallel sums, so it is part of the run's config.
+  // Compute threads of this run (OpenBLAS's, for the updates' matrix products; libtorch's own
+  // pool stays at one: learning/threads.h): 1 leaves the other cores to other runs; more split
+  // the products over the cores of a machine the run has to itself. Reproducible for a fixed
+  // count; another count changes the last bits of the products, so it is part of the config.
   int threads = 1;
 };
 
