@@ -5,6 +5,8 @@ dgrl_library(learning SOURCES
   actor_critic.cpp
   actor_critic_agent.cpp
   adam.cpp
+  adam_kernel.cpp
+  adam_kernel_generic.cpp
   dqn_agent.cpp
   factor_autoencoder.cpp
   goal_autoencoder.cpp
@@ -26,3 +28,17 @@ target_precompile_headers(dgrl_learning PRIVATE <torch/torch.h>)
 # std::sqrt without errno, so that the fused optimizer's loops (adam.cpp) vectorise; nothing here
 # reads errno.
 target_compile_options(dgrl_learning PRIVATE -fno-math-errno)
+# Adam's kernel once per instruction set, chosen at run time (adam_kernel.h). No fused
+# multiply-adds, so that every version rounds as the baseline one does; no torch, so no
+# precompiled header (it is built for the target's flags, not these).
+set(_adam_isa_sources adam_kernel_generic.cpp)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  target_sources(dgrl_learning PRIVATE adam_kernel_avx2.cpp adam_kernel_avx512.cpp)
+  set_source_files_properties(adam_kernel_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2")
+  set_source_files_properties(adam_kernel_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f")
+  set_source_files_properties(adam_kernel.cpp PROPERTIES COMPILE_DEFINITIONS DGRL_ADAM_X86=1)
+  list(APPEND _adam_isa_sources adam_kernel_avx2.cpp adam_kernel_avx512.cpp)
+endif()
+set_source_files_properties(${_adam_isa_sources} adam_kernel.cpp PROPERTIES
+  SKIP_PRECOMPILE_HEADERS ON)
+set_property(SOURCE ${_adam_isa_sources} APPEND PROPERTY COMPILE_OPTIONS "-ffp-contract=off")

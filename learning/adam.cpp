@@ -4,10 +4,15 @@
 #include <cstring>
 #include <string>
 
+#include "learning/adam_kernel.h"
+
 namespace dgrl {
 
 FusedAdam::FusedAdam(std::vector<torch::Tensor> params, AdamSettings settings)
-    : params_(std::move(params)), steps_(params_.size(), 0), s_(settings) {
+    : params_(std::move(params)),
+      steps_(params_.size(), 0),
+      s_(settings),
+      kernel_(adam_kernel::best()) {
   for (const auto& p : params_) {
     TORCH_CHECK(p.scalar_type() == torch::kFloat32 && p.is_contiguous() && p.device().is_cpu(),
                 "FusedAdam takes contiguous float32 CPU parameters");
@@ -42,9 +47,13 @@ bool FusedAdam::grads_finite() const {
 }
 
 void FusedAdam::step() {
-  const float b1 = static_cast<float>(s_.beta1), b2 = static_cast<float>(s_.beta2);
-  const float omb1 = static_cast<float>(1.0 - s_.beta1), omb2 = static_cast<float>(1.0 - s_.beta2);
-  const float wd = static_cast<float>(s_.weight_decay), eps = static_cast<float>(s_.eps);
+  adam_kernel::Step k{};
+  k.b1 = static_cast<float>(s_.beta1);
+  k.b2 = static_cast<float>(s_.beta2);
+  k.omb1 = static_cast<float>(1.0 - s_.beta1);
+  k.omb2 = static_cast<float>(1.0 - s_.beta2);
+  k.wd = static_cast<float>(s_.weight_decay);
+  k.eps = static_cast<float>(s_.eps);
   for (size_t i = 0; i < params_.size(); ++i) {
     torch::Tensor& p = params_[i];
     if (!p.grad().defined()) continue;
@@ -53,28 +62,10 @@ void FusedAdam::step() {
     const int64_t t = ++steps_[i];
     const double bc1 = 1.0 - std::pow(s_.beta1, static_cast<double>(t));
     const double bc2 = 1.0 - std::pow(s_.beta2, static_cast<double>(t));
-    const float step_size = static_cast<float>(s_.lr / bc1);
-    const float sqrt_bc2 = static_cast<float>(std::sqrt(bc2));
-    float* __restrict w = p.data_ptr<float>();
-    float* __restrict m = exp_avg_[i].data_ptr<float>();
-    float* __restrict v = exp_avg_sq_[i].data_ptr<float>();
-    const float* __restrict gd = g.data_ptr<float>();
-    const int64_t n = p.numel();
-    if (wd != 0.0f) {
-      for (int64_t j = 0; j < n; ++j) {
-        const float gj = gd[j] + wd * w[j];
-        m[j] = b1 * m[j] + omb1 * gj;
-        v[j] = b2 * v[j] + omb2 * gj * gj;
-        w[j] -= step_size * m[j] / (std::sqrt(v[j]) / sqrt_bc2 + eps);
-      }
-    } else {
-      for (int64_t j = 0; j < n; ++j) {
-        const float gj = gd[j];
-        m[j] = b1 * m[j] + omb1 * gj;
-        v[j] = b2 * v[j] + omb2 * gj * gj;
-        w[j] -= step_size * m[j] / (std::sqrt(v[j]) / sqrt_bc2 + eps);
-      }
-    }
+    k.step_size = static_cast<float>(s_.lr / bc1);
+    k.sqrt_bc2 = static_cast<float>(std::sqrt(bc2));
+    kernel_(k, p.data_ptr<float>(), exp_avg_[i].data_ptr<float>(), exp_avg_sq_[i].data_ptr<float>(),
+            g.data_ptr<float>(), p.numel());
     // the writes bypassed torch's in-place ops: tell autograd the parameter changed
     p.unsafeGetTensorImpl()->bump_version();
   }

@@ -15,6 +15,10 @@
 
 namespace dgrl {
 
+namespace adam_kernel {
+struct Step;
+}
+
 struct AdamSettings {
   double lr = 1e-3;
   double beta1 = 0.9;
@@ -54,6 +58,8 @@ class FusedAdam {
   std::vector<torch::Tensor> params_, exp_avg_, exp_avg_sq_;
   std::vector<int64_t> steps_;
   AdamSettings s_;
+  // the arithmetic over one parameter (adam_kernel.h), the widest this CPU runs
+  void (*kernel_)(const adam_kernel::Step&, float*, float*, float*, const float*, int64_t);
 };
 
 }  // namespace dgrl

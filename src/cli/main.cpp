@@ -30,6 +30,7 @@
 #include "demo_command.h"
 #include "envs/registry.h"
 #include "graph/search.h"
+#include "learning/adam_kernel.h"
 #include "learning/low_level.h"
 #include "learning/td3_agent.h"
 #include "learning/threads.h"
@@ -67,12 +68,15 @@ int cmd_bench_update(const std::vector<int>& hidden, int batch, int obs_dim, int
                         {"openblas", blas_is_openblas()},
                         {"blas", blas.describe()},
                         {"blas_core", blas.core},
+                        {"adam_kernel", adam_kernel::best_name()},
                         {"cpu", cpu_description()}};
     std::cout << j.dump(2) << "\n";
   } else {
     std::printf(
-        "updates_per_s %.1f  (%d iters, hidden %s, batch %d, obs %d, goal %d, act %d; %s)\n", ups,
-        iters, h.c_str(), batch, obs_dim, goal_dim, act_dim, blas.describe().c_str());
+        "updates_per_s %.1f  (%d iters, hidden %s, batch %d, obs %d, goal %d, act %d; %s; Adam "
+        "%s)\n",
+        ups, iters, h.c_str(), batch, obs_dim, goal_dim, act_dim, blas.describe().c_str(),
+        adam_kernel::best_name());
   }
   return 0;
 }
