@@ -1,18 +1,20 @@
 # DGRL + HRAC on HRAC's KeyChest: keychest_hrac.yaml with the DGRL bottleneck on the controller's
 # subgoal (encoder, factorized VQ, decoder back to the state space: the seed's appendix C.3); the
-# low level sees the code's embedding z_q. Every other value is keychest_hrac.yaml's:
+# A2C controller sees the code's embedding z_q. Every other value is keychest_hrac.yaml's:
 # HRAC on HRAC's KeyChest (trzhang0116/HRAC discrete/: agent.py, main.py, model.py, env.py):
 # success = the chest opened (+1 key, +5 chest), protocol 'hrac' (random start). The manager
-# proposes subgoals in the state space every k steps; the low level is rewarded for reaching one
-# within 0.5 (the seed's appendix C.3). Values are HRAC's discrete/main.py defaults unless a
-# comment says otherwise. Differences kept (experiments/keychest/README.md):
-#   - low level: HRAC's is an on-policy A2C trained once per episode on that episode; here the
-#     off-policy goal-conditioned double DQN of learning/dqn_agent.h (epsilon-greedy, as the
-#     seed's C.2), with HRAC's sizes, rate and discount, reward 0/-1 in place of 1/0.
+# proposes subgoals in the state space every k steps; the controller is HRAC's on-policy A2C
+# (learning/a2c_agent.h), trained once per episode on that episode, rewarded 1 for reaching its
+# subgoal within 0.5 and 0 otherwise, with k-step returns inside each manager interval. Values are
+# HRAC's discrete/main.py defaults unless a comment says otherwise. Differences kept
+# (experiments/keychest/README.md):
 #   - manager: HRAC's proposes absolute goals sigmoid(.) * (rows, cols) over (row, col) alone; this
 #     one proposes a subgoal relative to the agent's state within +-hrac.scale, over (row, col,
 #     has_key); HRAC's n_noisy_goals=20 adjacency-filtered proposals are not implemented.
-#   - evaluation acts greedily (HRAC samples the A2C policy at test time too).
+#   - "reached": Euclidean distance <= 0.5 over (row, col, has_key) (the seed's C.3); HRAC tests
+#     each of (row, col) within 0.5.
+#   - the controller's inputs are normalized to [-1, 1] by the grid's size (HRAC feeds raw cells).
+# keychest_hrac_dqn.yaml is the same manager over the off-policy DQN low level.
 env: keychest
 env_protocol: hrac
 seed: 0
@@ -20,30 +22,27 @@ high_level: learned
 total_steps: 2000000        # agent.py: total_training_frames 2000000 for KeyChest
 train:
   warmup_steps: 50000       # main.py r_init_steps 50000: random-action steps before training (counted frames)
-  random_eps: 0             # exploration is the learner's own (low.dqn.epsilon)
-  updates_per_step: 1.0     # choice: one DQN batch per env step, at the episode's end
+  random_eps: 0             # exploration is the A2C policy's own sampling
   update_schedule: episode  # agent.py trains both levels once per episode, after it
   end_on_success: true      # env.py: opening the chest ends the episode
   eval_interval: 10000
   eval_episodes: 10         # main.py eval_episodes 50 every 50 episodes; fewer here for time
+  eval_stochastic: true     # agent.py step(evaluate=True): actions sampled from the A2C policy
   final_eval_episodes: 50
   checkpoint_interval: 50000
   graph_interval: 10000
 low:
-  algo: dqn
+  algo: a2c                 # agent.py train_low_level_a2c, model.py LowLevelPolicyNet
   bottleneck: true
   relative_goal: false      # discrete/model.py: the controller sees the whole state and the goal
   actor_critic:
-    hidden: [300, 300]      # main.py hidden_dim 300 (model.py: two hidden layers)
-    critic_lr: 0.0001       # main.py ctrl_lr
+    hidden: [300, 300]      # main.py hidden_dim 300 (model.py: two hidden layers per head)
+    actor_lr: 0.0001        # main.py ctrl_lr: one Adam over the policy and value heads
     gamma: 0.99             # main.py ctrl_discount
-    batch_size: 64          # choice (HRAC's A2C uses the whole episode); man_batch_size's value
-    tau: 0.005              # choice: Polyak target (A2C has no target network)
-    critic_loss: mse        # A2C's value loss is the squared advantage
     critic_weight_decay: 0
-  dqn:
-    epsilon: 0.1            # choice (seed C.2: epsilon-greedy)
-    double_q: true
+  a2c:
+    entropy: 0.01           # main.py ctrl_entropy
+    horizon: 10             # agent.py compute_return(horizon=self.k): hrac.k
   vq:
     groups: 2
     codes: 32

@@ -1,5 +1,5 @@
 # DGRL + goal-graph planner on HRAC's KeyChest (protocol 'hrac': random start; success = the chest
-# opened). The low level is keychest_hrac.yaml's double DQN (learning/dqn_agent.h, HRAC's
+# opened). The low level is keychest_hrac_dqn.yaml's double DQN (learning/dqn_agent.h, HRAC's
 # discrete/main.py sizes, rate and discount) on the goal's code z_q, trained with HER on the
 # episode goal (2, 1, 1): the chest with the key. The planner hands it one code of a shortest path
 # through the graph of codes seen in replay at a time. The random warm-up is HRAC's r_init_steps.

@@ -2,6 +2,7 @@
 # learning/nets.h, which is included only by learning/*.cpp. A precompiled header keeps each
 # TU's compile time down (torch.h alone costs ~20 s per TU).
 dgrl_library(learning SOURCES
+  a2c_agent.cpp
   actor_critic.cpp
   actor_critic_agent.cpp
   adam.cpp

@@ -106,10 +106,7 @@ UpdateStats DQNAgent::update(const Batch& batch, Rng& rng) {
   ActorCriticAgent::Parts::BatchTensors b;
   if (!m.tensors_of(batch, &b, &st)) return st;
   // the stored actions are indices; one outside the net's outputs is another env's replay
-  auto idx = b.act.round().to(torch::kLong);
-  if (idx.min().item<int64_t>() < 0 || idx.max().item<int64_t>() >= m.na)
-    throw Error("DQNAgent::update: a replayed action is not an index in [0, " +
-                std::to_string(m.na) + ") (the replay holds another env's actions)");
+  const auto idx = action_indices(b.act, m.na, "DQNAgent::update");
   GoalFeatures::Pass pass;  // the quantizer's autoencoder pass on this batch's goals
   if (!gf.begin_pass(b.gn, rng, &pass, &st.nonfinite)) return st;
   const GoalFeatures::BatchFeatures feat = gf.batch_features(b.gn, pass, b.obs_raw, b.next_obs_raw);

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "learning/a2c_agent.h"
 #include "learning/dqn_agent.h"
 #include "learning/pixel_dqn_agent.h"
 #include "learning/ris_agent.h"
@@ -24,11 +25,12 @@ std::unique_ptr<LowLevelAgent> make_low_level(const EnvSpec& spec, const LowLeve
   // TD3, SAC and RIS act in [-1, 1]^act_dim; a discrete env reads an action index instead,
   // which DQN gives
   const bool discrete = spec.num_actions > 0;
-  const bool dqn = settings.algo == LowLevelAlgo::kDQN || settings.algo == LowLevelAlgo::kPixelDQN;
+  const bool dqn = settings.algo == LowLevelAlgo::kDQN ||
+                   settings.algo == LowLevelAlgo::kPixelDQN || settings.algo == LowLevelAlgo::kA2C;
   if (discrete && !dqn)
     throw Error("env: " + spec.name + " has " + std::to_string(spec.num_actions) +
                 " discrete actions; the continuous low-level learners (low.algo td3, sac, ris) "
-                "cannot act in it (set low.algo: dqn, or pixel_dqn for a pixel env)");
+                "cannot act in it (set low.algo: dqn or a2c, or pixel_dqn for a pixel env)");
   if (!discrete && dqn)
     throw Error("low.algo: " + std::string(enum_entry(low_level_algos(), settings.algo).name) +
                 " acts in discrete-action envs only, and " + spec.name +
@@ -47,6 +49,8 @@ std::unique_ptr<LowLevelAgent> make_low_level(const EnvSpec& spec, const LowLeve
       return std::make_unique<DQNAgent>(spec, settings, quantizer);
     case LowLevelAlgo::kPixelDQN:
       return std::make_unique<PixelDQNAgent>(spec, settings, quantizer);
+    case LowLevelAlgo::kA2C:
+      return std::make_unique<A2CAgent>(spec, settings, quantizer);
   }
   throw Error("low.algo: unknown learner " + std::to_string(static_cast<int>(settings.algo)) +
               " (expected one of {" + enum_choices(low_level_algos()) + "})");

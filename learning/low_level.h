@@ -20,16 +20,17 @@
 namespace dgrl {
 
 // low.algo: the low-level learner (make_low_level)
-enum class LowLevelAlgo { kTD3, kSAC, kRIS, kDQN, kPixelDQN };
-// the names table: td3 | sac | ris | dqn | pixel_dqn, shown as "TD3", "SAC", "RIS", "DQN",
-// "goal-DQN (DIM)"
+enum class LowLevelAlgo { kTD3, kSAC, kRIS, kDQN, kPixelDQN, kA2C };
+// the names table: td3 | sac | ris | dqn | pixel_dqn | a2c, shown as "TD3", "SAC", "RIS", "DQN",
+// "goal-DQN (DIM)", "A2C"
 inline const EnumNames<LowLevelAlgo>& low_level_algos() {
   static const EnumNames<LowLevelAlgo> names = {
       {LowLevelAlgo::kTD3, "td3", "TD3"},
       {LowLevelAlgo::kSAC, "sac", "SAC"},
       {LowLevelAlgo::kRIS, "ris", "RIS"},
       {LowLevelAlgo::kDQN, "dqn", "DQN"},
-      {LowLevelAlgo::kPixelDQN, "pixel_dqn", "goal-DQN (DIM)"}};
+      {LowLevelAlgo::kPixelDQN, "pixel_dqn", "goal-DQN (DIM)"},
+      {LowLevelAlgo::kA2C, "a2c", "A2C"}};
   return names;
 }
 
@@ -49,6 +50,7 @@ struct LowLevelSettings {
   VQSettings vq;
   RISSettings ris;
   DQNSettings dqn;  // dqn and pixel_dqn only (discrete-action envs)
+  A2CSettings a2c;  // a2c only (discrete-action envs)
   DIMSettings dim;  // pixel_dqn only (pixel envs)
 };
 
@@ -104,6 +106,9 @@ class LowLevelAgent {
   virtual UpdateStats update(const Batch& batch, Rng& rng) = 0;
   // true when update() needs Batch::cand_obs / cand_goal (ReplayBuffer::sample_candidates)
   virtual bool wants_candidates() const { return false; }
+  // true for an on-policy learner (A2C): update() is then called once per episode, with that
+  // episode whole and in order (ReplayBuffer::newest_episode), instead of on sampled batches
+  virtual bool on_policy() const { return false; }
   virtual long long updates() const = 0;
 
   // Exact learner state (networks, target networks, optimizer moments, the quantizer's networks

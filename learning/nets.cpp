@@ -124,6 +124,15 @@ void spec_normalizers(const EnvSpec& spec, torch::Tensor* goal_center, torch::Te
 
 bool all_finite(const torch::Tensor& t) { return torch::isfinite(t).all().item<bool>(); }
 
+torch::Tensor action_indices(const torch::Tensor& actions, int num_actions,
+                             const std::string& who) {
+  auto idx = actions.round().to(torch::kLong);
+  if (idx.min().item<int64_t>() < 0 || idx.max().item<int64_t>() >= num_actions)
+    throw Error(who + ": a replayed action is not an index in [0, " + std::to_string(num_actions) +
+                ") (the replay holds another env's actions)");
+  return idx;
+}
+
 void save_module(torch::serialize::OutputArchive& ar, const std::string& key,
                  const torch::nn::Module& m) {
   torch::serialize::OutputArchive sub;

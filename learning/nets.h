@@ -57,6 +57,10 @@ torch::Tensor relative_obs_mask(const EnvSpec& spec, bool relative_goal);
 // true when every element of t is finite
 bool all_finite(const torch::Tensor& t);
 
+// A discrete learner's replayed actions (n x 1 floats holding indices) as n x 1 int64 indices;
+// dgrl::Error naming `who` when one is outside [0, num_actions) (another env's replay)
+torch::Tensor action_indices(const torch::Tensor& actions, int num_actions, const std::string& who);
+
 // A module or an optimizer as a sub-archive under `key` of a learner's archive.
 void save_module(torch::serialize::OutputArchive& ar, const std::string& key,
                  const torch::nn::Module& m);

@@ -216,10 +216,7 @@ UpdateStats PixelDQNAgent::update(const Batch& batch, Rng& rng) {
     ++m.updates;
     return st;
   }
-  auto idx = to_tensor(batch.action, n, 1).round().to(torch::kLong);
-  if (idx.min().item<int64_t>() < 0 || idx.max().item<int64_t>() >= m.na)
-    throw Error("PixelDQNAgent::update: a replayed action is not an index in [0, " +
-                std::to_string(m.na) + ") (the replay holds another env's actions)");
+  const auto idx = action_indices(to_tensor(batch.action, n, 1), m.na, "PixelDQNAgent::update");
   torch::Tensor phi_o, phi_n, phi_g;
   {
     torch::NoGradGuard no_grad;  // the value loss never trains phi

@@ -85,14 +85,8 @@ void ReplayBuffer::copy_obs(int i, int t, float* out) const {
 
 void ReplayBuffer::sample(int n, Rng& rng, Batch* out) const {
   if (transitions_ == 0) throw Error("replay: sample from an empty buffer");
-  const int od = spec_.obs_dim, gd = spec_.goal_dim, ad = spec_.act_dim;
-  out->n = n;
-  out->obs.resize(static_cast<size_t>(n) * od);
-  out->next_obs.resize(static_cast<size_t>(n) * od);
-  out->goal.resize(static_cast<size_t>(n) * gd);
-  out->action.resize(static_cast<size_t>(n) * ad);
-  out->reward.resize(n);
-  std::vector<double> goal(gd);
+  const int gd = spec_.goal_dim;
+  size_batch(n, out);
   for (int i = 0; i < n; ++i) {
     const auto [slot, t] = random_transition(rng);
     const int len = lengths_[slot];
@@ -125,14 +119,41 @@ void ReplayBuffer::sample(int n, Rng& rng, Batch* out) const {
       const auto [gs, gt] = random_transition(rng);
       g = &ag_[(static_cast<size_t>(gs) * (T_ + 1) + gt + 1) * gd];
     }
-    obs_row(row + t, &out->obs[static_cast<size_t>(i) * od]);
-    obs_row(row + t + 1, &out->next_obs[static_cast<size_t>(i) * od]);
-    for (int k = 0; k < gd; ++k) out->goal[i * gd + k] = static_cast<float>(g[k]);
-    const double* a = &act_[(static_cast<size_t>(slot) * T_ + t) * ad];
-    for (int k = 0; k < ad; ++k) out->action[i * ad + k] = static_cast<float>(a[k]);
-    out->reward[i] =
-        static_cast<float>(goal_reward(spec_, ag + static_cast<size_t>(t + 1) * gd, g));
+    fill_row(i, slot, t, g, out);
   }
+}
+
+void ReplayBuffer::newest_episode(Batch* out) const {
+  if (added_ == 0) throw Error("replay: no episode stored yet");
+  const long long slot = (added_ - 1) % slots_;
+  const int len = lengths_[slot], gd = spec_.goal_dim;
+  size_batch(len, out);
+  for (int t = 0; t < len; ++t)
+    fill_row(
+        t, slot, t,
+        &dg_[(static_cast<size_t>(slot) * goals_per_slot_ + (goals_per_slot_ > 1 ? t : 0)) * gd],
+        out);
+}
+
+void ReplayBuffer::size_batch(int n, Batch* out) const {
+  const size_t od = spec_.obs_dim, gd = spec_.goal_dim, ad = spec_.act_dim;
+  out->n = n;
+  out->obs.resize(n * od);
+  out->next_obs.resize(n * od);
+  out->goal.resize(n * gd);
+  out->action.resize(n * ad);
+  out->reward.resize(n);
+}
+
+void ReplayBuffer::fill_row(int i, long long slot, int t, const double* g, Batch* out) const {
+  const int od = spec_.obs_dim, gd = spec_.goal_dim, ad = spec_.act_dim;
+  const size_t row = static_cast<size_t>(slot) * (T_ + 1);
+  obs_row(row + t, &out->obs[static_cast<size_t>(i) * od]);
+  obs_row(row + t + 1, &out->next_obs[static_cast<size_t>(i) * od]);
+  for (int k = 0; k < gd; ++k) out->goal[i * gd + k] = static_cast<float>(g[k]);
+  const double* a = &act_[(static_cast<size_t>(slot) * T_ + t) * ad];
+  for (int k = 0; k < ad; ++k) out->action[i * ad + k] = static_cast<float>(a[k]);
+  out->reward[i] = static_cast<float>(goal_reward(spec_, &ag_[(row + t + 1) * gd], g));
 }
 
 std::pair<long long, int> ReplayBuffer::random_transition(Rng& rng) const {

@@ -54,6 +54,9 @@ class ReplayBuffer {
   void add(const EpisodeRecord& ep);
   // n transitions uniformly over stored transitions, goals relabelled per the settings
   void sample(int n, Rng& rng, Batch* out) const;
+  // the newest episode's transitions in order, each with its own stored goal (the episode's, or
+  // that step's subgoal) and its reward, nothing relabelled: an on-policy learner's batch
+  void newest_episode(Batch* out) const;
   // every stored achieved goal of episode slot i, (steps + 1) x goal_dim
   int num_episodes() const { return static_cast<int>(std::min<long long>(added_, slots_)); }
   int episode_steps(int i) const { return lengths_[i]; }
@@ -91,6 +94,9 @@ class ReplayBuffer {
   size_t random_row(Rng& rng) const;
   // (episode slot, step) of a transition drawn uniformly over all stored transitions
   std::pair<long long, int> random_transition(Rng& rng) const;
+  // row i of *out (sized by the caller): transition t of slot `slot` toward goal g
+  void fill_row(int i, long long slot, int t, const double* g, Batch* out) const;
+  void size_batch(int n, Batch* out) const;
 };
 
 }  // namespace dgrl

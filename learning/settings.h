@@ -99,6 +99,15 @@ struct DQNSettings {
   bool double_q = true;
 };
 
+// HRAC's on-policy discrete low level (A2CAgent, low.algo a2c; discrete/main.py defaults). Its
+// sizes, learning rate (actor_lr, one Adam over both heads) and discount are low.actor_critic's.
+struct A2CSettings {
+  double entropy = 0.01;  // weight of the policy's entropy bonus (main.py ctrl_entropy)
+  // steps of each return segment from the episode's start, no bootstrapping at its end (HRAC's
+  // compute_return with horizon manager_propose_freq); set it to hrac.k
+  int horizon = 10;
+};
+
 // The pixel representation phi of PixelDQNAgent (low.algo pixel_dqn, config section low.dim):
 // a small conv net trained with Deep InfoMax (Hjelm et al. 2019, local DIM with the Jensen-
 // Shannon estimator and the encode-and-dot-product critic), as the seed's appendix C.2 trains

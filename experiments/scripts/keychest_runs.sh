@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Trains the three KeyChest agents (configs/keychest_{hrac,dgrl_hrac,graph}.yaml) for the given
+# Trains the KeyChest agents (configs/keychest_<agent>.yaml; AGENTS, by default HRAC and DGRL+HRAC
+# with HRAC's A2C controller, the same two over the DQN low level, and the graph planner) for the given
 # seeds, one after another at nice 19, into OUT (default runs/keychest), and keeps each run's small
 # records (config.yaml, metrics.csv, history.json, final_eval.json) in
 # experiments/runs/keychest/<agent>_s<seed>/. Extra config overrides go in OVERRIDES, e.g.
@@ -9,7 +10,7 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 DGRL=${DGRL:-build/bin/dgrl}
 OUT=${OUT:-runs/keychest}
-AGENTS=${AGENTS:-hrac dgrl_hrac graph}
+AGENTS=${AGENTS:-hrac dgrl_hrac hrac_dqn dgrl_hrac_dqn graph}
 seeds=("$@")
 ((${#seeds[@]} > 0)) || seeds=(0)
 read -r -a extra <<<"${OVERRIDES:-}"

@@ -135,8 +135,8 @@ ConfigSchema make_schema(RunConfig* c) {
 
   LowLevelSettings& l = c->low;
   s.add("low.algo", &l.algo,
-        "low-level learner: TD3+HER, SAC+HER, RIS's imagined subgoals, or DQN+HER (discrete "
-        "actions)",
+        "low-level learner: TD3+HER, SAC+HER, RIS's imagined subgoals, or for discrete actions "
+        "DQN+HER, goal-DQN over pixels, or HRAC's on-policy A2C",
         low_level_algos());
   s.add("low.bottleneck", &l.bottleneck,
         "condition the low level on z_q (DGRL) instead of the goal");
@@ -206,6 +206,10 @@ ConfigSchema make_schema(RunConfig* c) {
         1);
   s.add("low.dqn.double_q", &dq.double_q,
         "dqn: the online network picks the next action, the target values it");
+  A2CSettings& a2 = l.a2c;
+  s.add("low.a2c.entropy", &a2.entropy, "a2c: weight of the policy's entropy bonus", 0, 100);
+  s.add("low.a2c.horizon", &a2.horizon,
+        "a2c: steps of each return segment from the episode's start (HRAC: hrac.k)", 1, 100000);
   DIMSettings& dm = l.dim;
   s.add("low.dim.feature_dim", &dm.feature_dim, "pixel_dqn: size of the representation phi", 1,
         4096);
@@ -330,6 +334,14 @@ void validate(const RunConfig& c, const std::string& src) {
     throw Error(src + ": high_level: ris reports RIS's subgoal policy, which low.algo=" +
                 enum_name(low_level_algos(), c.low.algo) +
                 " has none; set low.algo: ris, or another high_level");
+  if (c.low.algo == LowLevelAlgo::kA2C && c.train.update_schedule != UpdateScheduleKind::kEpisode)
+    throw Error(src +
+                ": train.update_schedule: low.algo=a2c learns on-policy from each whole episode; "
+                "set train.update_schedule: episode");
+  if (c.low.algo == LowLevelAlgo::kA2C && c.graph.edge_cost == EdgeCost::kCritic)
+    throw Error(src +
+                ": graph.edge_cost: critic needs distances from the low level's critic, which "
+                "low.algo=a2c's value does not give; set graph.edge_cost: mean_steps");
   if (c.low.algo == LowLevelAlgo::kPixelDQN && c.high_level != HighLevelKind::kNone)
     throw Error(src +
                 ": high_level: low.algo=pixel_dqn codes goal frames, which the goal graph "

@@ -29,7 +29,10 @@ void UpdateSchedule::after_episode(int steps, HighLevel& hl) {
       s_.step < cfg_.train.warmup_steps)
     return;
   auto tu = Clock::now();
-  update_low(cfg_.train.updates_per_step * steps);
+  if (agent_.on_policy())
+    update_on_policy();
+  else
+    update_low(cfg_.train.updates_per_step * steps);
   UpdateTick tick;
   tick.point = UpdateTick::kEpisodeEnd;
   tick.step = s_.step;
@@ -60,6 +63,16 @@ void UpdateSchedule::update_low(double n) {
           s_.step};
     s_.update_credit -= 1.0;
   }
+}
+
+// an on-policy learner's one update on the episode just stored
+void UpdateSchedule::update_on_policy() {
+  replay_.newest_episode(&batch_);
+  s_.last_update = agent_.update(batch_, rng_);
+  if (!s_.last_update.nonfinite.empty())
+    throw NonFinite{
+        s_.last_update.nonfinite + " in low-level update " + std::to_string(agent_.updates() + 1),
+        s_.step};
 }
 
 HighLevelUpdate UpdateSchedule::update_high(HighLevel& hl, const UpdateTick& tick) {

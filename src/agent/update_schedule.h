@@ -6,7 +6,9 @@
 //                                  hrac.k steps)
 //   train.update_schedule=episode  HRAC's train.py: at each episode's end, the controller as
 //                                  many times as the episode had steps, then the high level's
-//                                  update for the episode (HRAC: ceil(steps / k) proposals' worth)
+//                                  update for the episode (HRAC: ceil(steps / k) proposals' worth);
+//                                  an on-policy controller (A2C, HRAC's discrete agent) once, on
+//                                  the episode itself
 // and, between episodes, the high level's own periodic work (HRAC: the adjacency network when it
 // is due). The high level is reached only through HighLevel::update; what it does at each point
 // is its own (agent/high_level.h). Nothing updates before train.warmup_steps. A non-finite loss
@@ -33,6 +35,7 @@ class UpdateSchedule {
 
  private:
   void update_low(double n);
+  void update_on_policy();
   // the high level's update at this point: its stats into s.last_manager, a NaN thrown
   HighLevelUpdate update_high(HighLevel& hl, const UpdateTick& tick);
 

@@ -1,7 +1,8 @@
-// The three KeyChest agents through the trainer (configs/keychest_*.yaml in miniature): HRAC's
-// learned high level over the DQN low level, the same with the DGRL bottleneck, and the goal-graph
-// planner over the codes. Each short seeded run gives the same numbers twice, resumes exactly,
-// and acts with valid action indices under every high level.
+// The KeyChest agents through the trainer (configs/keychest_*.yaml in miniature): HRAC's
+// learned high level over the DQN low level and over HRAC's own on-policy A2C, each with and
+// without the DGRL bottleneck, and the goal-graph planner over the codes. Each short seeded run
+// gives the same numbers twice, resumes exactly, and acts with valid action indices under every
+// high level.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,12 +15,16 @@
 namespace dgrl {
 namespace {
 
-RunConfig tiny_keychest(HighLevelKind high_level, bool bottleneck) {
+RunConfig tiny_keychest(HighLevelKind high_level, bool bottleneck, LowLevelAlgo algo) {
   RunConfig c = high_level == HighLevelKind::kLearned ? tiny_learned_config() : tiny_config();
   c.env = "keychest";
   c.seed = 3;
   c.high_level = high_level;
-  c.low.algo = LowLevelAlgo::kDQN;
+  c.low.algo = algo;
+  if (algo == LowLevelAlgo::kA2C) {  // HRAC's discrete agent: once per episode, sampled actions
+    c.train.update_schedule = UpdateScheduleKind::kEpisode;
+    c.train.eval_stochastic = true;
+  }
   c.low.bottleneck = bottleneck;
   c.low.dqn.epsilon = 0.2;
   c.train.total_steps = 1600;
@@ -42,11 +47,15 @@ TEST(KeyChestAgents, EachTrainsTheSameTwiceResumesAndActsWithIndices) {
     const char* name;
     HighLevelKind hl;
     bool bottleneck;
+    LowLevelAlgo algo;
   };
-  for (const Case& k : {Case{"hrac", HighLevelKind::kLearned, false},
-                        Case{"dgrl_hrac", HighLevelKind::kLearned, true},
-                        Case{"graph", HighLevelKind::kGraph, true}}) {
-    const RunConfig c = tiny_keychest(k.hl, k.bottleneck);
+  const LowLevelAlgo dqn = LowLevelAlgo::kDQN, a2c = LowLevelAlgo::kA2C;
+  for (const Case& k : {Case{"hrac", HighLevelKind::kLearned, false, dqn},
+                        Case{"dgrl_hrac", HighLevelKind::kLearned, true, dqn},
+                        Case{"graph", HighLevelKind::kGraph, true, dqn},
+                        Case{"hrac_a2c", HighLevelKind::kLearned, false, a2c},
+                        Case{"dgrl_hrac_a2c", HighLevelKind::kLearned, true, a2c}}) {
+    const RunConfig c = tiny_keychest(k.hl, k.bottleneck, k.algo);
     const std::string a = fresh_dir(std::string("keychest_") + k.name),
                       b = fresh_dir(std::string("keychest_") + k.name + "_again"),
                       r = fresh_dir(std::string("keychest_") + k.name + "_resumed");
@@ -66,7 +75,7 @@ TEST(KeyChestAgents, EachTrainsTheSameTwiceResumesAndActsWithIndices) {
     EXPECT_EQ(sa.final_eval.mean_return, sr.final_eval.mean_return) << k.name;
 
     auto t = Trainer::open(a);
-    EXPECT_EQ(t->agent().settings().algo, LowLevelAlgo::kDQN);
+    EXPECT_EQ(t->agent().settings().algo, k.algo);
     EXPECT_GT(t->agent().updates(), 0) << k.name;
     const double obs[3] = {11, 7, 0};
     Subgoal sg;

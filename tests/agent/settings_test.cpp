@@ -76,7 +76,7 @@ TEST(RunConfig, BehaviourSettingsParseToEnumsOnceAndNameTheAllowedWords) {
   };
   for (const Bad& b :
        {Bad{"high_level: hrac\n", "high_level", "{graph, learned, none, ris}"},
-        Bad{"low:\n  algo: ddpg\n", "low.algo", "{td3, sac, ris, dqn, pixel_dqn}"},
+        Bad{"low:\n  algo: ddpg\n", "low.algo", "{td3, sac, ris, dqn, pixel_dqn, a2c}"},
         Bad{"train:\n  update_schedule: epoch\n", "train.update_schedule", "{step, episode}"},
         Bad{"train:\n  on_nonfinite: skip\n", "train.on_nonfinite", "{stop, rollback}"},
         Bad{"replay:\n  goal_source: goal\n", "replay.goal_source", "{episode, subgoal}"},
@@ -200,6 +200,24 @@ TEST(RunConfig, PixelDQNNeedsTheFlatHighLevelAndReadsLowDim) {
   for (const char* hl : {"high_level=graph", "high_level=learned"}) {
     const std::string e = error_of([&] { load_config("", {"low.algo=pixel_dqn", hl}); });
     EXPECT_NE(e.find("set high_level: none"), std::string::npos) << e;
+    EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+  }
+}
+
+TEST(RunConfig, A2CNeedsTheEpisodeScheduleAndNoCriticEdgeCosts) {
+  const RunConfig c =
+      load_config("", {"env=keychest", "low.algo=a2c", "train.update_schedule=episode",
+                       "low.a2c.entropy=0.02", "low.a2c.horizon=5"});
+  EXPECT_EQ(c.low.algo, LowLevelAlgo::kA2C);
+  EXPECT_EQ(c.low.a2c.entropy, 0.02);
+  EXPECT_EQ(c.low.a2c.horizon, 5);
+  for (const auto& [bad, fix] : {std::pair<const char*, const char*>{"train.update_schedule=step",
+                                                                     "update_schedule: episode"},
+                                 {"graph.edge_cost=critic", "edge_cost: mean_steps"}}) {
+    const std::string e = error_of([&, bad = bad] {
+      load_config("", {"env=keychest", "low.algo=a2c", "train.update_schedule=episode", bad});
+    });
+    EXPECT_NE(e.find(fix), std::string::npos) << e;
     EXPECT_EQ(e.find('\n'), std::string::npos) << e;
   }
 }

@@ -18,24 +18,6 @@
 namespace dgrl {
 namespace {
 
-// KeyChest's shapes (envs/key_chest.h): (row, col, has_key) as observation and goal, 4 actions
-EnvSpec grid_spec() {
-  EnvSpec s;
-  s.name = "grid";
-  s.obs_dim = 3;
-  s.goal_dim = 3;
-  s.act_dim = 1;
-  s.num_actions = 4;
-  s.obs_offset = {6, 8, 0.5};
-  s.obs_scale = {6, 8, 0.5};
-  s.goal_low = {0, 0, 0};
-  s.goal_high = {12, 16, 1};
-  s.max_episode_steps = 50;
-  s.success_threshold = 0.5;
-  s.achieved_in_obs = 0;
-  return s;
-}
-
 LowLevelSettings tiny_dqn(bool bottleneck) {
   LowLevelSettings s = tiny_learner("dqn", bottleneck);
   s.actor_critic.critic_lr = 1e-3;

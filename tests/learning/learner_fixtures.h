@@ -67,6 +67,24 @@ inline OwnedLearner make_learner(const EnvSpec& spec, const LowLevelSettings& s,
   return l;
 }
 
+// KeyChest's shapes (envs/key_chest.h): (row, col, has_key) as observation and goal, 4 actions
+inline EnvSpec grid_spec() {
+  EnvSpec s;
+  s.name = "grid";
+  s.obs_dim = 3;
+  s.goal_dim = 3;
+  s.act_dim = 1;
+  s.num_actions = 4;
+  s.obs_offset = {6, 8, 0.5};
+  s.obs_scale = {6, 8, 0.5};
+  s.goal_low = {0, 0, 0};
+  s.goal_high = {12, 16, 1};
+  s.max_episode_steps = 50;
+  s.success_threshold = 0.5;
+  s.achieved_in_obs = 0;
+  return s;
+}
+
 // true when a and b have the same parameters, bit for bit
 inline bool same_parameters(torch::nn::Module& a, torch::nn::Module& b) {
   auto pa = a.parameters(), pb = b.parameters();

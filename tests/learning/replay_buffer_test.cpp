@@ -145,6 +145,32 @@ TEST(ReplayBuffer, SubgoalSourceKeepsEachStepsSubgoal) {
   EXPECT_THROW(rb.add(walk(20)), Error);
 }
 
+// An on-policy learner's batch: the newest episode in order, each step with its own subgoal and
+// the reward against it, nothing relabelled even when the buffer relabels its samples.
+TEST(ReplayBuffer, NewestEpisodeComesWholeAndInOrder) {
+  ReplaySettings r = her("future", 0.8);
+  r.goal_source = GoalSource::kSubgoal;
+  ReplayBuffer rb(walk_spec(20), r);
+  Batch b;
+  EXPECT_THROW(rb.newest_episode(&b), Error);  // nothing stored yet
+  for (int e = 0; e < 3; ++e) {
+    EpisodeRecord ep = walk(12 + e, 100.0 * e);
+    for (int t = 0; t < 12 + e; ++t) {
+      ep.step_goals.push_back(t % 2 == 0 ? 100.0 * e + t + 1 : 500);
+      ep.step_goals.push_back(0);
+    }
+    rb.add(ep);
+    rb.newest_episode(&b);
+    ASSERT_EQ(b.n, 12 + e);
+    for (int t = 0; t < b.n; ++t) {
+      EXPECT_EQ(b.obs[t], 100.0f * e + t) << "episode " << e << " step " << t;
+      EXPECT_EQ(b.next_obs[t], 100.0f * e + t + 1);
+      EXPECT_EQ(b.goal[2 * t], t % 2 == 0 ? 100.0f * e + t + 1 : 500.0f);
+      EXPECT_EQ(b.reward[t], t % 2 == 0 ? 0.0f : -1.0f);
+    }
+  }
+}
+
 TEST(ReplayBuffer, FinalAndEpisodeStrategies) {
   Rng rng(2);
   Batch b;

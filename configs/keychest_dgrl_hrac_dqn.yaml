@@ -1,0 +1,89 @@
+# DGRL + HRAC over the DQN low level on HRAC's KeyChest: keychest_hrac_dqn.yaml with the DGRL bottleneck on the controller's
+# subgoal (encoder, factorized VQ, decoder back to the state space: the seed's appendix C.3); the
+# low level sees the code's embedding z_q. Every other value is keychest_hrac_dqn.yaml's:
+# HRAC on HRAC's KeyChest (trzhang0116/HRAC discrete/: agent.py, main.py, model.py, env.py):
+# success = the chest opened (+1 key, +5 chest), protocol 'hrac' (random start). The manager
+# proposes subgoals in the state space every k steps; the low level is rewarded for reaching one
+# within 0.5 (the seed's appendix C.3). Values are HRAC's discrete/main.py defaults unless a
+# comment says otherwise. Differences kept (experiments/keychest/README.md):
+#   - low level: HRAC's is an on-policy A2C trained once per episode on that episode; here the
+#     off-policy goal-conditioned double DQN of learning/dqn_agent.h (epsilon-greedy, as the
+#     seed's C.2), with HRAC's sizes, rate and discount, reward 0/-1 in place of 1/0.
+#   - manager: HRAC's proposes absolute goals sigmoid(.) * (rows, cols) over (row, col) alone; this
+#     one proposes a subgoal relative to the agent's state within +-hrac.scale, over (row, col,
+#     has_key); HRAC's n_noisy_goals=20 adjacency-filtered proposals are not implemented.
+#   - evaluation acts greedily (HRAC samples the A2C policy at test time too).
+env: keychest
+env_protocol: hrac
+seed: 0
+high_level: learned
+total_steps: 2000000        # agent.py: total_training_frames 2000000 for KeyChest
+train:
+  warmup_steps: 50000       # main.py r_init_steps 50000: random-action steps before training (counted frames)
+  random_eps: 0             # exploration is the learner's own (low.dqn.epsilon)
+  updates_per_step: 1.0     # choice: one DQN batch per env step, at the episode's end
+  update_schedule: episode  # agent.py trains both levels once per episode, after it
+  end_on_success: true      # env.py: opening the chest ends the episode
+  eval_interval: 10000
+  eval_episodes: 10         # main.py eval_episodes 50 every 50 episodes; fewer here for time
+  final_eval_episodes: 50
+  checkpoint_interval: 50000
+  graph_interval: 10000
+low:
+  algo: dqn
+  bottleneck: true
+  relative_goal: false      # discrete/model.py: the controller sees the whole state and the goal
+  actor_critic:
+    hidden: [300, 300]      # main.py hidden_dim 300 (model.py: two hidden layers)
+    critic_lr: 0.0001       # main.py ctrl_lr
+    gamma: 0.99             # main.py ctrl_discount
+    batch_size: 64          # choice (HRAC's A2C uses the whole episode); man_batch_size's value
+    tau: 0.005              # choice: Polyak target (A2C has no target network)
+    critic_loss: mse        # A2C's value loss is the squared advantage
+    critic_weight_decay: 0
+  dqn:
+    epsilon: 0.1            # choice (seed C.2: epsilon-greedy)
+    double_q: true
+  vq:
+    groups: 2
+    codes: 32
+    group_dim: 4
+replay:
+  capacity: 1000000
+  goal_source: subgoal      # the controller is rewarded for reaching the manager's subgoal,
+  her_strategy: none        # without HER (agent.py train_low_level_a2c)
+graph:                      # built in every run, so `dgrl eval --high-level graph` works too
+  window: 10
+  edge_cost: mean_steps
+hrac:
+  k: 10                     # main.py manager_propose_freq
+  scale: 10                 # choice: +-10 cells (HRAC: absolute over the whole 13x17 grid; k=10 steps reach 10 cells)
+  scale_extra: 1.0          # choice: has_key may be asked for either way (HRAC's goal has no has_key)
+  reward_scale: 1.0         # main.py man_rew_scale
+  hidden: [300, 300]        # main.py hidden_dim
+  actor_lr: 0.0001          # main.py man_act_lr
+  critic_lr: 0.001          # main.py man_crit_lr
+  critic_weight_decay: 0    # main.py weight_decay_critic
+  gamma: 0.99               # main.py man_discount
+  tau: 0.001                # main.py man_soft_sync_rate
+  batch_size: 64            # main.py man_batch_size
+  policy_delay: 2           # main.py man_policy_update_freq (agent.py: the policy loss every 2nd update)
+  target_noise: 0           # agent.py train_high_level: actor_h_tgt(next_states, explore_sigma=0.)
+  target_noise_clip: 0
+  explore_noise: 5.0        # main.py man_noise_sigma
+  buffer: 20000             # main.py man_buffer_size
+  updates_per_proposal: 1   # agent.py: max(steps // k, 1) manager updates per episode
+  correction: false         # discrete/agent.py has no off-policy correction
+  adjacency: true
+  adj_hidden: 128           # main.py r_hidden_dim
+  adj_embedding: 32         # main.py r_embedding_dim
+  adj_lr: 0.0002            # main.py lr_r
+  adj_epochs: 25            # main.py r_training_epochs (r_init_epochs 50 for the first: not kept)
+  adj_batch: 64             # main.py r_batch_size
+  adj_pairs_per_epoch: 0    # metric.py train_anet: every pair of the states seen
+  adj_interval: 50000       # main.py r_training_freq (and r_init_steps)
+  adj_cell: 1.0             # agent.py update_adj_mat rounds (row, col) to integers
+  adj_margin_pos: 1.0       # main.py r_margin_pos
+  adj_margin_neg: 1.2       # main.py r_margin_neg
+  adj_coeff: 20             # main.py goal_loss_coeff
+  adj_wait_for_training: false  # agent.py trains the adjacency net before the manager starts
