@@ -1,6 +1,7 @@
 #include "learning/actor_critic.h"
 
 #include "core/error.h"
+#include "learning/threads.h"
 
 namespace dgrl {
 
@@ -25,16 +26,24 @@ torch::Tensor ActorCritic::min_q(const torch::Tensor& in) {
 }
 
 torch::Tensor ActorCritic::min_q_target(const torch::Tensor& in) {
-  return torch::min(q1_t->forward(in), q2_t->forward(in));
+  torch::Tensor a, b;
+  run_pair([&] { a = q1_t->forward(in); }, [&] { b = q2_t->forward(in); });
+  return torch::min(a, b);
 }
 
 ActorCritic::Regression ActorCritic::regress(const torch::Tensor& in, const torch::Tensor& y,
                                              bool huber) {
   Regression r;
-  r.q1 = q1->forward(in);
-  auto c2 = q2->forward(in);
-  r.loss = huber ? torch::smooth_l1_loss(r.q1, y) + torch::smooth_l1_loss(c2, y)
-                 : torch::mse_loss(r.q1, y) + torch::mse_loss(c2, y);
+  auto loss = [&](const torch::Tensor& q) {
+    return huber ? torch::smooth_l1_loss(q, y) : torch::mse_loss(q, y);
+  };
+  torch::Tensor c2;
+  run_pair([&] { r.l1 = loss(r.q1 = q1->forward(in)); },
+           [&] { r.l2 = loss(c2 = q2->forward(in)); });
+  r.loss = r.l1 + r.l2;
+  // Without a gradient into the input, the two critics' graphs share no node: each backward
+  // can run on its own thread (Parts::step_critic).
+  r.split = !in.requires_grad() && !y.requires_grad();
   return r;
 }
 
@@ -98,6 +107,17 @@ bool ActorCriticAgent::Parts::tensors_of(const Batch& batch, BatchTensors* b, Up
 
 bool ActorCriticAgent::Parts::step_critic(const torch::Tensor& critic_loss,
                                           const GoalFeatures::Pass& p, UpdateStats* st) {
+  return step_critic(critic_loss, nullptr, p, st);
+}
+
+bool ActorCriticAgent::Parts::step_critic(const ActorCritic::Regression& r,
+                                          const GoalFeatures::Pass& p, UpdateStats* st) {
+  return step_critic(r.loss, r.split ? &r : nullptr, p, st);
+}
+
+bool ActorCriticAgent::Parts::step_critic(const torch::Tensor& critic_loss,
+                                          const ActorCritic::Regression* split,
+                                          const GoalFeatures::Pass& p, UpdateStats* st) {
   // A non-finite loss or gradient skips the optimizer steps, so the networks keep their last
   // finite values and the caller decides (stop or roll back) with the state still usable.
   FusedAdam& ae_opt = *goals->ae.opt;
@@ -107,10 +127,16 @@ bool ActorCriticAgent::Parts::step_critic(const torch::Tensor& critic_loss,
   if (!st->nonfinite.empty()) return false;
   ac.critic_opt->zero_grad();
   ae_opt.zero_grad();
-  if (p.train)
+  if (split) {
+    // The sum's backward hands each loss a gradient of exactly 1, so the critics' backward
+    // passes on their own threads, then the quantizer's, give the sum's gradients bit for bit.
+    run_pair([&] { split->l1.backward(); }, [&] { split->l2.backward(); });
+    if (p.train) p.loss.backward();
+  } else if (p.train) {
     (critic_loss + p.loss).backward();
-  else
+  } else {
     critic_loss.backward();
+  }
   if (!ac.critic_opt->grads_finite()) st->nonfinite = "critic gradient";
   if (p.train && st->nonfinite.empty() && !ae_opt.grads_finite())
     st->nonfinite = "quantizer gradient";

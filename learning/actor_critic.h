@@ -44,9 +44,12 @@ struct ActorCritic {
   torch::Tensor min_q_target(const torch::Tensor& in);
   // The twin critics' regression onto the TD target y at inputs `in`: MSE, or with huber
   // SmoothL1 (beta 1, HRAC's controller, which bounds the gradient of large TD errors), summed
-  // over both critics; q1 holds Q1(in) for the statistics.
+  // over both critics; q1 holds Q1(in) for the statistics. The two critics run side by side
+  // with two compute threads (run_pair).
   struct Regression {
     torch::Tensor loss, q1;
+    torch::Tensor l1, l2;  // each critic's share of loss
+    bool split = false;    // no gradient reaches `in` or y: l1's and l2's graphs are disjoint
   };
   Regression regress(const torch::Tensor& in, const torch::Tensor& y, bool huber);
   // Polyak steps of the critics' targets, and of the actor's
@@ -96,6 +99,9 @@ struct ActorCriticAgent::Parts {
   // The critics' and the quantizer's step on critic_loss + the pass's loss, each guarded as
   // guarded_step; counts the update. false with st->nonfinite set when it was skipped.
   bool step_critic(const torch::Tensor& critic_loss, const GoalFeatures::Pass& p, UpdateStats* st);
+  // the same for a twin-critic regression, its two backward passes side by side when r.split
+  // (the same gradients as one backward of the sum)
+  bool step_critic(const ActorCritic::Regression& r, const GoalFeatures::Pass& p, UpdateStats* st);
   // the actor's guarded step; keeps its loss as last_actor_loss
   bool step_actor(const torch::Tensor& actor_loss, UpdateStats* st);
   // The update's end: dead-code restarts when due, and the statistics every learner reports
@@ -113,6 +119,10 @@ struct ActorCriticAgent::Parts {
   // turns them into one line) or, for a tag of another learner, check_tag's dgrl::Error.
   void save(torch::serialize::OutputArchive& ar, bool policy_only) const;
   void load(torch::serialize::InputArchive& ar, const std::string& source);
+
+ private:
+  bool step_critic(const torch::Tensor& critic_loss, const ActorCritic::Regression* split,
+                   const GoalFeatures::Pass& p, UpdateStats* st);
 
  protected:
   // What a learner adds to the archive: a tag written first and checked first on load (which

@@ -309,7 +309,7 @@ UpdateStats RISAgent::update(const Batch& batch, Rng& rng) {
   }
   const auto critic =
       m.ac.regress(torch::cat({obs, feat.at, b.act}, 1), y, t.critic_loss == CriticLoss::kHuber);
-  if (!m.step_critic(critic.loss, pass, &st)) return st;
+  if (!m.step_critic(critic, pass, &st)) return st;
 
   // Actor, every update (SAC and RIS have no policy delay), on a reparameterized a ~ pi(s, g).
   torch::Tensor logp;

@@ -118,7 +118,7 @@ UpdateStats TD3Agent::update(const Batch& batch, Rng& rng) {
   // HRAC's controller regresses with SmoothL1; plain TD3 with MSE
   const auto critic =
       m.ac.regress(torch::cat({b.obs, feat.at, b.act}, 1), y, t.critic_loss == CriticLoss::kHuber);
-  if (!m.step_critic(critic.loss, pass, &st)) return st;
+  if (!m.step_critic(critic, pass, &st)) return st;
 
   if (m.updates % t.policy_delay == 0) {
     FrozenParams critic_fixed(*m.ac.q1);  // the actor's loss reaches q1's weights for nothing

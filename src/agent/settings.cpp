@@ -131,7 +131,8 @@ ConfigSchema make_schema(RunConfig* c) {
   s.add("train.fault_nan_step", &t.fault_nan_step, "testing aid: NaN observation at this step", 0,
         1LL << 40);
   s.add("train.threads", &t.threads,
-        "OpenBLAS threads of this run's updates (libtorch stays at one)", 1, 64);
+        "threads of this run's updates: 2 runs the twin critics side by side, same numbers as 1", 1,
+        2);
 
   LowLevelSettings& l = c->low;
   s.add("low.algo", &l.algo,

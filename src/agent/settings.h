@@ -65,10 +65,9 @@ struct TrainSettings {
   // Testing aid: poison the observation of this env step with a NaN, once per process (0: off).
   // It exercises the guard above with a real training loop.
   long long fault_nan_step = 0;
-  // Compute threads of this run (OpenBLAS's, for the updates' matrix products; libtorch's own
-  // pool stays at one: learning/threads.h): 1 leaves the other cores to other runs; more split
-  // the products over the cores of a machine the run has to itself. Reproducible for a fixed
-  // count; another count changes the last bits of the products, so it is part of the config.
+  // Compute threads of this run's updates (learning/threads.h): 1 leaves the other core to another
+  // run; 2, for a run with the machine to itself, computes the twin critics and their targets on
+  // two threads at once. Each product stays on one thread, so 2 gives 1's numbers bit for bit.
   int threads = 1;
 };
 

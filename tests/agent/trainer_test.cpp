@@ -279,18 +279,25 @@ TEST(Trainer, AStopRequestCheckpointsAfterTheEpisodeAndResumesExactly) {
   EXPECT_EQ(tensorboard_rows(a), tensorboard_rows(b));
 }
 
-TEST(Trainer, TwoComputeThreadsReproduceTheirOwnRunAndAreReleasedAfterIt) {
-  RunConfig c = tiny_config();
-  c.train.threads = 2;
-  std::string a = fresh_dir("threads2_a"), b = fresh_dir("threads2_b");
-  { start_run(c, a)->run(); }
-  EXPECT_EQ(compute_threads(), 2);  // the run set them
-  { start_run(c, b)->run(); }
-  EXPECT_EQ(learning_rows(a), learning_rows(b));  // same seed, build and thread count
-  c.train.threads = 1;
-  { start_run(c, fresh_dir("threads1"))->run(); }
-  EXPECT_EQ(compute_threads(), 1);  // each run sets its own count
+// Two compute threads run the twin critics side by side; each product stays on one thread, so
+// the run learns exactly what one thread's does, with the bottleneck and without.
+TEST(Trainer, TwoComputeThreadsGiveOneThreadsNumbers) {
+  for (bool bottleneck : {true, false}) {
+    RunConfig c = tiny_config();
+    c.low.bottleneck = bottleneck;
+    c.train.threads = 2;
+    const std::string tag = bottleneck ? "_vq" : "_raw";
+    std::string a = fresh_dir("threads2_a" + tag), b = fresh_dir("threads1" + tag);
+    { start_run(c, a)->run(); }
+    EXPECT_EQ(compute_threads(), 2);  // the run set them
+    c.train.threads = 1;
+    { start_run(c, b)->run(); }
+    EXPECT_EQ(compute_threads(), 1);  // each run sets its own count
+    EXPECT_GT(learning_rows(a).size(), 2u);
+    EXPECT_EQ(learning_rows(a), learning_rows(b)) << "bottleneck " << bottleneck;
+  }
   EXPECT_THROW(set_compute_threads(0), Error);
+  EXPECT_THROW(set_compute_threads(3), Error);
 }
 
 }  // namespace
