@@ -3,7 +3,7 @@
 # (train.threads=1, then 2), one after the other on an otherwise idle machine, with one binary and
 # one OpenBLAS kernel set. Writes runs/cores/<name> and prints each run's wall clock and where it
 # went; experiments/cores_1m/README.md is the write-up.
-#   DGRL=runs/bin/dgrl-X experiments/scripts/cores_1m.sh [SEED] [THREADS...]
+#   DGRL=runs/bin/dgrl-X [TAG=_name] experiments/scripts/cores_1m.sh [SEED] [THREADS...]
 # PAUSE="PID ..." stops those processes while it runs (kill -STOP) and continues them after.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -18,7 +18,7 @@ core=${OPENBLAS_CORETYPE:-}
 export OPENBLAS_CORETYPE=$core
 mkdir -p runs/cores
 for t in "${threads[@]}"; do
-  run=runs/cores/threads${t}_s$seed
+  run=runs/cores/threads${t}${TAG:-}_s$seed
   echo "$(date -u +%FT%TZ) $run: $("$dgrl" --version) OPENBLAS_CORETYPE=$core load $(cut -d' ' -f1-3 /proc/loadavg)"
   if [[ -f $run/final_eval.json ]]; then
     echo "$run: finished already"
