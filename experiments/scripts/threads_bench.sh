@@ -21,7 +21,7 @@ ups() { python3 -c 'import json,sys; print(json.load(sys.stdin)["updates_per_s"]
   echo "- command: \`experiments/scripts/threads_bench.sh\` (REPS=$reps), $(date -u +%F)"
   echo "- commit: $(git rev-parse --short HEAD)$(git diff --quiet HEAD -- learning src || echo ' (with uncommitted changes)')"
   echo "- machine: $(nproc --all) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs), OPENBLAS_CORETYPE=$core; other runs stopped while it ran"
-  echo "- C++: \`dgrl bench update --threads T\` (T OpenBLAS threads, one libtorch thread);"
+  echo "- C++: \`dgrl bench update --threads T\` (train.threads T: at 2 the twin critics run side by side, each product on one OpenBLAS thread; Adam kernel $(build/bin/dgrl bench update --iters 1 --json | python3 -c 'import json,sys; print(json.load(sys.stdin)["adam_kernel"])'));"
   echo "  Python: \`OPENBLAS_NUM_THREADS=T td3_update.py --threads 1\`; medians of $reps alternating runs"
   echo
   echo "| hidden | batch | bottleneck | C++ 1 thread | C++ 2 threads | 2 / 1 | Python 1 | Python 2 | C++ / Python at 1 |"
