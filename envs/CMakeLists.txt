@@ -3,6 +3,7 @@ dgrl_library(envs SOURCES
   ant_maze.cpp
   ant_maze_mjcf.cpp
   ant_tasks.cpp
+  arm_distractors.cpp
   gl_context.cpp
   glyphs.cpp
   grid_picture.cpp

@@ -6,8 +6,11 @@
 
 namespace dgrl {
 
-// The cameras RenderSettings::camera names: "top" | "track".
-inline bool valid_render_camera(const std::string& c) { return c == "top" || c == "track"; }
+// The cameras RenderSettings::camera names: "top" | "track" | "model:NAME" (a camera the model
+// defines, by its name).
+inline bool valid_render_camera(const std::string& c) {
+  return c == "top" || c == "track" || (c.rfind("model:", 0) == 0 && c.size() > 6);
+}
 
 // Throws dgrl::Error naming `who` unless the frame is 1..4096 pixels wide and high.
 inline void check_frame_size(const std::string& who, int w, int h) {

@@ -16,7 +16,7 @@ ImageObsEnv::ImageObsEnv(std::unique_ptr<GoalEnv> inner, ImageObsSettings settin
   }
   check_frame_size("ImageObsEnv " + inner_->spec().name, settings_.width, settings_.height);
   if (!valid_render_camera(settings_.camera)) {
-    throw Error("ImageObsEnv: camera '" + settings_.camera + "' is unknown (valid: top, track)");
+    throw Error("ImageObsEnv: camera '" + settings_.camera + "' is unknown (valid: top, track, model:NAME)");
   }
   spec_ = inner_->spec();
   const int pixels = settings_.width * settings_.height * 3;

@@ -211,7 +211,7 @@ Renderer::Renderer(RenderSettings settings) : settings_(std::move(settings)) {
   check_frame_size("render settings", settings_.width, settings_.height);
   if (!valid_render_camera(settings_.camera)) {
     throw Error("render settings: camera '" + settings_.camera +
-                "' is unknown (valid: top, track)");
+                "' is unknown (valid: top, track, model:NAME)");
   }
   if (!(settings_.track_distance >= 0) || !std::isfinite(settings_.track_elevation) ||
       settings_.plane_grid < 0)
@@ -244,6 +244,12 @@ std::vector<uint8_t> Renderer::render(const mjModel_* model, mjData_* data,
     r.cam.distance = r.top_distance;
     r.cam.azimuth = 90;  // image up = +y, right = +x
     r.cam.elevation = -90;
+  } else if (s.camera.rfind("model:", 0) == 0) {
+    const std::string name = s.camera.substr(6);
+    const int id = mj_name2id(model, mjOBJ_CAMERA, name.c_str());
+    if (id < 0) throw Error("render settings: the model has no camera '" + name + "'");
+    r.cam.type = mjCAMERA_FIXED;
+    r.cam.fixedcamid = id;
   } else {
     const int body = track_body >= 0 && track_body < model->nbody ? track_body
                      : model->nbody > 1                           ? 1

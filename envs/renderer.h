@@ -32,7 +32,9 @@ struct RenderSettings {
   //        wall tops (the whole maze in view whatever the aspect);
   // "track": follows the agent body (MujocoEnv::agent_body, or body 1 for a bare model) from
   //        behind (-y) and above, at track_elevation degrees, aimed at its centre of mass (no
-  //        smoothing: a frame depends on the current state only).
+  //        smoothing: a frame depends on the current state only);
+  // "model:NAME": the camera NAME of the model (mjCAMERA_FIXED; render() throws dgrl::Error when
+  //        the model has no camera of that name).
   std::string camera = "top";
   double track_distance = 0;     // metres from the agent; 0: 8x the agent's size, at least 4
   double track_elevation = -50;  // degrees (negative: looking down)

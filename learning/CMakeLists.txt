@@ -8,8 +8,10 @@ dgrl_library(learning SOURCES
   adam.cpp
   adam_kernel.cpp
   adam_kernel_generic.cpp
+  distractor_model.cpp
   dqn_agent.cpp
   factor_autoencoder.cpp
+  frame_codec.cpp
   goal_autoencoder.cpp
   goal_features.cpp
   goal_quantizer.cpp
@@ -19,6 +21,7 @@ dgrl_library(learning SOURCES
   low_level.cpp
   nets.cpp
   pixel_dqn_agent.cpp
+  probes.cpp
   replay_buffer.cpp
   ris_agent.cpp
   td3_agent.cpp

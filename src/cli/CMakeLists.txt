@@ -8,6 +8,7 @@ add_executable(dgrl
   compare.cpp
   curves.cpp
   demo.cpp
+  demo_distractors.cpp
   graph_codes.cpp
   graph_export.cpp
   graph_stats.cpp

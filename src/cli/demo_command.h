@@ -3,6 +3,7 @@
 // dgrl::Error for bad input (main turns it into one line and exit code 2).
 #include <cstdint>
 #include <string>
+#include <utility>
 
 namespace CLI {
 class App;
@@ -29,5 +30,34 @@ int demo_factorization(const DemoFactorizationCommand& c);
 
 // Registers `demo` on the app with its `factorization` verb bound to c; returns the verb.
 CLI::App* add_demo_command(CLI::App& app, DemoFactorizationCommand& c);
+
+// dgrl demo distractors-data --out DIR [--samples N] [--seed S] [--px P] [--pictures K]
+// The simulated arm-among-distractors data set (envs/arm_distractors.h) into DIR (whole or
+// absent); --pictures writes the first K samples' frames and clean frames as PNGs beside it.
+struct DemoDistractorsDataCommand {
+  std::string out;
+  int samples = 14000;
+  uint64_t seed = 0;
+  int px = 48;
+  int pictures = 0;
+};
+int demo_distractors_data(const DemoDistractorsDataCommand& c);
+
+// dgrl demo distractors --data DIR --model M --out DIR [--steps N] [--seed S] [--json]
+// One representation of the distractors study (src/agent/distractors_study.h) into DIR:
+// result.json, curve.csv and (autoencoder_dgrl) swap.png, each written atomically.
+struct DemoDistractorsCommand {
+  std::string data, model = "inverse_dgrl", out;
+  int steps = 3000;
+  uint64_t seed = 0;
+  int probe_steps = 1500, decoder_probe_steps = 1500;
+  bool json = false;
+};
+int demo_distractors(const DemoDistractorsCommand& c);
+
+// Registers the two verbs on `demo` (add_demo_command's parent); returns them.
+std::pair<CLI::App*, CLI::App*> add_distractors_commands(CLI::App& demo,
+                                                         DemoDistractorsDataCommand& data,
+                                                         DemoDistractorsCommand& study);
 
 }  // namespace dgrl::cli

@@ -392,6 +392,10 @@ int main(int argc, char** argv) {
 
   cli::DemoFactorizationCommand demo_fact;
   auto* demo_factc = cli::add_demo_command(app, demo_fact);
+  cli::DemoDistractorsDataCommand demo_dd;
+  cli::DemoDistractorsCommand demo_ds;
+  auto [demo_ddc, demo_dsc] =
+      cli::add_distractors_commands(*app.get_subcommand("demo"), demo_dd, demo_ds);
 
   auto* envs = app.add_subcommand("envs", "list the registered tasks and their protocols");
   bool envs_json = false;
@@ -427,6 +431,8 @@ int main(int argc, char** argv) {
     if (*plotc) return cli::plot(pc);
     if (*renderc) return cli::render(render_cmd);
     if (*demo_factc) return cli::demo_factorization(demo_fact);
+    if (*demo_ddc) return cli::demo_distractors_data(demo_dd);
+    if (*demo_dsc) return cli::demo_distractors(demo_ds);
     if (*brender) return cli::bench_render(bench_render_cmd);
     if (*bhrac) return cli::bench_hrac(bhrac_opts);
     if (*bblas) return cli::bench_blas(bblas_opts, self_exe(argv[0]));
