@@ -109,44 +109,58 @@ DistractorsStudyResult run_distractors_study(
   r.train_seconds = seconds_since(t0);
 
   const auto t1 = std::chrono::steady_clock::now();
-  std::vector<int> all(n);
-  for (int t = 0; t < n; ++t) all[t] = t;
-  const std::vector<float> x = model.represent(data.frames.data(), all);
+  // The probes learn and are scored on the held-out blocks alone, which the representation never
+  // saw: every other held-out sample trains them, the rest scores them. Both halves then share
+  // the held-out blocks' video scenes, so that a representation that keeps the screen lets a
+  // probe read the time from it (a scene the probe never saw says nothing about its time).
+  std::vector<int> ptrain, ptest;
+  for (size_t i = 0; i < test.size(); ++i) (i % 2 == 0 ? ptrain : ptest).push_back(int(i));
+  const std::vector<float> x = model.represent(data.frames.data(), test);
   const int dim = model.latent_dim();
   std::vector<int> cell(data.cell.begin(), data.cell.end());
-  r.state_accuracy = probe_accuracy(x, dim, cell, ArmDistractors::kCells, train, test, s.probe,
+  auto rows_of = [&](const std::vector<int>& f) {  // a per-sample label, in the rows of x
+    std::vector<int> out(test.size());
+    for (size_t i = 0; i < test.size(); ++i) out[i] = f[test[i]];
+    return out;
+  };
+  const std::vector<int> cell_x = rows_of(cell);
+  r.state_accuracy = probe_accuracy(x, dim, cell_x, ArmDistractors::kCells, ptrain, ptest, s.probe,
                                     derive_seed(s.seed, "probe cell"));
-  r.state_chance = commonest_share(cell, test, ArmDistractors::kCells);
-  std::vector<float> time(n);
-  for (int t = 0; t < n; ++t) time[t] = float(t) / float(n);
-  r.temporal_noise = probe_r2(x, dim, time, train, test, s.probe, derive_seed(s.seed, "probe t"));
+  r.state_chance = commonest_share(cell_x, ptest, ArmDistractors::kCells);
+  std::vector<float> time(test.size());
+  for (size_t i = 0; i < test.size(); ++i) time[i] = float(test[i]) / float(n);
+  r.temporal_noise = probe_r2(x, dim, time, ptrain, ptest, s.probe, derive_seed(s.seed, "probe t"));
   const int lamps = data.settings.lamps;
   std::vector<std::vector<int>> lamp(lamps, std::vector<int>(n));
   for (int l = 0; l < lamps; ++l) {
     for (int t = 0; t < n; ++t) lamp[l][t] = data.lamp[size_t(t) * lamps + l];
-    r.lamp_accuracy += probe_accuracy(x, dim, lamp[l], ArmDistractors::kLampColours, train, test,
+    const std::vector<int> lamp_x = rows_of(lamp[l]);
+    r.lamp_accuracy += probe_accuracy(x, dim, lamp_x, ArmDistractors::kLampColours, ptrain, ptest,
                                       s.probe, derive_seed(s.seed, "probe lamp")) /
                        lamps;
-    r.lamp_chance += commonest_share(lamp[l], test, ArmDistractors::kLampColours) / lamps;
+    r.lamp_chance += commonest_share(lamp_x, ptest, ArmDistractors::kLampColours) / lamps;
   }
   ProbeSettings dp = s.probe;
   dp.steps = s.decoder_probe_steps;
-  r.image_noise = probe_decoder_mse(x, dim, data.clean.data(), views, px, train, test, dp,
+  const size_t fb = data.frame_bytes();
+  std::vector<uint8_t> clean_x(test.size() * fb);  // the clean frames, in the rows of x
+  for (size_t i = 0; i < test.size(); ++i)
+    std::copy_n(data.clean.data() + size_t(test[i]) * fb, fb, clean_x.data() + i * fb);
+  r.image_noise = probe_decoder_mse(x, dim, clean_x.data(), views, px, ptrain, ptest, dp,
                                     derive_seed(s.seed, "probe clean"));
   {
-    // the mean clean training frame as the prediction of every test frame
-    const size_t fb = data.frame_bytes();
+    // the probes' mean clean training frame as the prediction of every scored frame
     std::vector<double> mean(fb, 0.0);
-    for (int t : train)
-      for (size_t i = 0; i < fb; ++i) mean[i] += data.clean[size_t(t) * fb + i] / 255.0;
-    for (double& v : mean) v /= double(train.size());
+    for (int i : ptrain)
+      for (size_t b = 0; b < fb; ++b) mean[b] += clean_x[size_t(i) * fb + b] / 255.0;
+    for (double& v : mean) v /= double(ptrain.size());
     double sse = 0;
-    for (int t : test)
-      for (size_t i = 0; i < fb; ++i) {
-        const double e = data.clean[size_t(t) * fb + i] / 255.0 - mean[i];
+    for (int i : ptest)
+      for (size_t b = 0; b < fb; ++b) {
+        const double e = clean_x[size_t(i) * fb + b] / 255.0 - mean[b];
         sse += e * e;
       }
-    r.image_noise_mean = sse / (double(test.size()) * double(fb));
+    r.image_noise_mean = sse / (double(ptest.size()) * double(fb));
   }
   if (model.groups() > 0) {
     const auto codes = model.codes(data.frames.data(), test);

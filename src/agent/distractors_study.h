@@ -15,9 +15,10 @@
 // picture: two images, their reconstructions, and the first one's codes with one group's code
 // taken from the second, for every group.
 //
-// Split: blocks of block samples in time; every fifth block (blocks 4, 9, ...) is the test part,
-// so that test samples are interleaved with training ones in time but never adjacent to them.
-// Inverse-model pairs (t, t + k) stay inside a training block.
+// Split: blocks of block samples in time; every fifth block (blocks 4, 9, ...) is held out of the
+// representation's training, so that held-out samples are interleaved with training ones in time
+// but never adjacent to them; inverse-model pairs (t, t + k) stay inside a training block. The
+// probes use the held-out samples alone: every other one trains them, the others score them.
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -52,7 +53,7 @@ struct DistractorsStudyPoint {
 
 struct DistractorsStudyResult {
   DistractorsStudySettings settings;
-  int train_samples = 0, test_samples = 0;
+  int train_samples = 0, test_samples = 0;      // the representation's; the probes halve the test
   double state_accuracy = 0, state_chance = 0;  // chance: the commonest test cell's share
   double image_noise = 0;                       // clean-frame decoder MSE per pixel channel
   double image_noise_mean = 0;  // the same for predicting the mean clean training frame
