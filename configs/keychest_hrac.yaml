@@ -48,13 +48,15 @@ replay:
   capacity: 1000000
   goal_source: subgoal      # the controller is rewarded for reaching the manager's subgoal,
   her_strategy: none        # without HER (agent.py train_low_level_a2c)
+  reach_dims: 2             # agent.py compute_goal_reaching_reward: next_state[:2] (row, col)
+  reach_per_component: true # agent.py: |diff| <= 0.5 on each of row and col
 graph:                      # built in every run, so `dgrl eval --high-level graph` works too
   window: 10
   edge_cost: mean_steps
 hrac:
   k: 10                     # main.py manager_propose_freq
   scale: 10                 # choice: +-10 cells (HRAC: absolute over the whole 13x17 grid; k=10 steps reach 10 cells)
-  scale_extra: 1.0          # choice: has_key may be asked for either way (HRAC's goal has no has_key)
+  scale_extra: 1.0e-6       # agent.py goal_dim 2: HRAC's goal is (row, col); has_key stays the state's
   reward_scale: 1.0         # main.py man_rew_scale
   hidden: [300, 300]        # main.py hidden_dim
   actor_lr: 0.0001          # main.py man_act_lr
@@ -67,6 +69,8 @@ hrac:
   target_noise: 0           # agent.py train_high_level: actor_h_tgt(next_states, explore_sigma=0.)
   target_noise_clip: 0
   explore_noise: 5.0        # main.py man_noise_sigma
+  noisy_goals: 20           # main.py n_noisy_goals, agent.py sample_adjacent_subgoal
+  clamp_goals: true         # model.py HighLevelActorNet: the goal clamped to the grid
   buffer: 20000             # main.py man_buffer_size
   updates_per_proposal: 1   # agent.py: max(steps // k, 1) manager updates per episode
   correction: false         # discrete/agent.py has no off-policy correction

@@ -1,5 +1,6 @@
 #include "core/goal_env.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -8,13 +9,20 @@
 namespace dgrl {
 
 double goal_reward(const EnvSpec& spec, const double* achieved, const double* desired) {
-  double d2 = 0;
-  for (int k = 0; k < spec.goal_dim; ++k) {
+  return goal_reward(spec, achieved, desired, 0, false);
+}
+
+double goal_reward(const EnvSpec& spec, const double* achieved, const double* desired, int dims,
+                   bool per_component) {
+  const int n = dims > 0 && dims < spec.goal_dim ? dims : spec.goal_dim;
+  double d2 = 0, worst = 0;
+  for (int k = 0; k < n; ++k) {
     double e = achieved[k] - desired[k];
     d2 += e * e;
+    worst = std::max(worst, std::abs(e));
   }
   double d = std::sqrt(d2);
-  if (spec.sparse_reward) return d <= spec.success_threshold ? 0.0 : -1.0;
+  if (spec.sparse_reward) return (per_component ? worst : d) <= spec.success_threshold ? 0.0 : -1.0;
   return -d;
 }
 

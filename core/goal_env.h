@@ -112,6 +112,11 @@ class GoalEnv {
 
 // Reward of one (achieved, desired) pair under an EnvSpec's reward definition.
 double goal_reward(const EnvSpec& spec, const double* achieved, const double* desired);
+// The same reward with another reach test: only the first `dims` components (0: all), and
+// either the Euclidean distance or every component on its own (per_component) against
+// spec.success_threshold. Dense rewards stay -(Euclidean distance over those components).
+double goal_reward(const EnvSpec& spec, const double* achieved, const double* desired, int dims,
+                   bool per_component);
 
 // The action index of a discrete env's action (EnvSpec::num_actions > 0): action[0] as an int.
 // Throws dgrl::Error naming the env when the action is not one integral value in

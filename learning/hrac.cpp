@@ -38,16 +38,54 @@ bool HRACManager::adjacency_due() const {
   return impl_->s.adjacency && impl_->pending_states >= impl_->s.adj_interval;
 }
 
-Vec HRACManager::propose(const double* obs, const double* goal, Rng* explore) const {
+Vec HRACManager::propose(const double* obs, const double* goal, const double* achieved,
+                         Rng* explore) const {
   torch::NoGradGuard no_grad;
   Impl& m = *impl_;
   auto sg =
       m.pi(m.ac.actor, m.norm_obs(to_tensor(obs, 1, m.od)), m.norm_goal(to_tensor(goal, 1, m.gd)))
           .contiguous();
-  Vec out(sg.data_ptr<float>(), sg.data_ptr<float>() + m.gd);
-  if (explore)
+  const Vec base(sg.data_ptr<float>(), sg.data_ptr<float>() + m.gd);
+  // the absolute subgoal inside the goal space's bounds
+  auto clamp_abs = [&](Vec& rel) {
+    if (!m.s.clamp_goals || !achieved) return;
     for (int i = 0; i < m.gd; ++i)
-      out[i] = std::clamp(out[i] + m.s.explore_noise * explore->normal(), -m.scale[i], m.scale[i]);
+      rel[i] =
+          std::clamp(achieved[i] + rel[i], m.spec.goal_low[i], m.spec.goal_high[i]) - achieved[i];
+  };
+  auto noisy = [&] {
+    Vec v = base;
+    for (int i = 0; i < m.gd; ++i)
+      v[i] = std::clamp(v[i] + m.s.explore_noise * explore->normal(), -m.scale[i], m.scale[i]);
+    clamp_abs(v);
+    return v;
+  };
+  Vec out = base;
+  if (!explore) {
+    clamp_abs(out);
+  } else if (m.s.noisy_goals > 0 && achieved && adjacency_trained()) {
+    const int n = m.s.noisy_goals;
+    std::vector<Vec> cand;
+    std::vector<double> rows(static_cast<size_t>(n + 1) * m.gd);
+    for (int i = 0; i < m.gd; ++i) rows[i] = achieved[i];
+    for (int c = 0; c < n; ++c) {
+      cand.push_back(noisy());
+      for (int i = 0; i < m.gd; ++i) rows[(c + 1) * m.gd + i] = achieved[i] + cand.back()[i];
+    }
+    auto e = m.embed(to_tensor(rows.data(), n + 1, m.gd));
+    auto d = (e.narrow(0, 1, n) - e.narrow(0, 0, 1)).pow(2).sum(1).sqrt().contiguous();
+    const double within = 0.5 * (m.s.adj_margin_pos + m.s.adj_margin_neg);
+    std::vector<int> kept;
+    for (int c = 0; c < n; ++c)
+      if (d.data_ptr<float>()[c] < within) kept.push_back(c);
+    if (kept.empty()) {
+      clamp_abs(out);
+    } else {
+      out = cand[kept[explore->index(kept.size())]];
+    }
+  } else {
+    out = noisy();
+  }
   return out;
 }
 

@@ -45,19 +45,29 @@ struct HRACSettings {
   // Deviation from HRAC, off by default: target_noise and its clip are fractions of the scale
   // (0.2 x 10 = 2.0 on AntMaze) rather than world units.
   bool target_noise_scaled = false;
-  double explore_noise = 1.0;      // Gaussian exploration std of proposals (world units)
-  double reward_scale = 0.1;       // man_rew_scale (0.1 AntMaze/AntPush/AntFall, 1 sparse)
-  long long buffer = 200000;       // manager transitions kept
-  int updates_per_proposal = 1;    // manager updates per k env steps
-  bool correction = true;          // HIRO off-policy correction
-  int correction_samples = 10;     // Gaussian candidates (plus the original and the difference)
+  double explore_noise = 1.0;  // Gaussian exploration std of proposals (world units)
+  // HRAC's discrete agent (agent.py sample_adjacent_subgoal, main.py n_noisy_goals 20): in
+  // training, draw this many noisy proposals, keep those whose adjacency embedding lies within
+  // (adj_margin_pos + adj_margin_neg) / 2 of the achieved goal's, take one of them uniformly, or
+  // the noise-free proposal when none is kept. Only once the adjacency network has trained.
+  // 0: one noisy proposal, unfiltered (HRAC's continuous agent).
+  int noisy_goals = 0;
+  // HRAC's discrete agent clamps its absolute goal to the grid (model.py): the absolute subgoal
+  // (achieved + relative) is clamped to the goal space's bounds, noise included. false: the
+  // relative bound alone (HRAC's continuous agent).
+  bool clamp_goals = false;
+  double reward_scale = 0.1;     // man_rew_scale (0.1 AntMaze/AntPush/AntFall, 1 sparse)
+  long long buffer = 200000;     // manager transitions kept
+  int updates_per_proposal = 1;  // manager updates per k env steps
+  bool correction = true;        // HIRO off-policy correction
+  int correction_samples = 10;   // Gaussian candidates (plus the original and the difference)
   // adjacency network
   bool adjacency = true;
-  int adj_hidden = 128;            // 3 hidden layers of this size
-  int adj_embedding = 32;          // embedding size
-  double adj_lr = 2e-4;            // Adam
-  int adj_epochs = 25;             // epochs per (re)training
-  int adj_batch = 64;              // pairs per step
+  int adj_hidden = 128;    // 3 hidden layers of this size
+  int adj_embedding = 32;  // embedding size
+  double adj_lr = 2e-4;    // Adam
+  int adj_epochs = 25;     // epochs per (re)training
+  int adj_batch = 64;      // pairs per step
   // 0: every pair i < j of the cells seen so far, shuffled, once per epoch (HRAC's
   // MetricDataset). Deviation when > 0: this many sampled pairs per epoch, half adjacent.
   int adj_pairs_per_epoch = 0;
@@ -102,7 +112,12 @@ class HRACManager {
 
   const HRACSettings& settings() const;
   // Relative subgoal for obs and goal: deterministic, or with exploration noise from rng.
-  Vec propose(const double* obs, const double* goal, Rng* explore) const;
+  // achieved (the achieved goal, goal_dim values; may be null) is what clamp_goals and
+  // noisy_goals need: without it both are off for this proposal.
+  Vec propose(const double* obs, const double* goal, const double* achieved, Rng* explore) const;
+  Vec propose(const double* obs, const double* goal, Rng* explore) const {
+    return propose(obs, goal, nullptr, explore);
+  }
   // Per-dimension bound of the relative subgoal.
   const Vec& scale() const;
 

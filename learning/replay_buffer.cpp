@@ -153,7 +153,8 @@ void ReplayBuffer::fill_row(int i, long long slot, int t, const double* g, Batch
   for (int k = 0; k < gd; ++k) out->goal[i * gd + k] = static_cast<float>(g[k]);
   const double* a = &act_[(static_cast<size_t>(slot) * T_ + t) * ad];
   for (int k = 0; k < ad; ++k) out->action[i * ad + k] = static_cast<float>(a[k]);
-  out->reward[i] = static_cast<float>(goal_reward(spec_, &ag_[(row + t + 1) * gd], g));
+  out->reward[i] = static_cast<float>(goal_reward(
+      spec_, &ag_[(row + t + 1) * gd], g, settings_.reach_dims, settings_.reach_per_component));
 }
 
 std::pair<long long, int> ReplayBuffer::random_transition(Rng& rng) const {

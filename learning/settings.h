@@ -86,6 +86,13 @@ struct ReplaySettings {
   // subgoal, the goal the high level set at that step (HRAC's controller learns to reach the
   // manager's subgoals, rewarded by the task's reward against them).
   GoalSource goal_source = GoalSource::kEpisode;
+  // The goal-reaching reward of replayed transitions (EnvSpec::success_threshold). reach_dims:
+  // compare only the first reach_dims goal components (0: all); HRAC's KeyChest controller is
+  // rewarded for (row, col) and never for has_key. reach_per_component: every compared component
+  // within the threshold (HRAC's compute_goal_reaching_reward) rather than the Euclidean
+  // distance. The env's own success test does not change.
+  int reach_dims = 0;
+  bool reach_per_component = false;
 };
 
 // DQNAgent (learning/dqn_agent.h, algo "dqn"), the discrete-action low level (EnvSpec::num_actions

@@ -111,7 +111,8 @@ void LearnedController::flush() {
 Subgoal LearnedController::subgoal(const GoalObs& obs) {
   if (t_ % manager_.settings().k == 0) {
     flush();
-    Vec rel = manager_.propose(obs.observation.data(), obs.desired_goal.data(), explore_);
+    Vec rel = manager_.propose(obs.observation.data(), obs.desired_goal.data(),
+                               obs.achieved_goal.data(), explore_);
     target_ = obs.achieved_goal;
     for (size_t i = 0; i < target_.size(); ++i) target_[i] += rel[i];
     seg_.obs0 = obs.observation;

@@ -231,6 +231,10 @@ ConfigSchema make_schema(RunConfig* c) {
   s.add("replay.her_future_steps", &r.her_future_steps,
         "future: relabel with a goal at most this many steps later (0: up to the episode end)", 0,
         1000000);
+  s.add("replay.reach_dims", &r.reach_dims,
+        "goal components the reward compares (0: all; HRAC's KeyChest: 2, row and col)", 0, 64);
+  s.add("replay.reach_per_component", &r.reach_per_component,
+        "reward when every compared component is within the threshold (HRAC), not the distance");
   s.add("replay.goal_source", &r.goal_source,
         "goal of a transition that is not relabelled: the episode's, or the high level's subgoal "
         "at that step (HRAC's controller)",
@@ -298,6 +302,11 @@ ConfigSchema make_schema(RunConfig* c) {
   s.add("hrac.buffer", &h.buffer, "manager transitions kept", 1, 1LL << 32);
   s.add("hrac.updates_per_proposal", &h.updates_per_proposal, "manager updates per k env steps", 0,
         1000);
+  s.add("hrac.noisy_goals", &h.noisy_goals,
+        "noisy proposals filtered by the adjacency network (HRAC's discrete agent: 20; 0: off)", 0,
+        1000);
+  s.add("hrac.clamp_goals", &h.clamp_goals,
+        "clamp the absolute subgoal to the goal space (HRAC's discrete agent)");
   s.add("hrac.correction", &h.correction, "HIRO off-policy correction of replayed subgoals");
   s.add("hrac.correction_samples", &h.correction_samples, "Gaussian correction candidates", 0,
         1000);

@@ -39,5 +39,19 @@ TEST(GoalEnv, SpecDefaultsAreContinuousWithGoalRewards) {
   EXPECT_EQ(goal_reward(d, far, goal), -1.0);
 }
 
+TEST(GoalEnv, TheReachTestCanCompareLeadingComponentsEachOnItsOwn) {
+  EnvSpec s = discrete_spec();
+  s.goal_dim = 3;  // (row, col, has_key), as KeyChest
+  const double at[3] = {2, 1, 0}, goal[3] = {2.4, 1.4, 1};
+  EXPECT_EQ(goal_reward(s, at, goal), -1.0);            // Euclidean over all three
+  EXPECT_EQ(goal_reward(s, at, goal, 2, false), -1.0);  // sqrt(0.32) > 0.5
+  EXPECT_EQ(goal_reward(s, at, goal, 2, true), 0.0);    // 0.4 and 0.4, each <= 0.5
+  EXPECT_EQ(goal_reward(s, at, goal, 0, true), -1.0);   // has_key off by 1
+  const double off[3] = {2.6, 1, 0};
+  EXPECT_EQ(goal_reward(s, at, off, 2, true), -1.0);
+  s.sparse_reward = false;
+  EXPECT_DOUBLE_EQ(goal_reward(s, at, goal, 2, true), -std::sqrt(0.32));
+}
+
 }  // namespace
 }  // namespace dgrl

@@ -171,5 +171,45 @@ TEST(HRACPinned, ManagerUpdateGivesThePinnedNumbers) {
   expect_pinned(got, kPinnedManager);
 }
 
+// HRAC's discrete agent: noisy proposals filtered by the adjacency network, and the absolute
+// subgoal clamped to the goal space.
+TEST(HRACManager, NoisyGoalsKeepOnlyAdjacentProposalsAndClampedGoalsStayInTheSpace) {
+  HRACSettings h = settings(0);
+  h.noisy_goals = 20;
+  h.clamp_goals = true;
+  h.explore_noise = 3.0;
+  HRACManager m(spec(), h, 41);
+  Rng rng(42);
+  const double obs[4] = {9, -1, 0, 0}, goal[2] = {3, -3}, ag[2] = {9, -1};
+  // before the adjacency network has trained the filter is off: one noisy proposal
+  const Vec plain = m.propose(obs, goal, ag, nullptr);
+  EXPECT_NE(m.propose(obs, goal, ag, &rng), plain);
+  for (int e = 0; e < 6; ++e) m.add_trajectory(walk(rng, 40), 40);
+  m.train_adjacency(rng);
+  const double within = 0.5 * (h.adj_margin_pos + h.adj_margin_neg);
+  int filtered = 0, fallback = 0;
+  for (int i = 0; i < 60; ++i) {
+    const Vec rel = m.propose(obs, goal, ag, &rng);
+    const double target[2] = {ag[0] + rel[0], ag[1] + rel[1]};
+    for (int k = 0; k < 2; ++k) {
+      EXPECT_GE(target[k], -10 - 1e-9);
+      EXPECT_LE(target[k], 10 + 1e-9);
+    }
+    if (rel == m.propose(obs, goal, ag, nullptr)) {
+      ++fallback;  // no candidate was adjacent: the noise-free proposal
+      continue;
+    }
+    double d = 0;
+    m.adjacency_distance(ag, target, 1, &d);
+    EXPECT_LT(d, within) << "a kept proposal must be adjacent";
+    ++filtered;
+  }
+  EXPECT_GT(filtered, 0);
+  EXPECT_EQ(filtered + fallback, 60);
+  // the clamp also holds without exploration: x = 9 plus up to +4 stays at 10 at most
+  const Vec rel = m.propose(obs, goal, ag, nullptr);
+  EXPECT_LE(ag[0] + rel[0], 10 + 1e-9);
+}
+
 }  // namespace
 }  // namespace dgrl
