@@ -161,9 +161,7 @@ UpdateStats A2CAgent::update(const Batch& batch, Rng& rng) {
 std::string A2CAgent::archive(bool policy_only) const {
   const Impl& m = *impl_;
   torch::serialize::OutputArchive ar;
-  ar.write("a2c_actions", torch::tensor(static_cast<int64_t>(m.na)));
-  if (policy_only) ar.write("policy_only", torch::tensor(int64_t{1}));
-  save_relative_tag(ar, m.s.relative_goal);
+  save_discrete_head(ar, "a2c_actions", m.na, policy_only, m.s.relative_goal);
   m.goals->ae.save(ar);
   save_module(ar, "pi", *m.ac.actor);
   save_module(ar, "v", *m.ac.q1);
@@ -182,10 +180,8 @@ std::string A2CAgent::save_policy() const { return archive(true); }
 void A2CAgent::load(const std::string& bytes, const std::string& source) {
   Impl& m = *impl_;
   read_archive(bytes, source, "learner state", [&](torch::serialize::InputArchive& ar) {
-    check_actions_tag(ar, "a2c_actions", "an A2C learner's (low.algo a2c)", m.na, source);
-    torch::Tensor tag;
-    const bool policy_only = ar.try_read("policy_only", tag);
-    check_relative_tag(ar, m.s.relative_goal, source);
+    const bool policy_only = load_discrete_head(
+        ar, "a2c_actions", "an A2C learner's (low.algo a2c)", m.na, m.s.relative_goal, source);
     m.goals->ae.load(ar);
     load_module(ar, "pi", *m.ac.actor);
     load_module(ar, "v", *m.ac.q1);

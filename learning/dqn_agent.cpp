@@ -136,9 +136,7 @@ UpdateStats DQNAgent::update(const Batch& batch, Rng& rng) {
 std::string DQNAgent::archive(bool policy_only) const {
   const Impl& m = *impl_;
   torch::serialize::OutputArchive ar;
-  ar.write("dqn_actions", torch::tensor(static_cast<int64_t>(m.na)));
-  if (policy_only) ar.write("policy_only", torch::tensor(int64_t{1}));
-  save_relative_tag(ar, m.s.relative_goal);
+  save_discrete_head(ar, "dqn_actions", m.na, policy_only, m.s.relative_goal);
   m.goals->ae.save(ar);
   save_module(ar, "q", *m.ac.q1);
   if (!policy_only) {
@@ -156,10 +154,8 @@ std::string DQNAgent::save_policy() const { return archive(true); }
 void DQNAgent::load(const std::string& bytes, const std::string& source) {
   Impl& m = *impl_;
   read_archive(bytes, source, "learner state", [&](torch::serialize::InputArchive& ar) {
-    check_actions_tag(ar, "dqn_actions", "a DQN learner's (low.algo dqn)", m.na, source);
-    torch::Tensor tag;
-    const bool policy_only = ar.try_read("policy_only", tag);
-    check_relative_tag(ar, m.s.relative_goal, source);
+    const bool policy_only = load_discrete_head(ar, "dqn_actions", "a DQN learner's (low.algo dqn)",
+                                                m.na, m.s.relative_goal, source);
     m.goals->ae.load(ar);
     load_module(ar, "q", *m.ac.q1);
     if (policy_only) {

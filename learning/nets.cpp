@@ -222,4 +222,21 @@ void check_actions_tag(torch::serialize::InputArchive& ar, const std::string& ke
                 " actions, the env " + std::to_string(actions) + " (use the run's env)");
 }
 
+void save_discrete_head(torch::serialize::OutputArchive& ar, const std::string& key,
+                        int64_t actions, bool policy_only, bool relative_goal) {
+  ar.write(key, torch::tensor(actions));
+  if (policy_only) ar.write("policy_only", torch::tensor(int64_t{1}));
+  save_relative_tag(ar, relative_goal);
+}
+
+bool load_discrete_head(torch::serialize::InputArchive& ar, const std::string& key,
+                        const std::string& learner, int64_t actions, bool relative_goal,
+                        const std::string& source) {
+  check_actions_tag(ar, key, learner, actions, source);
+  torch::Tensor tag;
+  const bool policy_only = ar.try_read("policy_only", tag);
+  check_relative_tag(ar, relative_goal, source);
+  return policy_only;
+}
+
 }  // namespace dgrl

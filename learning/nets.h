@@ -75,6 +75,14 @@ void check_relative_tag(torch::serialize::InputArchive& ar, bool relative_goal,
 // another count another env's; each is a one-line dgrl::Error naming source.
 void check_actions_tag(torch::serialize::InputArchive& ar, const std::string& key,
                        const std::string& learner, int64_t actions, const std::string& source);
+// The opening of a discrete-action learner's archive over a goal autoencoder (A2C's, DQN's):
+// the action tag under `key`, the policy-only mark, the relative_goal tag. load_ checks them as
+// check_actions_tag and check_relative_tag do and returns whether the archive is policy-only.
+void save_discrete_head(torch::serialize::OutputArchive& ar, const std::string& key,
+                        int64_t actions, bool policy_only, bool relative_goal);
+bool load_discrete_head(torch::serialize::InputArchive& ar, const std::string& key,
+                        const std::string& learner, int64_t actions, bool relative_goal,
+                        const std::string& source);
 template <typename Opt>
 void save_opt(torch::serialize::OutputArchive& ar, const std::string& key, const Opt& o) {
   torch::serialize::OutputArchive sub;
