@@ -45,7 +45,7 @@ def main():
     print()
     print(f"Chance: state {r0['state_chance']:.3f} (the commonest test cell), lamps "
           f"{r0['lamp_chance']:.3f}; the mean clean frame's image noise "
-          f"{r0['image_noise_mean']:.4f} (seed {sorted(first)[0]}). "
+          f"{r0['image_noise_mean_frame']:.4f} (seed {sorted(first)[0]}). "
           f"{r0['train_samples']} training and {r0['test_samples']} test samples per seed.")
     print()
     print("Per code group (first seed of each model with the bottleneck): NMI of the group's code "
