@@ -49,7 +49,13 @@ struct DistractorModel::Impl {
 
   struct Latent {
     torch::Tensor z, commit, kl, indices;
+    torch::Tensor pre;  // the bottleneck's input, detached (its EMA step's)
   };
+  // z before the bottleneck at test time: the VIB's mean, or the encoder's output
+  torch::Tensor pre_bottleneck(const torch::Tensor& x01) {
+    auto h = encoder->forward(x01 - 0.5);
+    return s.vib ? h.narrow(1, 0, latent) : h;
+  }
   Latent encode(const torch::Tensor& x01, bool train) {
     Latent l;
     auto h = encoder->forward(x01 - 0.5);
@@ -67,7 +73,7 @@ struct DistractorModel::Impl {
       l.commit = q.loss;
       l.indices = q.indices;
       l.z = q.z_q;
-      pre_vq = z.detach();
+      l.pre = z.detach();
     } else {
       l.z = z;
     }
@@ -82,7 +88,6 @@ struct DistractorModel::Impl {
   FrameDecoder decoder{nullptr};
   FactorizedVQ vq{nullptr};
   std::unique_ptr<FusedAdam> opt;
-  torch::Tensor pre_vq;
   long long updates = 0;
 };
 
@@ -121,7 +126,7 @@ DistractorModel::Step DistractorModel::train_step(const uint8_t* frames,
   auto x = m.pixels(frames, idx);
   if (!inverse) {
     auto l = m.encode(x, true);
-    z_for_ema = m.pre_vq;
+    z_for_ema = l.pre;
     idx_for_ema = l.indices;
     task = torch::mse_loss(m.decode(l.z), x);
     loss = task + l.commit + m.s.vib_beta * l.kl;
@@ -132,7 +137,7 @@ DistractorModel::Step DistractorModel::train_step(const uint8_t* frames,
     // step sees them together
     auto both = torch::cat({x, m.pixels(frames, later)}, 0);
     auto l = m.encode(both, true);
-    z_for_ema = m.pre_vq;
+    z_for_ema = l.pre;
     idx_for_ema = l.indices;
     const int64_t n = int64_t(idx.size());
     auto kt = torch::tensor(std::vector<int64_t>(k.begin(), k.end()), torch::kInt64);
@@ -174,17 +179,9 @@ std::vector<float> DistractorModel::represent(const uint8_t* frames,
   out.reserve(idx.size() * m.latent);
   for (size_t from = 0; from < idx.size(); from += 256) {
     std::vector<int> part(idx.begin() + from, idx.begin() + std::min(idx.size(), from + 256));
-    auto x = m.pixels(frames, part);
-    torch::Tensor z;
-    if (m.s.dgrl) {
-      // the bottleneck of the VIB's mean (or of z): the codewords, no EMA step
-      auto h = m.encoder->forward(x - 0.5);
-      auto pre = m.s.vib ? h.narrow(1, 0, m.latent) : h;
-      z = m.vq->initialized() ? m.vq->forward(pre, false).z_q : pre;
-    } else {
-      auto h = m.encoder->forward(x - 0.5);
-      z = m.s.vib ? h.narrow(1, 0, m.latent) : h;
-    }
+    torch::Tensor z = m.pre_bottleneck(m.pixels(frames, part));
+    // with the bottleneck: its codewords, no EMA step
+    if (m.s.dgrl && m.vq->initialized()) z = m.vq->forward(z, false).z_q;
     z = z.contiguous();
     out.insert(out.end(), z.data_ptr<float>(), z.data_ptr<float>() + z.numel());
   }
@@ -201,9 +198,7 @@ std::vector<int64_t> DistractorModel::codes(const uint8_t* frames,
   std::vector<int64_t> out;
   for (size_t from = 0; from < idx.size(); from += 256) {
     std::vector<int> part(idx.begin() + from, idx.begin() + std::min(idx.size(), from + 256));
-    auto h = m.encoder->forward(m.pixels(frames, part) - 0.5);
-    auto pre = m.s.vib ? h.narrow(1, 0, m.latent) : h;
-    auto ind = m.vq->forward(pre, false).indices.contiguous();
+    auto ind = m.vq->forward(m.pre_bottleneck(m.pixels(frames, part)), false).indices.contiguous();
     out.insert(out.end(), ind.data_ptr<int64_t>(), ind.data_ptr<int64_t>() + ind.numel());
   }
   return out;

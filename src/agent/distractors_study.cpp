@@ -167,18 +167,14 @@ DistractorsStudyResult run_distractors_study(
     const int G = model.groups();
     std::vector<int> scene(n);
     for (int t = 0; t < n; ++t) scene[t] = data.scene[t];
+    std::vector<std::vector<int>> factors{cell_x};  // cell, each lamp, scene, in the rows of x
+    for (int l = 0; l < lamps; ++l) factors.push_back(rows_of(lamp[l]));
+    factors.push_back(rows_of(scene));
     for (int g = 0; g < G; ++g) {
       std::vector<int64_t> code(test.size());
       for (size_t i = 0; i < test.size(); ++i) code[i] = codes[i * G + g];
-      auto sub = [&](const std::vector<int>& f) {
-        std::vector<int> out(test.size());
-        for (size_t i = 0; i < test.size(); ++i) out[i] = f[test[i]];
-        return out;
-      };
-      std::vector<double> row{normalized_mutual_information(code, sub(cell))};
-      for (int l = 0; l < lamps; ++l)
-        row.push_back(normalized_mutual_information(code, sub(lamp[l])));
-      row.push_back(normalized_mutual_information(code, sub(scene)));
+      std::vector<double> row;
+      for (const auto& f : factors) row.push_back(normalized_mutual_information(code, f));
       r.group_nmi.push_back(row);
     }
     r.perplexity = model.perplexity();
