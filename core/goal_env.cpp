@@ -8,6 +8,18 @@
 
 namespace dgrl {
 
+bool GoalBox::contains(const double* goal) const {
+  for (size_t k = 0; k < low.size(); ++k)
+    if (goal[k] < low[k] || goal[k] > high[k]) return false;
+  return true;
+}
+
+bool is_held_out(const EnvSpec& spec, const double* goal) {
+  for (const auto& b : spec.held_out_goals)
+    if (b.contains(goal)) return true;
+  return false;
+}
+
 double goal_reward(const EnvSpec& spec, const double* achieved, const double* desired) {
   return goal_reward(spec, achieved, desired, 0, false);
 }

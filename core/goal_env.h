@@ -11,6 +11,12 @@ namespace dgrl {
 
 using Vec = std::vector<double>;
 
+// An axis-aligned box of goal space (low and high have goal_dim values, world units).
+struct GoalBox {
+  Vec low, high;
+  bool contains(const double* goal) const;
+};
+
 // What every goal env declares about itself. The protocol fields (threshold, time limit, reward)
 // are part of the spec so that every result can print the protocol it used.
 struct EnvSpec {
@@ -55,6 +61,11 @@ struct EnvSpec {
   // into `out`. Pixel learners (low.algo pixel_dqn) see every goal, relabelled ones included,
   // through it. Empty for the other envs. It holds no reference to the env that made it.
   std::function<void(const double* goal, double* out)> goal_observation;
+  // Goals the training distribution never holds (the seed's Theorem 1 study: train on part of
+  // the maze, evaluate on the rest). Training resets draw no goal inside these boxes, and the
+  // replay relabels no transition toward one (ReplayBuffer), so no learner is ever asked to
+  // reach such a goal in training; the agent may still pass through them. Empty for most tasks.
+  std::vector<GoalBox> held_out_goals;
 };
 
 struct GoalObs {
@@ -116,6 +127,8 @@ class GoalEnv {
 
 // Reward of one (achieved, desired) pair under an EnvSpec's reward definition.
 double goal_reward(const EnvSpec& spec, const double* achieved, const double* desired);
+// Whether goal (goal_dim values) lies in one of spec.held_out_goals.
+bool is_held_out(const EnvSpec& spec, const double* goal);
 // The same reward with another reach test: only the first `dims` components (0: all), and
 // either the Euclidean distance or every component on its own (per_component) against
 // spec.success_threshold. Dense rewards stay -(Euclidean distance over those components).

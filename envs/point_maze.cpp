@@ -80,7 +80,11 @@ std::string describe_protocol(const MazeSpec& maze, const PointMazeProtocol& p) 
     << num(PointMazeEnv::kTimestep * PointMazeEnv::kFrameSkip) << " s; train: start "
     << (p.train_start == TrainStart::kUniformFree ? "uniform over free space"
                                                   : "a random eval task's start + noise")
-    << ", goal uniform over free space; eval: ";
+    << ", goal uniform over free space";
+  for (const auto& b : p.held_out_goals)
+    s << " outside [" << num(b.low[0]) << ", " << num(b.high[0]) << "] x [" << num(b.low[1]) << ", "
+      << num(b.high[1]) << "]";
+  s << "; eval: ";
   if (p.eval_tasks.size() == 1) {
     s << "start " << xy(p.eval_tasks[0].start) << " + U(+-" << num(p.eval_start_noise)
       << ") per axis, goal " << xy(p.eval_tasks[0].goal);
@@ -114,6 +118,13 @@ PointMazeEnv::PointMazeEnv(MazeSpec maze, PointMazeProtocol protocol)
       }
     }
   }
+  for (size_t i = 0; i < protocol_.held_out_goals.size(); ++i) {
+    const GoalBox& b = protocol_.held_out_goals[i];
+    if (b.low.size() != 2 || b.high.size() != 2 || !(b.low[0] <= b.high[0]) ||
+        !(b.low[1] <= b.high[1]))
+      throw Error(name + ": held-out goal box " + std::to_string(i) +
+                  " must be two (x, y) corners with low <= high");
+  }
   free_cells_ = maze_.free_cells();
 
   spec_.name = name;
@@ -131,6 +142,7 @@ PointMazeEnv::PointMazeEnv(MazeSpec maze, PointMazeProtocol protocol)
   spec_.success_threshold = protocol_.success_threshold;
   spec_.sparse_reward = protocol_.sparse_reward;
   spec_.protocol = describe_protocol(maze_, protocol_);
+  spec_.held_out_goals = protocol_.held_out_goals;
 
   mjcf_ = build_mjcf(maze_, name.empty() ? maze_.name : name);
   model_.reset(load_mjcf(mjcf_, name.empty() ? maze_.name : name));
@@ -141,6 +153,17 @@ PointMazeEnv::PointMazeEnv(MazeSpec maze, PointMazeProtocol protocol)
 PointMazeEnv::~PointMazeEnv() = default;
 PointMazeEnv::PointMazeEnv(PointMazeEnv&&) noexcept = default;
 PointMazeEnv& PointMazeEnv::operator=(PointMazeEnv&&) noexcept = default;
+
+std::array<double, 2> PointMazeEnv::sample_training_goal() {
+  // Rejection keeps the draw uniform over what is left; the cap turns boxes that cover the
+  // whole maze into an error instead of a hang.
+  for (int attempt = 0; attempt < 100000; ++attempt) {
+    auto g = sample_free();
+    if (!is_held_out(spec_, g.data())) return g;
+  }
+  throw Error(protocol_.name + ": the held-out goal boxes cover all free space of maze '" +
+              maze_.source + "'; hold out less");
+}
 
 std::array<double, 2> PointMazeEnv::sample_free() {
   const double half = 0.5 * maze_.cell_size;
@@ -187,7 +210,7 @@ GoalObs PointMazeEnv::start_episode(ResetMode mode) {
     } else {
       start = noisy(tasks[rng_.index(tasks.size())].start);
     }
-    goal_ = sample_free();
+    goal_ = sample_training_goal();
   }
   mjModel* m = model_.get();
   mjData* d = data_.get();

@@ -27,7 +27,8 @@ struct PointMazeTask {
   std::array<double, 2> goal{{0, 0}};
 };
 
-// How training episodes pick their start (goals are always uniform over free space).
+// How training episodes pick their start (goals are uniform over the free space outside
+// PointMazeProtocol::held_out_goals).
 enum class TrainStart {
   kUniformFree,  // uniform over free space, like the goal
   kEvalStart,    // a uniformly drawn eval task's start plus the eval start noise (HRAC's setting)
@@ -44,6 +45,9 @@ struct PointMazeProtocol {
   std::vector<PointMazeTask> eval_tasks;
   double eval_start_noise = 0.1;  // eval start = task start + U(-noise, noise) per axis
   TrainStart train_start = TrainStart::kUniformFree;
+  // Training goals are never drawn inside these (x, y) boxes (EnvSpec::held_out_goals); eval
+  // tasks may put their goals there. Empty: goals uniform over all free space.
+  std::vector<GoalBox> held_out_goals;
 };
 
 class PointMazeEnv : public GoalEnv, public MujocoEnv {
@@ -110,6 +114,8 @@ class PointMazeEnv : public GoalEnv, public MujocoEnv {
 
   // A point uniform over free space with kRadius + kSampleMargin clearance.
   std::array<double, 2> sample_free();
+  // sample_free() redrawn until it lies outside every held-out goal box.
+  std::array<double, 2> sample_training_goal();
   GoalObs start_episode(ResetMode mode);
   GoalObs observe() const;
 

@@ -1,6 +1,8 @@
 #include "envs/registry.h"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdlib>
 
 #include "core/error.h"
@@ -30,7 +32,14 @@ MazeSpec task_maze(const std::string& task, const EnvOptions& options) {
 }
 
 // HRAC's U-maze: start at the S cell's centre (0, 0), goal at the G cell's centre (0, 8).
-// Taking both from the maze file keeps an overriding maze file meaningful.
+// Taking both from the maze file keeps an overriding maze file meaningful. Protocols:
+//   hrac      (default) training goals uniform over free space, eval from S to G
+//   corridor  the same training goals; eval from the far end of G's row to five goals in the
+//             G cell (its centre and 1 m off it diagonally), a straight run that a flat agent
+//             can make: the in-distribution reference of holdout
+//   holdout   corridor's eval, but no training goal in the G cell (the seed's Theorem 1: goals
+//             from outside the training distribution). The G cell is a whole cell of the maze,
+//             so every eval goal is at least 1 m from every goal trained on.
 std::unique_ptr<GoalEnv> make_pointmaze_u(const EnvOptions& options) {
   MazeSpec maze = task_maze("pointmaze-u", options);
   if (maze.goal_cells.empty()) {
@@ -38,14 +47,37 @@ std::unique_ptr<GoalEnv> make_pointmaze_u(const EnvOptions& options) {
                 ": pointmaze-u takes its eval goal from the first 'G' cell; "
                 "the grid has none (mark one)");
   }
+  const std::string& name = options.protocol.empty() ? "hrac" : options.protocol;
+  if (name != "hrac" && name != "corridor" && name != "holdout")
+    throw Error("pointmaze-u: unknown protocol '" + name + "' (valid: hrac, corridor, holdout)");
   PointMazeProtocol p;
   p.name = "pointmaze-u";
   p.success_threshold = 0.5;
   p.max_episode_steps = 300;
   p.sparse_reward = true;
   const auto& g = maze.goal_cells[0];
-  p.eval_tasks = {
-      {maze.cell_center(maze.start_cell[0], maze.start_cell[1]), maze.cell_center(g[0], g[1])}};
+  const auto gc = maze.cell_center(g[0], g[1]);
+  if (name == "hrac") {
+    p.eval_tasks = {{maze.cell_center(maze.start_cell[0], maze.start_cell[1]), gc}};
+  } else {
+    // the free cell of G's row farthest from G with free cells all the way between
+    int far = g[1];
+    for (int dir : {-1, 1})
+      for (int c = g[1] + dir; c >= 0 && c < maze.cols() && !maze.is_wall_cell(g[0], c); c += dir)
+        if (std::abs(c - g[1]) > std::abs(far - g[1])) far = c;
+    if (far == g[1])
+      throw Error(maze.source + ": pointmaze-u protocol " + name +
+                  " needs a free cell beside the G cell in its row");
+    const auto start = maze.cell_center(g[0], far);
+    const double off = 0.25 * maze.cell_size;
+    for (const auto& d :
+         std::vector<std::array<double, 2>>{{0, 0}, {-1, -1}, {1, -1}, {-1, 1}, {1, 1}})
+      p.eval_tasks.push_back({start, {{gc[0] + d[0] * off, gc[1] + d[1] * off}}});
+    if (name == "holdout") {
+      const double h = 0.5 * maze.cell_size;
+      p.held_out_goals = {GoalBox{{gc[0] - h, gc[1] - h}, {gc[0] + h, gc[1] + h}}};
+    }
+  }
   return std::make_unique<PointMazeEnv>(std::move(maze), std::move(p));
 }
 
@@ -105,11 +137,11 @@ std::unique_ptr<GoalEnv> make_env(const std::string& name, const EnvOptions& opt
   }
   if (name != "pointmaze-u" && name != "pointmaze-large")
     throw Error("unknown env '" + name + "' (valid: " + valid_names() + ")");
+  if (name == "pointmaze-u") return make_pointmaze_u(options);
   if (!options.protocol.empty()) {
     throw Error(name + ": has a single protocol, got protocol '" + options.protocol +
                 "' (leave it empty)");
   }
-  if (name == "pointmaze-u") return make_pointmaze_u(options);
   return make_pointmaze_large(options);
 }
 
@@ -125,6 +157,7 @@ std::vector<std::string> env_names() {
 }
 
 std::vector<std::string> env_protocols(const std::string& name) {
+  if (name == "pointmaze-u") return {"hrac", "corridor", "holdout"};
   if (name == SawyerPushEnv::kName) return SawyerPushEnv::protocols();
   auto grid = grid_task_protocols(name);
   return grid.empty() ? ant_protocols(name) : grid;

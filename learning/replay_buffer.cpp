@@ -22,6 +22,12 @@ ReplayBuffer::ReplayBuffer(const EnvSpec& spec, const ReplaySettings& settings)
   ag_.assign(rows * spec.goal_dim, 0.0);
   act_.assign(static_cast<size_t>(slots_) * T_ * spec.act_dim, 0.0);
   goals_per_slot_ = settings.goal_source == GoalSource::kSubgoal ? T_ : 1;
+  // A held-out goal drawn by relabelling falls back to the transition's own goal, which must
+  // then be one the env drew for training; a manager's subgoal may lie anywhere.
+  if (!spec.held_out_goals.empty() && goals_per_slot_ > 1)
+    throw Error("replay: " + spec.name +
+                " holds goals out of training (its protocol), which replay.goal_source "
+                "subgoal cannot honour; use replay.goal_source episode or another protocol");
   dg_.assign(static_cast<size_t>(slots_) * goals_per_slot_ * spec.goal_dim, 0.0);
   lengths_.assign(slots_, 0);
 }
@@ -140,6 +146,11 @@ void ReplayBuffer::sample(int n, Rng& rng, Batch* out) const {
       goal_row = gs * (T_ + 1) + gt + 1;
       g = &ag_[static_cast<size_t>(goal_row) * gd];
     }
+    // a goal the env holds out of training is never trained on: the episode's own goal instead
+    if (goal_row >= 0 && is_held_out(spec_, g)) {
+      g = &dg_[static_cast<size_t>(slot) * gd];
+      goal_row = -1;
+    }
     fill_row(i, slot, t, g, out, goal_row);
   }
 }
@@ -220,7 +231,14 @@ void ReplayBuffer::sample_candidates(Rng& rng, Batch* out) const {
   out->cand_obs.resize(static_cast<size_t>(n) * od);
   out->cand_goal.resize(static_cast<size_t>(n) * gd);
   for (int i = 0; i < n; ++i) {
-    const size_t row = random_row(rng);
+    size_t row = random_row(rng);
+    // subgoals are goals the policy is conditioned on: none from a held-out box (redrawn)
+    for (int tries = 0; is_held_out(spec_, &ag_[row * gd]); ++tries) {
+      if (tries == 1000)
+        throw Error("replay: 1000 draws found only held-out states of " + spec_.name +
+                    " for subgoal candidates; hold out less of the goal space");
+      row = random_row(rng);
+    }
     obs_row(row, &out->cand_obs[static_cast<size_t>(i) * od]);
     for (int k = 0; k < gd; ++k) out->cand_goal[i * gd + k] = static_cast<float>(ag_[row * gd + k]);
   }

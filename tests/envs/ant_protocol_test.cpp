@@ -296,12 +296,12 @@ TEST(AntMaze, VectorizedRewardMatchesGoalReward) {
 TEST(AntMaze, ProtocolOptionsAndErrors) {
   EXPECT_EQ(env_protocols("antmaze"), (std::vector<std::string>{"hrac", "dhrl"}));
   EXPECT_EQ(env_protocols("antmaze-complex"), (std::vector<std::string>{"dhrl", "dhrl-success5"}));
-  EXPECT_TRUE(env_protocols("pointmaze-u").empty());
+  EXPECT_TRUE(env_protocols("pointmaze-large").empty());
   EnvOptions o;
   o.protocol = "ris";
   EXPECT_EQ(error_of([&] { make_env("antmaze", o); }),
             "antmaze: unknown protocol 'ris' (valid: hrac, dhrl; empty = hrac)");
-  EXPECT_NE(error_of([&] { make_env("pointmaze-u", o); }).find("single protocol"),
+  EXPECT_NE(error_of([&] { make_env("pointmaze-large", o); }).find("single protocol"),
             std::string::npos);
   o.protocol = "dhrl-success5";
   EXPECT_EQ(make_env("antmaze-complex", o)->spec().success_threshold, 5.0);

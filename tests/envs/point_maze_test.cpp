@@ -308,6 +308,69 @@ TEST(PointMaze, TrainingStartsAndGoalsAreFree) {
   }
 }
 
+// The Theorem 1 protocols: corridor and holdout share five eval goals in the G cell, reached
+// from the far end of its row; holdout draws no training goal there, corridor does.
+TEST(PointMaze, HoldoutKeepsTrainingGoalsOutOfTheGCell) {
+  EXPECT_EQ(env_protocols("pointmaze-u"),
+            (std::vector<std::string>{"hrac", "corridor", "holdout"}));
+  auto in_g_cell = [](const Vec& g) { return std::abs(g[0]) <= 2 && std::abs(g[1] - 8) <= 2; };
+  for (const char* protocol : {"corridor", "holdout"}) {
+    EnvOptions o;
+    o.protocol = protocol;
+    auto env = make_env("pointmaze-u", o);
+    const bool holdout = std::string(protocol) == "holdout";
+    ASSERT_EQ(env->spec().held_out_goals.size(), holdout ? 1u : 0u);
+    std::set<std::pair<double, double>> goals;
+    for (int e = 0; e < 10; ++e) {
+      GoalObs g = e == 0 ? env->reset(3, ResetMode::kEval) : env->reset(ResetMode::kEval);
+      EXPECT_TRUE(in_g_cell(g.desired_goal)) << protocol;
+      EXPECT_TRUE(!holdout || is_held_out(env->spec(), g.desired_goal.data()));
+      EXPECT_NEAR(g.observation[0], 8, 0.1);
+      EXPECT_NEAR(g.observation[1], 8, 0.1);
+      goals.insert({g.desired_goal[0], g.desired_goal[1]});
+    }
+    EXPECT_EQ(goals.size(), 5u);
+    EXPECT_TRUE(goals.count({0.0, 8.0}) && goals.count({-1.0, 9.0}));
+    int in_cell = 0;
+    env->reset(4, ResetMode::kTrain);
+    for (int e = 0; e < 3000; ++e) {
+      GoalObs g = env->reset(ResetMode::kTrain);
+      in_cell += in_g_cell(g.desired_goal);
+      if (holdout) {
+        ASSERT_FALSE(is_held_out(env->spec(), g.desired_goal.data()));
+      }
+      // starts are not held out: the agent may start (and pass) there
+    }
+    if (holdout) {
+      EXPECT_EQ(in_cell, 0);
+      EXPECT_NE(env->spec().protocol.find("outside [-2, 2] x [6, 10]"), std::string::npos)
+          << env->spec().protocol;
+    } else {
+      EXPECT_NEAR(in_cell / 3000.0, 1.0 / 7, 0.03);  // one of the seven free cells
+    }
+  }
+  // the default is HRAC's, with or without its name
+  EnvOptions hrac;
+  hrac.protocol = "hrac";
+  EXPECT_EQ(make_env("pointmaze-u", hrac)->spec().protocol,
+            make_env("pointmaze-u")->spec().protocol);
+  EXPECT_TRUE(make_env("pointmaze-u")->spec().held_out_goals.empty());
+}
+
+TEST(PointMaze, HeldOutBoxesAreChecked) {
+  MazeSpec m = load_maze(maze_path("pointmaze-u"));
+  PointMazeProtocol p;
+  p.name = "box";
+  p.eval_tasks = {{{{0, 0}}, {{0, 8}}}};
+  p.held_out_goals = {GoalBox{{1, 1}, {0, 2}}};
+  EXPECT_EQ(error_of([&] { PointMazeEnv env(m, p); }),
+            "box: held-out goal box 0 must be two (x, y) corners with low <= high");
+  p.held_out_goals = {GoalBox{{-10, -10}, {20, 20}}};  // the whole maze
+  PointMazeEnv env(m, p);
+  EXPECT_NE(error_of([&] { env.reset(1, ResetMode::kTrain); }).find("cover all free space"),
+            std::string::npos);
+}
+
 TEST(PointMaze, EvalStartTrainMode) {
   PointMazeProtocol p;
   p.name = "fixed-start";

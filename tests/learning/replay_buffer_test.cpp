@@ -245,6 +245,46 @@ TEST(ReplayBuffer, RisSplitDrawsRandomBufferGoalsFromEveryEpisode) {
   EXPECT_GT(earlier_or_same, 0);
 }
 
+// A goal the env holds out of training is never a batch's goal nor a subgoal candidate: HER and
+// buffer draws that land in the box fall back to the episode's own goal.
+TEST(ReplayBuffer, HeldOutGoalsAreNeverTrainedOn) {
+  EnvSpec spec = walk_spec(20);
+  spec.held_out_goals = {GoalBox{{5, -1}, {9, 1}}};  // x in [5, 9] of the walk
+  ReplaySettings r = her("future", 0.4);
+  r.her_random_ratio = 0.4;
+  ReplayBuffer rb(spec, r);
+  rb.add(walk(20));
+  Rng rng(6);
+  Batch b;
+  const int n = 20000;
+  rb.sample(n, rng, &b);
+  rb.sample_candidates(rng, &b);
+  int own = 0;
+  for (int i = 0; i < n; ++i) {
+    const float gx = b.goal[2 * i];
+    EXPECT_FALSE(gx >= 5 && gx <= 9) << gx;
+    own += gx == 1000.0f;
+    const float cx = b.cand_goal[2 * i];
+    EXPECT_FALSE(cx >= 5 && cx <= 9) << cx;
+  }
+  // 0.2 kept their own goal, and the relabels that fell in the box joined them
+  EXPECT_GT(own / static_cast<double>(n), 0.3);
+  // without the box the same draws do land there
+  ReplayBuffer open(walk_spec(20), r);
+  open.add(walk(20));
+  Rng rng2(6);
+  open.sample(n, rng2, &b);
+  EXPECT_TRUE(std::any_of(b.goal.begin(), b.goal.end(), [](float g) { return g >= 5 && g <= 9; }));
+  // a manager's subgoals could lie anywhere, so per-step goals are refused
+  r.goal_source = GoalSource::kSubgoal;
+  try {
+    ReplayBuffer bad(spec, r);
+    ADD_FAILURE() << "accepted replay.goal_source subgoal with held-out goals";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("replay.goal_source episode"), std::string::npos);
+  }
+}
+
 TEST(ReplayBuffer, ShortEpisodesAreSampledUniformlyOverTransitions) {
   ReplayBuffer rb(walk_spec(20), her("none", 0.0));
   rb.add(walk(2, 0));     // 2 transitions, obs 0..1
