@@ -49,7 +49,8 @@ std::unique_ptr<GoalEnv> make_pointmaze_u(const EnvOptions& options) {
   }
   const std::string& name = options.protocol.empty() ? "hrac" : options.protocol;
   if (name != "hrac" && name != "corridor" && name != "holdout")
-    throw Error("pointmaze-u: unknown protocol '" + name + "' (valid: hrac, corridor, holdout)");
+    throw Error("pointmaze-u: unknown protocol '" + name +
+                "' (valid: hrac, corridor, holdout; empty = hrac)");
   PointMazeProtocol p;
   p.name = "pointmaze-u";
   p.success_threshold = 0.5;
