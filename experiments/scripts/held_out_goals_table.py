@@ -6,7 +6,7 @@ mean, as rliable computes it) with its bootstrap interval, and k of N >= 0.8; th
 the generalization gap, corridor minus holdout, with a bootstrap interval over seeds resampled
 in pairs (the same seed's two runs). Percentile intervals of a success rate stay in [0, 1].
 
-    python3 experiments/scripts/held_out_goals_table.py --seeds 10 11 12 13 14 runs/held_out_goals
+    python3 experiments/scripts/held_out_goals_table.py runs/held_out_goals --seeds 10 11 12 13 14
 """
 import argparse
 import json
