@@ -4,7 +4,9 @@ evaluation's success and final distance on the five G-cell goals. Per protocol a
 the given seeds: mean success with a 95% percentile-bootstrap interval, the IQM (25% trimmed
 mean, as rliable computes it) with its bootstrap interval, and k of N >= 0.8; then per variant
 the generalization gap, corridor minus holdout, with a bootstrap interval over seeds resampled
-in pairs (the same seed's two runs). Percentile intervals of a success rate stay in [0, 1].
+in pairs (the same seed's two runs); last, per goal, the episodes that reached it and where the
+final evaluation's episodes ended on average (RUN/plans.jsonl). Percentile intervals of a
+success rate stay in [0, 1].
 
     python3 experiments/scripts/held_out_goals_table.py runs/held_out_goals --seeds 10 11 12 13 14
 """
@@ -39,6 +41,7 @@ def main():
     ap.add_argument("--seeds", type=int, nargs="+", required=True)
     a = ap.parse_args()
     res = defaultdict(dict)  # (protocol, variant) -> seed -> (success, distance)
+    ends = defaultdict(lambda: defaultdict(list))  # (protocol, variant) -> goal -> episodes
     for fe in sorted(a.root.glob("*/*_s*/final_eval.json")):
         run = fe.parent
         m = re.fullmatch(r"(.+)_s(\d+)", run.name)
@@ -47,6 +50,10 @@ def main():
         j = json.loads(fe.read_text())
         res[(run.parent.name, m.group(1))][int(m.group(2))] = (j["success_rate"],
                                                                j["mean_final_distance"])
+        plans = run / "plans.jsonl"
+        for line in plans.read_text().splitlines() if plans.exists() else []:
+            e = json.loads(line)
+            ends[(run.parent.name, m.group(1))][tuple(e["goal"])].append(e)
     print("| protocol | variant | seeds | per seed | mean [95% CI] | IQM [95% CI] | k of N >= 0.8 "
           "| final distance |")
     print("|---|---|---|---|---|---|---|---|")
@@ -70,6 +77,23 @@ def main():
         gaps = [c[s][0] - h[s][0] for s in both]
         lo, hi = bootstrap(gaps, mean)
         print(f"| {v} | {len(both)} | {mean(gaps):+.2f} [{lo:+.2f}, {hi:+.2f}] |")
+    goals = sorted({g for by_goal in ends.values() for g in by_goal})
+    if not goals:
+        return
+    print()
+    print("| protocol | variant | " + " | ".join(f"goal ({g[0]:g}, {g[1]:g})" for g in goals) + " |")
+    print("|---|---|" + "---|" * len(goals))
+    for key, by_goal in sorted(ends.items()):
+        cells = []
+        for g in goals:
+            eps = by_goal.get(g, [])
+            if not eps:
+                cells.append("-")
+                continue
+            ex = mean([e["end"][0] for e in eps])
+            ey = mean([e["end"][1] for e in eps])
+            cells.append(f"{sum(e['success'] for e in eps)}/{len(eps)}, ends ({ex:.1f}, {ey:.1f})")
+        print(f"| {key[0]} | {key[1]} | " + " | ".join(cells) + " |")
 
 
 if __name__ == "__main__":
