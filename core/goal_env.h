@@ -63,8 +63,9 @@ struct EnvSpec {
   std::function<void(const double* goal, double* out)> goal_observation;
   // Goals the training distribution never holds (the seed's Theorem 1 study: train on part of
   // the maze, evaluate on the rest). Training resets draw no goal inside these boxes, and the
-  // replay relabels no transition toward one (ReplayBuffer), so no learner is ever asked to
-  // reach such a goal in training; the agent may still pass through them. Empty for most tasks.
+  // replay relabels no transition toward one (ReplayBuffer), so no learner is ever trained
+  // toward such a goal; the agent may still pass through them, and a planner may hand out a
+  // waypoint there while acting. Empty for most tasks.
   std::vector<GoalBox> held_out_goals;
 };
 
