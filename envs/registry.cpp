@@ -31,6 +31,12 @@ MazeSpec task_maze(const std::string& task, const EnvOptions& options) {
                                              : options.maze_file);
 }
 
+// pointmaze-u's protocols, its default first (see make_pointmaze_u)
+const std::vector<std::string>& pointmaze_u_protocols() {
+  static const std::vector<std::string> names = {"hrac", "corridor", "holdout"};
+  return names;
+}
+
 // HRAC's U-maze: start at the S cell's centre (0, 0), goal at the G cell's centre (0, 8).
 // Taking both from the maze file keeps an overriding maze file meaningful. Protocols:
 //   hrac      (default) training goals uniform over free space, eval from S to G
@@ -47,10 +53,14 @@ std::unique_ptr<GoalEnv> make_pointmaze_u(const EnvOptions& options) {
                 ": pointmaze-u takes its eval goal from the first 'G' cell; "
                 "the grid has none (mark one)");
   }
-  const std::string& name = options.protocol.empty() ? "hrac" : options.protocol;
-  if (name != "hrac" && name != "corridor" && name != "holdout")
-    throw Error("pointmaze-u: unknown protocol '" + name +
-                "' (valid: hrac, corridor, holdout; empty = hrac)");
+  const auto& names = pointmaze_u_protocols();
+  const std::string& name = options.protocol.empty() ? names[0] : options.protocol;
+  if (std::find(names.begin(), names.end(), name) == names.end()) {
+    std::string valid;
+    for (const auto& n : names) valid += (valid.empty() ? "" : ", ") + n;
+    throw Error("pointmaze-u: unknown protocol '" + name + "' (valid: " + valid +
+                "; empty = " + names[0] + ")");
+  }
   PointMazeProtocol p;
   p.name = "pointmaze-u";
   p.success_threshold = 0.5;
@@ -158,7 +168,7 @@ std::vector<std::string> env_names() {
 }
 
 std::vector<std::string> env_protocols(const std::string& name) {
-  if (name == "pointmaze-u") return {"hrac", "corridor", "holdout"};
+  if (name == "pointmaze-u") return pointmaze_u_protocols();
   if (name == SawyerPushEnv::kName) return SawyerPushEnv::protocols();
   auto grid = grid_task_protocols(name);
   return grid.empty() ? ant_protocols(name) : grid;
