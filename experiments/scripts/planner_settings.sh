@@ -11,6 +11,9 @@
 # "on its back": episodes that ended with the ant upside down (evaluations by a dgrl that counts
 # them, flipped_rate; "-" otherwise). "subgoal distance": how far ahead of the agent the goal handed
 # to its low level lay, mean over steps (subgoal_distance; "-" from a dgrl without it).
+# "edges checked / OMPL / blocked": path edges the geometry checked, of those the ones that went to
+# OMPL (straight segment not free) and the ones rejected, summed over the episodes ("-": no
+# geometry, or a dgrl without the counts).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
@@ -68,8 +71,8 @@ done
 } >"$out.tmp"
 python3 - "${rows[@]}" >>"$out.tmp" <<'EOF'
 import json, sys
-print("| planner settings | success | final distance | closest (mean) | replans/ep | ended at the inner corner | on its back | subgoal distance |")
-print("|---|---|---|---|---|---|---|---|")
+print("| planner settings | success | final distance | closest (mean) | replans/ep | ended at the inner corner | on its back | subgoal distance | edges checked / OMPL / blocked |")
+print("|---|---|---|---|---|---|---|---|---|")
 for arg in sys.argv[1:]:
     label, stem = arg.split("|", 1)
     r = json.load(open(stem + ".json"))
@@ -78,8 +81,11 @@ for arg in sys.argv[1:]:
     closest = sum(e["closest_distance"] for e in eps) / len(eps)
     back = f"{round(r['flipped_rate'] * len(eps))}/{len(eps)}" if "flipped_rate" in r else "-"
     ahead = f"{r['subgoal_distance']:.2f}" if "subgoal_distance" in r else "-"
+    # what the geometry did: a dgrl without the counts, or no geometry, shows "-"
+    geo = (f"{r['edge_checks']} / {r['motion_plans']} / {r['edges_blocked']}"
+           if r.get("geometry", "none") != "none" and "edge_checks" in r else "-")
     print(f"| {label} | {r['success_rate']:.2f} | {r['mean_final_distance']:.2f} | {closest:.2f} | "
-          f"{r['replans_per_episode']:.2f} | {corner}/{len(eps)} | {back} | {ahead} |")
+          f"{r['replans_per_episode']:.2f} | {corner}/{len(eps)} | {back} | {ahead} | {geo} |")
 EOF
 mv "$out.tmp" "$out"
 echo "wrote $out"

@@ -38,6 +38,9 @@ std::string EvalResult::to_json() const {
                       {"search_ms_per_decision", search_ms_per_decision},
                       {"searches", searches},
                       {"searches_limited", searches_limited},
+                      {"edge_checks", edge_checks},
+                      {"motion_plans", motion_plans},
+                      {"edges_blocked", edges_blocked},
                       {"decision_ms_per_step", decision_ms_per_step},
                       {"path_ratio", path_ratio},
                       {"subgoal_distance", subgoal_distance},
@@ -103,6 +106,9 @@ EvalResult Evaluator::evaluate(const std::string& high_level, int episodes,
       planner_total.searches += ps->searches;
       planner_total.replans += ps->replans;
       planner_total.limited += ps->limited;
+      planner_total.edge_checks += ps->edge_checks;
+      planner_total.motion_plans += ps->motion_plans;
+      planner_total.edges_blocked += ps->edges_blocked;
       planner_total.search_seconds += ps->search_seconds;
     }
   };
@@ -203,6 +209,9 @@ EvalResult Evaluator::evaluate(const std::string& high_level, int episodes,
     r.search_ms_per_decision = ps.searches ? 1e3 * ps.search_seconds / ps.searches : 0;
     r.searches = ps.searches;
     r.searches_limited = ps.limited;
+    r.edge_checks = ps.edge_checks;
+    r.motion_plans = ps.motion_plans;
+    r.edges_blocked = ps.edges_blocked;
   }
   return r;
 }

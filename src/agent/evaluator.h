@@ -51,6 +51,12 @@ struct EvalResult {
   // of those, searches stopped by planner.max_expansions without a path: the
   // agent chased the raw goal meanwhile (a graph too large for the budget)
   long long searches_limited = 0;
+  // what the geometry did (planner.geometry map | octomap; all 0 with none): path edges checked,
+  // of those the ones whose straight segment was blocked and went to OMPL, and the ones rejected.
+  // An ablation whose geometry blocked nothing can say so instead of only matching numbers.
+  long long edge_checks = 0;
+  long long motion_plans = 0;
+  long long edges_blocked = 0;
   std::string to_json() const;
 };
 

@@ -178,6 +178,9 @@ int cmd_eval(const std::string& dir, const std::vector<std::string>& planner_ove
     if (t->env().spec().can_flip)
       std::printf("ended upside down %.3f (%d of %d episodes)\n", r.flipped_rate,
                   static_cast<int>(std::lround(r.flipped_rate * r.episodes)), r.episodes);
+    if (r.high_level == "graph" && r.geometry != "none")
+      std::printf("geometry %s: %lld path edges checked, %lld needed OMPL, %lld blocked\n",
+                  r.geometry.c_str(), r.edge_checks, r.motion_plans, r.edges_blocked);
   }
   // the numbers above then say more about the search budget than about the planner
   if (r.searches_limited > 0)

@@ -120,13 +120,23 @@ TEST(Trainer, EvaluationMayChangeOnlyThePlannerSettings) {
   ASSERT_NE(t->geometry(), nullptr);
   EXPECT_EQ(t->geometry()->name(), "octomap");
   EXPECT_FALSE(t->geometry()->free(0, 4));
-  EXPECT_EQ(t->evaluate("graph", 2).geometry, "octomap");
+  EvalResult checked = t->evaluate("graph", 2);
+  EXPECT_EQ(checked.geometry, "octomap");
+  // the evaluation says what the geometry did, not only what it was (this tiny graph finds no
+  // path yet, so nothing is checked here; tests/planning/graph_planner_test.cpp counts real checks)
+  const auto checked_json = nlohmann::json::parse(checked.to_json());
+  EXPECT_EQ(checked_json.at("edge_checks").get<long long>(), checked.edge_checks);
+  EXPECT_EQ(checked_json.at("motion_plans").get<long long>(), checked.motion_plans);
+  EXPECT_EQ(checked_json.at("edges_blocked").get<long long>(), checked.edges_blocked);
+  EXPECT_LE(checked.edges_blocked, checked.edge_checks);
+  EXPECT_LE(checked.motion_plans, checked.edge_checks);
   t->override_planner({"planner.geometry=none"});
   EXPECT_EQ(t->geometry(), nullptr);
   // searches cut short by their budget are counted, so `dgrl eval` can say so
   EvalResult full = t->evaluate("graph", 2);
   EXPECT_GT(full.searches, 0);
   EXPECT_EQ(full.searches_limited, 0);
+  EXPECT_EQ(full.edge_checks, 0);  // no geometry, nothing checked
   t->override_planner({"planner.max_expansions=1"});
   EvalResult cut = t->evaluate("graph", 2);
   EXPECT_GT(cut.searches_limited, 0);
