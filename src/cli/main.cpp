@@ -247,7 +247,9 @@ int main(int argc, char** argv) {
   double stats_grid = 0;
   gstats->add_option("--goal-grid", stats_grid,
                      "also sum up decode(encode(g)) - g over a grid of this spacing on the "
-                     "maze's free space (or the goal box): how precisely the codes cover it");
+                     "maze's free space (or the goal box): how precisely the codes cover it, "
+                     "which of x and y each code group follows, and what codes the task's "
+                     "held-out goals get");
 
   auto* bench = app.add_subcommand("bench", "throughput benchmarks");
   bench->require_subcommand(1);

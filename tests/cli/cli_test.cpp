@@ -177,6 +177,38 @@ TEST(Cli, GraphCodesShowsEachCellsCodeOfAPixelRun) {
   EXPECT_EQ(std::count(bad.out.begin(), bad.out.end(), '\n'), 1) << bad.out;
 }
 
+// graph stats --goal-grid on a point maze says which goal coordinate each code group follows, and
+// under a protocol with held-out goals (pointmaze-u holdout: the G cell) what codes those goals
+// get: one a trained region has too, a new tuple of trained group codes, or a code of their own.
+TEST(Cli, GoalGridSaysWhatEachGroupFollowsAndWhatHeldOutGoalsGet) {
+  const std::string dir = (fs::temp_directory_path() / "dgrl_cli_holdout").string();
+  fs::remove_all(dir);
+  Result t = run("train " + config() + " env_protocol=holdout " + tiny_overrides() + " --out " +
+                 dir);
+  ASSERT_EQ(t.code, 0) << t.out;
+  Result r = run("graph stats " + dir + " --goal-grid 0.5 --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  auto grid = nlohmann::json::parse(r.out)["goal_grid"];
+  ASSERT_EQ(grid["groups"].size(), 2u);
+  for (const auto& g : grid["groups"]) {
+    EXPECT_LE(g["codes_used"].get<int>(), 8);
+    for (const char* f : {"nmi_x", "nmi_y"}) {
+      EXPECT_GE(g[f].get<double>(), 0) << f;
+      EXPECT_LE(g[f].get<double>(), 1 + 1e-9) << f;
+    }
+  }
+  const auto& h = grid["held_out"];
+  EXPECT_EQ(h["points"], 64);  // the 4 m x 4 m cell at spacing 0.5
+  EXPECT_EQ(h["shared_with_outside"].get<int>() + h["composed_from_outside_codes"].get<int>() +
+                h["with_codes_only_inside"].get<int>(),
+            64);
+  EXPECT_LE(h["distinct_codes"].get<int>(), 64);
+  EXPECT_GE(h["mean_decoding_distance"].get<double>(), 0);
+  EXPECT_GT(h["mean_decoding_distance_outside"].get<double>(), 0);
+  Result text = run("graph stats " + dir + " --goal-grid 0.5");
+  EXPECT_NE(text.out.find("held-out goals: 64 grid points"), std::string::npos) << text.out;
+}
+
 TEST(Cli, BadInputGetsOneLineAndExitCode2) {
   std::string dir = (fs::temp_directory_path() / "dgrl_cli_bad").string();
   fs::remove_all(dir);
