@@ -11,10 +11,11 @@ against the goals outside. Each run's answer is kept beside its record as goal_g
 table can be made again from the records alone (--records-only).
 
     python3 experiments/scripts/held_out_codes.py --runs runs/held_out_goals \
-        --records experiments/runs/held_out_goals --dgrl runs/bin/dgrl-657d405 --seeds 10 11 12 13 14
+        --records experiments/runs/held_out_goals --dgrl runs/bin/dgrl-55ee020 --seeds 10 11 12 13 14
 """
 import argparse
 import json
+import os
 import re
 import subprocess
 from collections import defaultdict
@@ -24,7 +25,7 @@ from pathlib import Path
 def goal_grid(dgrl, run):
     out = subprocess.run([dgrl, "graph", "stats", str(run), "--goal-grid", "0.5", "--json"],
                          check=True, capture_output=True, text=True,
-                         env={"OPENBLAS_NUM_THREADS": "1", "PATH": "/usr/bin:/bin"}).stdout
+                         env={**os.environ, "OPENBLAS_NUM_THREADS": "1"}).stdout
     return json.loads(out)["goal_grid"]
 
 
